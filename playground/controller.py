@@ -1,0 +1,193 @@
+"""The FPM controller: scans per height → every PMF stage → (v, φ_out, ω), all kept in a record.
+
+The record is the one source the web panels, the metrics and the tests read; nothing recomputes the
+controller on the side. Model modes (SPEC §3): ``circle`` (one enclosing circle, translation only),
+``footprint`` (all circles against all scans), ``by_height`` (each height's circles against its own scan).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import fpm
+from .robot import Circles, RobotModel
+from .scene import ControllerParams, Limits
+from .sensors import Scan
+
+
+@dataclass(frozen=True)
+class Command:
+    v: float  # m/s
+    phi_out_rad: float  # travel direction, robot frame
+    omega: float  # rad/s
+
+
+@dataclass(frozen=True)
+class ControlRecord:
+    """Every stage of one control step. Arrays over ``phi_rad`` (the direction grid); ``*_h`` are per height
+    (one row per sensor, in the scene's order)."""
+
+    phi_rad: np.ndarray  # (K,)
+    heights_m: tuple[float, ...]
+    phi_goal_rad: float
+    goal_distance_m: float
+    # translational (§3.1)
+    mu_obstacle_h: np.ndarray  # (H, K) tμ_o^{hi}
+    mu_obstacle: np.ndarray  # (K,) tμ_o, eq. (3)
+    mu_goal: np.ndarray  # (K,) tμ_g, eqs. (1)-(2)
+    mu_mix: np.ndarray  # (K,) tμ_mix
+    phi_out_rad: float
+    v: float  # eq. (4)
+    # rotational (§3.2)
+    movable_width_h: np.ndarray  # (H,) L_a^{hi}
+    robot_width_h: np.ndarray  # (H,) L_r^{hi}(φ_g)
+    rotation_needed_h: np.ndarray  # (H,) bool, eq. (5)
+    rot_mu_obstacle_h: np.ndarray  # (H, K) rμ_o^{hi}, eq. (6)
+    rot_mu_obstacle: np.ndarray  # (K,) rμ_o
+    rot_mu_goal: np.ndarray  # (K,) rμ_g
+    rot_mu_mix: np.ndarray  # (K,) rμ_mix
+    h: np.ndarray  # (K,) h(ψ), eq. (7)
+    psi_ori_rad: float
+    omega_unlimited: float  # eq. (8), before the turning limit
+    turn_factor: float  # 1 = the turning limit did not act
+    omega: float
+    model: str
+
+    @property
+    def turn_limited(self) -> bool:
+        return self.turn_factor < 1.0
+
+    @property
+    def command(self) -> Command:
+        return Command(self.v, self.phi_out_rad, self.omega)
+
+
+class Controller:
+    """FPM with translational and rotational motion by heights. Holds only the orientation memory."""
+
+    def __init__(self, params: ControllerParams, robot: RobotModel, heights_m: list[float], limits: Limits):
+        self.p = params
+        self.limits = limits
+        self.heights_m = tuple(heights_m)
+        self.phi = fpm.direction_grid(params.grid_rad)
+        self.step_rad = fpm.TWO_PI / len(self.phi)
+        self.set_model(robot)
+        self.reset()
+
+    def set_model(self, robot: RobotModel) -> None:
+        """Per-height circles for the chosen mode (scene-dependent: computed once, not per step)."""
+        mode = self.p.model
+        if mode == "circle":
+            per_height = [robot.enclosing for _ in self.heights_m]
+        elif mode == "footprint":
+            per_height = [robot.circles for _ in self.heights_m]
+        else:
+            per_height = [robot.circles.at_height(h) for h in self.heights_m]
+        self.circles_h: list[Circles] = per_height
+        self.all_circles = robot.enclosing if mode == "circle" else robot.circles
+
+    def reset(self) -> None:
+        self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
+        self._turn_side: float | None = None  # +1: front turned left of the goal, -1: right, for this turn
+
+    # -----------------------------------------------------------------------------------------
+    def step(self, scans: list[Scan], goal_robot_m: tuple[float, float], yaw_rad: float) -> ControlRecord:
+        p, lim, phi = self.p, self.limits, self.phi
+        n_h = len(scans)
+        gx, gy = goal_robot_m
+        dist = math.hypot(gx, gy)
+        phi_g = math.atan2(gy, gx)
+
+        # --- translation: tμ_o^{hi} per height, eq. (3), tμ_g, tμ_mix, eq. (4)
+        mu_o_h = np.empty((n_h, len(phi)))
+        for i, scan in enumerate(scans):
+            c = self.circles_h[i]
+            mu_o_h[i] = fpm.mu_obstacle(scan.points_m, c.xy, c.r, phi, scan.fov_rad, p.d_s, p.influence)
+        mu_o = fpm.integrate(list(mu_o_h))
+        mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
+        mu_mix = np.minimum(mu_g, mu_o)
+        phi_out, v, _ = fpm.defuzzify_translation(mu_mix, phi, phi_g, lim.v_max, lim.v_min)
+
+        # --- rotation: L_a, L_r, eq. (5), eq. (6) per height
+        la_h = np.empty(n_h)
+        lr_h = np.empty(n_h)
+        need_h = np.zeros(n_h, dtype=bool)
+        rmu_o_h = np.ones((n_h, len(phi)))
+        sides = np.empty((n_h, 2))
+        if p.model == "footprint":
+            union = np.vstack([s.points_m for s in scans]) if n_h > 1 else scans[0].points_m
+            groups = [(union, self.all_circles, max(s.range_m for s in scans))] * n_h
+        else:
+            groups = [(s.points_m, self.circles_h[i], s.range_m) for i, s in enumerate(scans)]
+        cache: dict[int, tuple] = {}
+        for i, (pts, circ, alpha) in enumerate(groups):
+            key = id(pts)
+            if key not in cache:
+                la, left, right = fpm.movable_width(pts, phi_g, p.lookahead, alpha)
+                lr_goal = float(fpm.robot_width(circ.xy, circ.r, phi_g, phi_g)[0]) if len(circ) else 0.0
+                need = p.model != "circle" and circ.is_multi and fpm.needs_rotation(la, lr_goal, p.d_s, p.d_r)
+                rmu = fpm.mu_obstacle_rot(la, fpm.robot_width(circ.xy, circ.r, phi, phi_g), p.d_s, p.d_r) \
+                    if need else None
+                cache[key] = (la, left, right, lr_goal, need, rmu)
+            la, left, right, lr_goal, need, rmu = cache[key]
+            la_h[i], lr_h[i], need_h[i] = la, lr_goal, need
+            sides[i] = left, right
+            if need:
+                rmu_o_h[i] = rmu
+        rmu_o = fpm.integrate(list(rmu_o_h))
+        peak = phi_out if p.rot_goal == "travel" else phi_g
+        rmu_g = fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
+        rmu_mix = np.minimum(rmu_g, rmu_o)
+        h = fpm.orientation_score(rmu_mix, p.zeta_rad)
+        k = self._choose_orientation(h, phi_g, need_h, la_h, lr_h, sides, yaw_rad)
+        psi_ori = float(phi[k])
+        omega0 = fpm.angular_speed(psi_ori, lim.omega_max, lim.omega_min, self.step_rad)
+
+        # --- the turning limit (SPEC §6): the swept model must keep clearance at every height
+        factor = 1.0
+        if omega0 != 0.0 and p.turn_horizon_s > 0:
+            sweep = omega0 * p.turn_horizon_s
+            for i, (pts, circ, _) in enumerate(groups):
+                if factor == 0.0:
+                    break
+                factor = min(factor, fpm.turn_limit_factor(circ.xy, circ.r, pts, sweep, p.turn_clearance_m))
+        omega = omega0 * factor
+        return ControlRecord(
+            phi_rad=phi, heights_m=self.heights_m, phi_goal_rad=phi_g, goal_distance_m=dist,
+            mu_obstacle_h=mu_o_h, mu_obstacle=mu_o, mu_goal=mu_g, mu_mix=mu_mix, phi_out_rad=phi_out, v=v,
+            movable_width_h=la_h, robot_width_h=lr_h, rotation_needed_h=need_h, rot_mu_obstacle_h=rmu_o_h,
+            rot_mu_obstacle=rmu_o, rot_mu_goal=rmu_g, rot_mu_mix=rmu_mix, h=h, psi_ori_rad=psi_ori,
+            omega_unlimited=omega0, turn_factor=factor, omega=omega, model=p.model,
+        )
+
+    def _choose_orientation(self, h: np.ndarray, phi_g: float, need_h: np.ndarray, la_h: np.ndarray,
+                            lr_h: np.ndarray, sides: np.ndarray, yaw_rad: float) -> int:
+        """ψ_ori = argmax h (eq. 7, grades higher-is-better). Near-ties (within ``tie_tolerance`` of the best)
+        go to the orientation closest to the previous step's choice; the side of the goal direction the
+        front turns to is fixed when the turn starts: toward the nearer side of the gap (SPEC §6), and kept
+        while rotation is needed, so a turn that starts in a wide gap keeps its side as the gap narrows."""
+        phi = self.phi
+        best = float(h.max())
+        if not need_h.any():
+            self._target_yaw = None
+            self._turn_side = None
+            cand = np.flatnonzero(h >= best - 1e-12)
+            return int(cand[np.argmin(np.abs(fpm.wrap(phi[cand] - phi_g)))])
+        cand = np.flatnonzero(h >= best * (1.0 - self.p.tie_tolerance) - 1e-12)
+        if self._turn_side is None:
+            margin = la_h - lr_h
+            i = int(np.argmin(np.where(need_h, margin, np.inf)))
+            left, right = sides[i]
+            self._turn_side = -1.0 if right < left else 1.0  # turn the front toward the nearer side
+        on_side = cand[np.sign(fpm.wrap(phi[cand] - phi_g)) == self._turn_side]
+        pool = on_side if len(on_side) else cand
+        if self._target_yaw is not None:
+            ref = float(fpm.wrap(self._target_yaw - yaw_rad))
+            k = int(pool[np.argmin(np.abs(fpm.wrap(phi[pool] - ref)))])
+        else:
+            k = int(pool[np.argmax(h[pool])])
+        self._target_yaw = float(fpm.wrap(yaw_rad + phi[k]))
+        return k

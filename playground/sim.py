@@ -1,0 +1,255 @@
+"""The simulator (SPEC §7): sense → control → move → 3-D ground-truth check, one step at a time.
+
+``Simulator.step()`` returns a :class:`StepRecord` holding every stage: the scans per height, the
+controller's record (each PMF, L_a, L_r, the command) and the ground truth after the move. The same core
+runs in the tests, in batch runs and behind the web page.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .controller import ControlRecord, Controller
+from .robot import RobotModel
+from .scene import Scene
+from .sensors import Lrf, Scan
+from .world import World
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    step: int
+    t_s: float  # time at which the robot sensed
+    pose: tuple[float, float, float]  # (x, y, yaw) when it sensed
+    scans: tuple[Scan, ...]
+    control: ControlRecord
+    controller_s: float  # wall time of the control step
+    next_pose: tuple[float, float, float]
+    clearance_m: float  # 3-D ground truth at next_pose
+    nearest_part: str | None
+    nearest_obstacle: str | None
+    status: str  # running | reached | collided | timeout
+
+    @property
+    def goal_bearing_rad(self) -> float:
+        """World direction from the robot to the goal when it sensed."""
+        return self.pose[2] + self.control.phi_goal_rad
+
+
+def integrate_se2(pose: tuple[float, float, float], v: float, phi: float, omega: float,
+                  dt: float) -> tuple[float, float, float]:
+    """Exact motion under a constant body twist (v cos φ, v sin φ, ω) for dt (SPEC §7)."""
+    x, y, yaw = pose
+    vx, vy = v * math.cos(phi), v * math.sin(phi)
+    th = omega * dt
+    if abs(th) < 1e-9:
+        dx, dy = vx * dt, vy * dt
+    else:
+        sa, ca = math.sin(th), 1.0 - math.cos(th)
+        dx = (vx * sa - vy * ca) / omega
+        dy = (vx * ca + vy * sa) / omega
+    c, s = math.cos(yaw), math.sin(yaw)
+    yaw2 = (yaw + th + math.pi) % (2 * math.pi) - math.pi
+    return (x + c * dx - s * dy, y + s * dx + c * dy, yaw2)
+
+
+class Simulator:
+    """One episode of a scene. ``rebuild()`` after a geometry edit; parameters may change between steps."""
+
+    def __init__(self, scene: Scene):
+        self.scene = scene
+        self.rebuild()
+
+    def rebuild(self, scene: Scene | None = None, keep_state: bool = False) -> None:
+        """(Re)build world, robot, sensors and controller from a scene (the scene-only caches: sections,
+        footprints, the circle model). Restarts the episode unless ``keep_state``."""
+        if scene is not None:
+            self.scene = scene
+        sc = self.scene
+        self.world = World.from_scene(sc)
+        self.robot = RobotModel.from_spec(sc.robot)
+        self.lrfs = [Lrf(s) for s in sc.sensors]
+        self.sections = [self.world.section(s.height_m) for s in sc.sensors]
+        self.controller = Controller(sc.controller, self.robot, [s.height_m for s in sc.sensors],
+                                     sc.robot.limits)
+        if keep_state:
+            self._update_ground_truth()
+        else:
+            self.reset()
+
+    def set_scene(self, scene: Scene) -> None:
+        """Apply an edited scene to the running episode. Geometry changes (obstacles, robot, sensors, model
+        mode, grid) rebuild the caches; parameter-only changes (controller gains, limits, sim) just apply.
+        The robot keeps its pose and time either way; ``reset()`` restarts the episode."""
+        old = self.scene
+        same_geometry = (scene.obstacles == old.obstacles and scene.sensors == old.sensors
+                         and replace(scene.robot, limits=old.robot.limits) == old.robot
+                         and scene.controller.model == old.controller.model
+                         and scene.controller.grid_rad == old.controller.grid_rad)
+        if not same_geometry:
+            self.rebuild(scene, keep_state=True)
+            return
+        self.scene = scene
+        self.controller.p = scene.controller
+        self.controller.limits = scene.robot.limits
+
+    def _update_ground_truth(self) -> None:
+        self.clearance_m, self.nearest_part, self.nearest_obstacle = self.world.clearance(self.robot, self.pose)
+        if self.clearance_m <= 0 and self.status == "running":
+            self.status = "collided"
+
+    def reset(self) -> None:
+        sc = self.scene
+        st = sc.robot.start
+        self.pose = (st.x_m, st.y_m, st.yaw_rad)
+        self.t_s = 0.0
+        self.steps = 0
+        self.rng = np.random.default_rng(sc.sim.seed)
+        self.controller.reset()
+        self.status = "running"
+        self._update_ground_truth()
+
+    @property
+    def done(self) -> bool:
+        return self.status != "running"
+
+    def goal_in_robot_frame(self, pose: tuple[float, float, float]) -> tuple[float, float]:
+        gx, gy = self.scene.robot.goal
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        dx, dy = gx - x, gy - y
+        return (c * dx + s * dy, -s * dx + c * dy)
+
+    def sense(self) -> tuple[Scan, ...]:
+        return tuple(lrf.scan(sec, self.pose, self.rng) for lrf, sec in zip(self.lrfs, self.sections))
+
+    def step(self) -> StepRecord:
+        if self.done:
+            raise RuntimeError(f"the episode has ended ({self.status}); call reset()")
+        sc = self.scene
+        pose = self.pose
+        scans = self.sense()
+        t0 = time.perf_counter()
+        rec = self.controller.step(list(scans), self.goal_in_robot_frame(pose), pose[2])
+        ctrl_s = time.perf_counter() - t0
+        new_pose = integrate_se2(pose, rec.v, rec.phi_out_rad, rec.omega, sc.sim.dt)
+        self.pose = new_pose
+        self.steps += 1
+        self.t_s = self.steps * sc.sim.dt
+        self.clearance_m, self.nearest_part, self.nearest_obstacle = self.world.clearance(self.robot, new_pose)
+        gx, gy = sc.robot.goal
+        if self.clearance_m <= 0.0:
+            self.status = "collided"
+        elif math.hypot(gx - new_pose[0], gy - new_pose[1]) <= sc.sim.goal_tolerance:
+            self.status = "reached"
+        elif self.t_s >= sc.sim.max_time - 1e-9:
+            self.status = "timeout"
+        return StepRecord(self.steps - 1, (self.steps - 1) * sc.sim.dt, pose, scans, rec, ctrl_s, new_pose,
+                          self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status)
+
+    def run(self, keep_records: bool = False) -> "Episode":
+        """Run the episode to its end; the metrics are computed from the step records."""
+        ep = Episode(self.scene)
+        ep.add_start(self.pose, self.clearance_m, self.status)
+        t0 = time.perf_counter()
+        while not self.done:
+            ep.add(self.step(), keep_records)
+        ep.wall_time_s = time.perf_counter() - t0
+        return ep
+
+
+@dataclass
+class Episode:
+    """A trajectory and its metrics (SPEC §8), built from step records."""
+
+    scene: Scene
+    rows: list[tuple] = field(default_factory=list)  # t, x, y, yaw, v, phi_out, omega, min_clearance
+    controller_s: list[float] = field(default_factory=list)
+    goal_bearing_err: list[float] = field(default_factory=list)
+    turn_limited_steps: int = 0
+    records: list[StepRecord] = field(default_factory=list)
+    status: str = "running"
+    collided_with: str | None = None
+    collided_part: str | None = None
+    wall_time_s: float = 0.0
+    _clearances: list[float] = field(default_factory=list)
+
+    CSV_HEADER = ("t", "x", "y", "yaw", "v", "phi_out", "omega", "min_clearance", "turn_limited")
+
+    def add_start(self, pose, clearance: float, status: str) -> None:
+        self._start = (pose, clearance)
+        self._clearances.append(clearance)
+        self.status = status
+
+    def add(self, r: StepRecord, keep: bool = False) -> None:
+        c = r.control
+        self.rows.append((r.t_s, *r.pose, c.v, c.phi_out_rad, c.omega, self._clearances[-1], int(c.turn_limited)))
+        self._clearances.append(r.clearance_m)
+        self.controller_s.append(r.controller_s)
+        self.goal_bearing_err.append(abs(float((c.phi_goal_rad + math.pi) % (2 * math.pi) - math.pi)))
+        self.turn_limited_steps += int(c.turn_limited)
+        self.status = r.status
+        self._final = (r.t_s + self.scene.sim.dt, r.next_pose)
+        if r.status == "collided":
+            self.collided_with, self.collided_part = r.nearest_obstacle, r.nearest_part
+        if keep:
+            self.records.append(r)
+
+    # ---- trajectory
+    @property
+    def trajectory(self) -> np.ndarray:
+        """(N+1, 4): t, x, y, yaw including the final pose."""
+        pts = [(row[0], row[1], row[2], row[3]) for row in self.rows]
+        if self.rows:
+            t, pose = self._final
+            pts.append((t, *pose))
+        else:
+            pose, _ = self._start
+            pts.append((0.0, *pose))
+        return np.array(pts)
+
+    def csv_rows(self) -> list[tuple]:
+        rows = list(self.rows)
+        if self.rows:
+            t, pose = self._final
+            rows.append((t, *pose, 0.0, 0.0, 0.0, self._clearances[-1], 0))
+        return rows
+
+    # ---- metrics (SPEC §8)
+    def metrics(self) -> dict:
+        traj = self.trajectory
+        xy = traj[:, 1:3]
+        yaw = traj[:, 3]
+        dyaw = np.abs((np.diff(yaw) + math.pi) % (2 * math.pi) - math.pi)
+        clear = np.array(self._clearances)
+        ctrl = np.array(self.controller_s) * 1e3 if self.controller_s else np.zeros(1)
+        d_s = self.scene.controller.d_s
+        steps = len(self.rows)
+        return {
+            "scene": self.scene.name,
+            "status": self.status,
+            "reached": self.status == "reached",
+            "collided": self.status == "collided",
+            "collided_with": self.collided_with,
+            "time_s": round(float(traj[-1, 0]), 6),
+            "path_length_m": float(np.sum(np.hypot(*np.diff(xy, axis=0).T))) if len(xy) > 1 else 0.0,
+            "min_clearance_m": float(clear.min()),
+            "time_within_d_s": float(np.mean(clear[1:] < d_s)) if steps else 0.0,
+            "total_abs_dyaw_deg": float(np.degrees(dyaw.sum())),
+            "max_abs_yaw_deg": float(np.degrees(np.max(np.abs(yaw)))),
+            "max_goal_bearing_err_deg": float(np.degrees(max(self.goal_bearing_err))) if steps else 0.0,
+            "turn_limited_steps": self.turn_limited_steps,
+            "steps": steps,
+            "wall_time_s": self.wall_time_s,
+            "controller_ms_median": float(np.median(ctrl)),
+            "controller_ms_mean": float(np.mean(ctrl)),
+            "controller_ms_max": float(np.max(ctrl)),
+        }
+
+
+def run_scene(scene: Scene, keep_records: bool = False) -> Episode:
+    return Simulator(scene).run(keep_records)
