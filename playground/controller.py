@@ -32,6 +32,7 @@ class ControlRecord:
 
     phi_rad: np.ndarray  # (K,)
     heights_m: tuple[float, ...]
+    points_h: tuple[np.ndarray, ...]  # per height, the points used (robot frame): the scan + remembered ones
     phi_goal_rad: float
     goal_distance_m: float
     # translational (§3.1)
@@ -87,62 +88,69 @@ class Controller:
         else:
             per_height = [robot.circles.at_height(h) for h in self.heights_m]
         self.circles_h: list[Circles] = per_height
+        self._xy_h, self._r_h, self._valid_h = fpm.pad_circles([c.xy for c in per_height], [c.r for c in per_height])
+        self._outside_fov: np.ndarray | None = None
         self.all_circles = robot.enclosing if mode == "circle" else robot.circles
+        #: rotation is evaluated per height (by_height, circle) or once for all scans together (footprint)
+        self._rot_circles = [self.all_circles] if mode == "footprint" else per_height
+        self._rot_multi = [mode != "circle" and c.is_multi for c in self._rot_circles]
 
     def reset(self) -> None:
+        self._memory = PointMemory(self.p.memory_s, self.step_rad)
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
         self._turn_side: float | None = None  # +1: front turned left of the goal, -1: right, for this turn
 
     # -----------------------------------------------------------------------------------------
-    def step(self, scans: list[Scan], goal_robot_m: tuple[float, float], yaw_rad: float) -> ControlRecord:
+    def step(self, scans: list[Scan], goal_robot_m: tuple[float, float],
+             pose: tuple[float, float, float] = (0.0, 0.0, 0.0), t_s: float = 0.0) -> ControlRecord:
+        """One control step from the scans (robot frame), the goal in the robot frame and the robot's
+        odometry pose (used only by the short-term memory of what left the field of view)."""
         p, lim, phi = self.p, self.limits, self.phi
         n_h = len(scans)
+        yaw_rad = pose[2]
+        points_h = self._memory.update(scans, pose, t_s) if p.memory_s > 0 else tuple(s.points_m for s in scans)
         gx, gy = goal_robot_m
         dist = math.hypot(gx, gy)
         phi_g = math.atan2(gy, gx)
 
         # --- translation: tμ_o^{hi} per height, eq. (3), tμ_g, tμ_mix, eq. (4)
-        mu_o_h = np.empty((n_h, len(phi)))
-        for i, scan in enumerate(scans):
-            c = self.circles_h[i]
-            mu_o_h[i] = fpm.mu_obstacle(scan.points_m, c.xy, c.r, phi, scan.fov_rad, p.d_s, p.influence)
-        mu_o = fpm.integrate(list(mu_o_h))
+        if self._outside_fov is None:
+            self._outside_fov = np.array([fpm.fov_mask(phi, s.fov_rad) for s in scans])
+        mu_o_h = fpm.mu_obstacle_heights(fpm.pad_points(points_h), self._xy_h, self._r_h,
+                                         self._valid_h, phi,
+                                         self._outside_fov, p.d_s, p.influence)
+        mu_o = mu_o_h.min(axis=0)  # eq. (3)
         mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
         mu_mix = np.minimum(mu_g, mu_o)
         phi_out, v, _ = fpm.defuzzify_translation(mu_mix, phi, phi_g, lim.v_max, lim.v_min)
 
-        # --- rotation: L_a, L_r, eq. (5), eq. (6) per height
-        la_h = np.empty(n_h)
-        lr_h = np.empty(n_h)
-        need_h = np.zeros(n_h, dtype=bool)
-        rmu_o_h = np.ones((n_h, len(phi)))
-        sides = np.empty((n_h, 2))
+        # --- rotation: L_a, L_r, eq. (5), eq. (6) per height (footprint: one group for all scans)
         if p.model == "footprint":
-            union = np.vstack([s.points_m for s in scans]) if n_h > 1 else scans[0].points_m
-            groups = [(union, self.all_circles, max(s.range_m for s in scans))] * n_h
+            groups = [(np.vstack(points_h), max(s.range_m for s in scans))]
         else:
-            groups = [(s.points_m, self.circles_h[i], s.range_m) for i, s in enumerate(scans)]
-        cache: dict[int, tuple] = {}
-        for i, (pts, circ, alpha) in enumerate(groups):
-            key = id(pts)
-            if key not in cache:
-                la, left, right = fpm.movable_width(pts, phi_g, p.lookahead, alpha)
-                lr_goal = float(fpm.robot_width(circ.xy, circ.r, phi_g, phi_g)[0]) if len(circ) else 0.0
-                need = p.model != "circle" and circ.is_multi and fpm.needs_rotation(la, lr_goal, p.d_s, p.d_r)
-                rmu = fpm.mu_obstacle_rot(la, fpm.robot_width(circ.xy, circ.r, phi, phi_g), p.d_s, p.d_r) \
-                    if need else None
-                cache[key] = (la, left, right, lr_goal, need, rmu)
-            la, left, right, lr_goal, need, rmu = cache[key]
-            la_h[i], lr_h[i], need_h[i] = la, lr_goal, need
-            sides[i] = left, right
-            if need:
-                rmu_o_h[i] = rmu
-        rmu_o = fpm.integrate(list(rmu_o_h))
+            groups = [(pts, s.range_m) for pts, s in zip(points_h, scans)]
+        n_g = len(groups)
+        la_g, lr_g, need_g, sides = np.empty(n_g), np.empty(n_g), np.zeros(n_g, dtype=bool), np.empty((n_g, 2))
+        rmu_o_g = np.ones((n_g, len(phi)))
+        for i, (pts, alpha) in enumerate(groups):
+            circ = self._rot_circles[i]
+            la, left, right = fpm.movable_width(pts, phi_g, p.lookahead, alpha)
+            lr_goal = float(fpm.robot_width(circ.xy, circ.r, phi_g, phi_g)[0]) if len(circ) else 0.0
+            la_g[i], lr_g[i], sides[i] = la, lr_goal, (left, right)
+            if self._rot_multi[i] and fpm.needs_rotation(la, lr_goal, p.d_s, p.d_r):
+                need_g[i] = True
+                rmu_o_g[i] = fpm.mu_obstacle_rot(la, fpm.robot_width(circ.xy, circ.r, phi, phi_g), p.d_s, p.d_r)
+        if n_g == n_h:
+            la_h, lr_h, need_h, rmu_o_h = la_g, lr_g, need_g, rmu_o_g
+        else:  # footprint: every height reports the one evaluation of all scans together
+            la_h, lr_h = np.repeat(la_g, n_h), np.repeat(lr_g, n_h)
+            need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
+        rmu_o = rmu_o_g.min(axis=0)
         peak = phi_out if p.rot_goal == "travel" else phi_g
         rmu_g = fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
         rmu_mix = np.minimum(rmu_g, rmu_o)
         h = fpm.orientation_score(rmu_mix, p.zeta_rad)
-        k = self._choose_orientation(h, phi_g, need_h, la_h, lr_h, sides, yaw_rad)
+        k = self._choose_orientation(h, phi_g, need_g, la_g, lr_g, sides, yaw_rad)
         psi_ori = float(phi[k])
         omega0 = fpm.angular_speed(psi_ori, lim.omega_max, lim.omega_min, self.step_rad)
 
@@ -150,13 +158,14 @@ class Controller:
         factor = 1.0
         if omega0 != 0.0 and p.turn_horizon_s > 0:
             sweep = omega0 * p.turn_horizon_s
-            for i, (pts, circ, _) in enumerate(groups):
+            keep = p.d_s if p.turn_clearance_m is None else p.turn_clearance_m
+            for (pts, _), circ in zip(groups, self._rot_circles):
                 if factor == 0.0:
                     break
-                factor = min(factor, fpm.turn_limit_factor(circ.xy, circ.r, pts, sweep, p.turn_clearance_m))
+                factor = min(factor, fpm.turn_limit_factor(circ.xy, circ.r, pts, sweep, keep))
         omega = omega0 * factor
         return ControlRecord(
-            phi_rad=phi, heights_m=self.heights_m, phi_goal_rad=phi_g, goal_distance_m=dist,
+            phi_rad=phi, heights_m=self.heights_m, points_h=points_h, phi_goal_rad=phi_g, goal_distance_m=dist,
             mu_obstacle_h=mu_o_h, mu_obstacle=mu_o, mu_goal=mu_g, mu_mix=mu_mix, phi_out_rad=phi_out, v=v,
             movable_width_h=la_h, robot_width_h=lr_h, rotation_needed_h=need_h, rot_mu_obstacle_h=rmu_o_h,
             rot_mu_obstacle=rmu_o, rot_mu_goal=rmu_g, rot_mu_mix=rmu_mix, h=h, psi_ori_rad=psi_ori,
@@ -191,3 +200,49 @@ class Controller:
             k = int(pool[np.argmax(h[pool])])
         self._target_yaw = float(fpm.wrap(yaw_rad + phi[k]))
         return k
+
+
+class PointMemory:
+    """Short-term memory of what left the field of view (the project's addition to the paper, SPEC §6 note).
+
+    A turning or side-stepping robot otherwise forgets an obstacle the moment it leaves the ±120° view, and can
+    then drive its back or side into it. Per height, the memory keeps the nearest point per bearing bin (as seen
+    from the last pose) for ``memory_s`` seconds; the controller adds the remembered points that are outside the
+    current field of view to the scan. The world is static, odometry exact: nothing goes stale but by age."""
+
+    def __init__(self, memory_s: float, bin_rad: float):
+        self.memory_s = memory_s
+        self.bin_rad = bin_rad
+        self._xy: list[np.ndarray] = []  # world frame, per height
+        self._t: list[np.ndarray] = []
+
+    def update(self, scans: list[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        if not self._xy:
+            self._xy = [np.empty((0, 2)) for _ in scans]
+            self._t = [np.empty(0) for _ in scans]
+        used = []
+        for i, scan in enumerate(scans):
+            mem, mem_t = self._xy[i], self._t[i]
+            dx, dy = mem[:, 0] - x, mem[:, 1] - y
+            rel = np.column_stack([c * dx + s * dy, -s * dx + c * dy])  # robot frame
+            bearing = np.arctan2(rel[:, 1], rel[:, 0])
+            rng = np.hypot(rel[:, 0], rel[:, 1])
+            fresh = (t_s - mem_t) <= self.memory_s
+            unseen = fresh & ((np.abs(bearing) > scan.fov_rad / 2) | (rng >= scan.range_m))
+            pts = scan.points_m
+            used.append(np.vstack([pts, rel[unseen]]) if unseen.any() else pts)
+            # new memory: this scan plus what is remembered out of view; nearest per bearing bin
+            cand = np.vstack([pts, rel[unseen]])
+            cand_t = np.concatenate([np.full(len(pts), t_s), mem_t[unseen]])
+            if len(cand):
+                b = np.floor((np.arctan2(cand[:, 1], cand[:, 0]) + math.pi) / self.bin_rad).astype(np.int64)
+                order = np.lexsort((np.hypot(cand[:, 0], cand[:, 1]), b))
+                first = order[np.flatnonzero(np.r_[True, b[order][1:] != b[order][:-1]])]
+                keep = cand[first]
+                world = np.column_stack([x + c * keep[:, 0] - s * keep[:, 1], y + s * keep[:, 0] + c * keep[:, 1]])
+                self._xy[i], self._t[i] = world, cand_t[first]
+            else:
+                self._xy[i], self._t[i] = np.empty((0, 2)), np.empty(0)
+        return tuple(used)

@@ -47,31 +47,38 @@ def obstacle_depth(clearance_m: np.ndarray, d_s: float, influence_m: float) -> n
 
 
 def notch_intervals(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray, d_s: float,
-                    influence_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For every (point, circle) pair that matters: the blocked directions' centre β and half-width w, and
-    the point's depth a(p). A circle moving along φ comes within d_s of p iff |wrap(φ − β)| ≤ w with
-    w = asin(min(1, (r_c + d_s)/ρ)) (SPEC §5)."""
-    if len(points_m) == 0 or len(radii_m) == 0:
-        e = np.empty(0)
-        return e, e, e
-    q = points_m[:, None, :] - centres_m[None, :, :]  # (P, C, 2)
-    rho = np.hypot(q[..., 0], q[..., 1])
-    clearance = np.min(rho - radii_m, axis=1)  # e(p): the model's clearance to p
+                    influence_m: float, valid: np.ndarray | None = None
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """For every (point, circle) pair that matters, on a batch of heights: the blocked directions' centre β
+    and half-width w, the point's depth a(p), and the height index. A circle moving along φ comes within
+    d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (SPEC §5).
+
+    ``points_m`` (H, P, 2), ``centres_m`` (H, C, 2), ``radii_m`` (H, C); pad unused points far away
+    (they get depth 0) and unused circles with a copy of a real one, marked False in ``valid`` (H, C)."""
+    # layout (H, C, P): the long axis last, so the reduction over circles runs on contiguous rows
+    dx = points_m[..., 0][:, None, :] - centres_m[..., 0][:, :, None]
+    dy = points_m[..., 1][:, None, :] - centres_m[..., 1][:, :, None]
+    rho = np.sqrt(dx * dx + dy * dy)
+    clearance = np.min(rho - radii_m[:, :, None], axis=1)  # e(p): the model's clearance to p, (H, P)
     depth = obstacle_depth(clearance, d_s, influence_m)
-    keep = depth > 0
-    if not np.any(keep):
-        e = np.empty(0)
-        return e, e, e
-    q, rho = q[keep], rho[keep]
-    beta = np.arctan2(q[..., 1], q[..., 0])
-    with np.errstate(divide="ignore"):
-        w = np.arcsin(np.minimum(1.0, (radii_m + d_s) / rho))
-    a = np.broadcast_to(depth[keep][:, None], rho.shape)
-    return beta.ravel(), w.ravel(), a.ravel()
+    mask = (depth > 0)[:, None, :]
+    if valid is not None:
+        mask = mask & valid[:, :, None]
+    else:
+        mask = np.broadcast_to(mask, rho.shape)
+    dx, dy, rho = dx[mask], dy[mask], rho[mask]
+    r = np.broadcast_to(radii_m[:, :, None], mask.shape)[mask]
+    beta = np.arctan2(dy, dx)
+    w = np.arcsin(np.minimum(1.0, (r + d_s) / rho))
+    a = np.broadcast_to(depth[:, None, :], mask.shape)[mask]
+    row = np.broadcast_to(np.arange(mask.shape[0])[:, None, None], mask.shape)[mask]
+    return beta, w, a, row
 
 
-def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int) -> np.ndarray:
-    """max of ``value`` over all intervals [lo, hi] of bins covering each bin, on a circle of k bins.
+def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np.ndarray | None = None,
+              n_rows: int = 1) -> np.ndarray:
+    """(n_rows, k): per row, the max of ``value`` over all intervals [lo, hi] of bins covering each bin, on a
+    circle of k bins.
 
     ``lo``/``hi`` are unwrapped bin indices in [-k, 2k) with hi - lo < k. A sparse table makes this exact
     in O(intervals + k log k): each interval is the union of two blocks of length 2^j, marked on level j,
@@ -79,38 +86,80 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int) -> np.n
     """
     out_len = 3 * k
     if len(lo) == 0:
-        return np.zeros(k)
+        return np.zeros((n_rows, k))
+    row = np.zeros(len(lo), dtype=np.int64) if row is None else row
     length = hi - lo + 1
     level = np.frexp(length)[1] - 1  # floor(log2(length))
-    top = int(level.max())
-    table = np.zeros((top + 1, out_len))
+    n_lev = int(level.max()) + 1
+    table = np.zeros((n_rows, n_lev, out_len))
     flat = table.reshape(-1)
-    base = level * out_len + k
+    base = (row * n_lev + level) * out_len + k
     np.maximum.at(flat, base + lo, value)
     np.maximum.at(flat, base + hi - (1 << level) + 1, value)
-    for lev in range(top, 0, -1):
+    for lev in range(n_lev - 1, 0, -1):
         half = 1 << (lev - 1)
-        np.maximum(table[lev - 1], table[lev], out=table[lev - 1])
-        np.maximum(table[lev - 1, half:], table[lev, :-half], out=table[lev - 1, half:])
-    return table[0].reshape(3, k).max(axis=0)
+        below, this = table[:, lev - 1], table[:, lev]
+        np.maximum(below, this, out=below)
+        np.maximum(below[:, half:], this[:, :-half], out=below[:, half:])
+    return table[:, 0].reshape(n_rows, 3, k).max(axis=1)
+
+
+def pad_points(points: list[np.ndarray]) -> np.ndarray:
+    """Stack per-height point sets into (H, P_max, 2), padding with points far beyond any influence."""
+    n = max(1, max(len(p) for p in points))
+    out = np.full((len(points), n, 2), 1e9)
+    for i, p in enumerate(points):
+        out[i, : len(p)] = p
+    return out
+
+
+def pad_circles(centres: list[np.ndarray], radii: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stack per-height circle sets into (H, C_max, 2) and (H, C_max), padding with copies of the first
+    (which change no clearance), and the mask of real circles (H, C_max)."""
+    n = max(1, max(len(r) for r in radii))
+    xy = np.empty((len(radii), n, 2))
+    r = np.empty((len(radii), n))
+    valid = np.zeros((len(radii), n), dtype=bool)
+    for i, (c, rr) in enumerate(zip(centres, radii)):
+        valid[i, : len(rr)] = True
+        if len(rr) == 0:  # no model at this height: nothing there to block
+            c, rr = np.zeros((1, 2)), np.array([-1e12])
+            valid[i] = False
+        xy[i], r[i] = c[np.arange(n) % len(rr)], rr[np.arange(n) % len(rr)]
+    return xy, r, valid
+
+
+def mu_obstacle_heights(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray, valid: np.ndarray,
+                        phi_rad: np.ndarray, outside_fov: np.ndarray, d_s: float, influence_m: float) -> np.ndarray:
+    """Obstacle PMFs tμ_o^{hi} of a batch of heights (H, K): min over points of 1 − a(p)·Blocked(p, φ)
+    (SPEC §5); 0 where ``outside_fov`` (H, K) (what the robot cannot see is not free)."""
+    k = len(phi_rad)
+    n_h = points_m.shape[0]
+    step = TWO_PI / k
+    beta, w, a, row = notch_intervals(points_m, centres_m, radii_m, d_s, influence_m, valid)
+    centre = (beta + math.pi) * (1.0 / step)
+    half = w * (1.0 / step)
+    lo = np.ceil(centre - half - 1e-9).astype(np.int64)
+    hi = np.floor(centre + half + 1e-9).astype(np.int64)
+    ok = hi >= lo
+    mu = 1.0 - paint_max(lo[ok], np.minimum(hi[ok], lo[ok] + k - 1), a[ok], k, row[ok], n_h)
+    mu[outside_fov] = 0.0
+    return mu
+
+
+def fov_mask(phi_rad: np.ndarray, fov_rad: float) -> np.ndarray:
+    """Directions outside a sensor's field of view ±fov/2."""
+    if fov_rad >= TWO_PI - 1e-9:
+        return np.zeros(len(phi_rad), dtype=bool)
+    return np.abs(phi_rad) > fov_rad / 2 + 1e-9
 
 
 def mu_obstacle(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray, phi_rad: np.ndarray,
                 fov_rad: float, d_s: float, influence_m: float) -> np.ndarray:
-    """Obstacle PMF tμ_o^{hi} at one height: min over points of 1 − a(p)·Blocked(p, φ) (SPEC §5); 0 outside
-    the field of view (what the robot cannot see is not free)."""
-    k = len(phi_rad)
-    step = TWO_PI / k
-    beta, w, a = notch_intervals(points_m, centres_m, radii_m, d_s, influence_m)
-    mu = np.ones(k)
-    if len(beta):
-        lo = np.ceil((beta - w + math.pi) / step - 1e-9).astype(np.int64)
-        hi = np.floor((beta + w + math.pi) / step + 1e-9).astype(np.int64)
-        ok = hi >= lo
-        mu -= paint_max(lo[ok], np.minimum(hi[ok], lo[ok] + k - 1), a[ok], k)
-    if fov_rad < TWO_PI - 1e-9:
-        mu[np.abs(phi_rad) > fov_rad / 2 + 1e-9] = 0.0
-    return mu
+    """Obstacle PMF tμ_o^{hi} at one height (K,), see :func:`mu_obstacle_heights`."""
+    pts = pad_points([np.asarray(points_m, dtype=float).reshape(-1, 2)])
+    xy, r, valid = pad_circles([np.asarray(centres_m, dtype=float).reshape(-1, 2)], [np.asarray(radii_m, dtype=float)])
+    return mu_obstacle_heights(pts, xy, r, valid, phi_rad, fov_mask(phi_rad, fov_rad)[None], d_s, influence_m)[0]
 
 
 def integrate(pmfs: list[np.ndarray]) -> np.ndarray:
@@ -156,8 +205,9 @@ def robot_width(centres_m: np.ndarray, radii_m: np.ndarray, psi_rad: np.ndarray,
     nx, ny = -math.sin(phi_goal_rad), math.cos(phi_goal_rad)
     a = nx * centres_m[:, 0] + ny * centres_m[:, 1]  # n·o
     b = ny * centres_m[:, 0] - nx * centres_m[:, 1]  # n·(R(90°)o)
-    proj = np.cos(psi)[:, None] * a + np.sin(psi)[:, None] * b  # (K, C)
-    return np.max(proj + radii_m, axis=1) - np.min(proj - radii_m, axis=1)
+    proj = a[:, None] * np.cos(psi) + b[:, None] * np.sin(psi)  # (C, K): n·R(ψ)o_c
+    r = radii_m[:, None]
+    return np.max(proj + r, axis=0) - np.min(proj - r, axis=0)
 
 
 def needs_rotation(movable_width_m: float, robot_width_goal_m: float, d_s: float, d_r: float) -> bool:

@@ -124,8 +124,9 @@ class ControllerParams:
     grid_rad: float = math.radians(1.0)
     rot_goal: str = "goal"  # rμ_g peaked at the goal direction, or at φ_out ("travel")
     turn_horizon_s: float = 0.5
-    turn_clearance_m: float = 0.02
+    turn_clearance_m: float | None = None  # None: d_s
     tie_tolerance: float = 0.05
+    memory_s: float = 2.0  # keep what left the field of view this long (0: the paper's purely reactive FPM)
 
 
 @dataclass(frozen=True)
@@ -281,7 +282,7 @@ def _section(raw: Any, path: str, spec: dict[str, F], ctx: _Ctx, parent: Any = N
     for k in raw:
         if k not in spec:
             known = ", ".join(spec)
-            ctx.fail(_join(path, str(k)), f"unknown field (known here: {known})", raw, k)
+            ctx.fail(_join(path, str(k)), f"unknown field, expected one of: {known}", raw, k)
     for name, f in spec.items():
         p = _join(path, name)
         if name not in raw or raw[name] is None:
@@ -304,7 +305,8 @@ def _kind_text(kind: str) -> str:
 
 def _number_list(raw: Any, path: str, n: int, ctx: _Ctx, parent: Any, key: Any, check: Check | None) -> tuple:
     if not isinstance(raw, list) or len(raw) != n:
-        ctx.fail(path, f"expected a list of {n} numbers, got {_show(raw)}", parent, key)
+        got = f"a list of {len(raw)}" if isinstance(raw, list) else _show(raw)
+        ctx.fail(path, f"expected a list of {n} numbers, got {got}", parent, key)
     vals = []
     for i, v in enumerate(raw):
         x = _value("number", v, _join(path, i), ctx, raw, i)
@@ -347,7 +349,8 @@ _LIMITS = {
     "omega_max": F("number", 1.0, positive),
     "omega_min": F("number", 0.0, non_negative),
 }
-_ROBOT = {"start", "goal", "body", "arms", "baggage", "circles", "limits"}
+_ROBOT_ORDER = ("start", "goal", "body", "arms", "baggage", "circles", "limits")
+_ROBOT = set(_ROBOT_ORDER)
 _SENSOR = {
     "name": F("str", required=True),
     "height": F("number", required=True, check=positive),
@@ -369,14 +372,15 @@ _CONTROLLER = {
                   else f"expected a step in degrees that divides 360 (at most 10), got {v:g}"),
     "rot_goal": F("str", "goal", one_of("goal", "travel")),
     "turn_horizon": F("number", 0.5, non_negative),
-    "turn_clearance": F("number", 0.02, non_negative),
+    "turn_clearance": F("number", None, non_negative),
     "tie_tolerance": F("number", 0.05, in_range(0.0, 1.0)),
+    "memory": F("number", 2.0, in_range(0.0, 60.0)),
 }
 _SIM = {
     "dt": F("number", 0.05, in_range(1e-4, 1.0)),
     "max_time": F("number", 90.0, positive),
     "goal_tolerance": F("number", 0.1, positive),
-    "seed": F("int", 0),
+    "seed": F("int", 0, non_negative),
 }
 _OBSTACLE = {
     "name": F("str", required=True),
@@ -387,7 +391,8 @@ _OBSTACLE = {
     "mesh": F("str", None),
     "scale": F("number", 1.0, positive),
 }
-_TOP = {"name", "description", "robot", "sensors", "controller", "sim", "obstacles", "expect"}
+_TOP_ORDER = ("name", "description", "expect", "robot", "sensors", "controller", "sim", "obstacles")
+_TOP = set(_TOP_ORDER)
 
 
 def _robot(raw: Any, ctx: _Ctx, root: Any) -> RobotSpec:
@@ -396,7 +401,7 @@ def _robot(raw: Any, ctx: _Ctx, root: Any) -> RobotSpec:
         ctx.fail(path, f"expected a mapping with start and goal, got {_show(raw)}", root, "robot")
     for k in raw:
         if k not in _ROBOT:
-            ctx.fail(_join(path, str(k)), f"unknown field (known here: {', '.join(sorted(_ROBOT))})", raw, k)
+            ctx.fail(_join(path, str(k)), f"unknown field, expected one of: {', '.join(_ROBOT_ORDER)}", raw, k)
     for k in ("start", "goal"):
         if k not in raw:
             ctx.fail(_join(path, k), "required field is missing (expected {x: ..., y: ...})", raw)
@@ -410,8 +415,16 @@ def _robot(raw: Any, ctx: _Ctx, root: Any) -> RobotSpec:
         arms = Arms(math.radians(a["angle_deg"]), a["length"], a["shoulder_x"], a["shoulder_y"], a["height"],
                     a["thickness"])
         if arms.height_m + arms.thickness_m / 2 > body.height_m:
-            ctx.fail("robot.arms.height", f"arms at {arms.height_m:g} m stick out above the body "
-                     f"(top at {body.height_m:g} m)", raw["arms"], "height")
+            ctx.fail("robot.arms.height", f"expected arms within the body's height ({body.height_m:g} m), but "
+                     f"arms at {arms.height_m:g} m stick out above it", raw["arms"], "height")
+        if arms.height_m - arms.thickness_m / 2 < 0:
+            ctx.fail("robot.arms.height", f"expected height >= thickness/2 ({arms.thickness_m / 2:g}), got "
+                     f"{arms.height_m:g} (the arms would reach below the floor)", raw["arms"], "height")
+        hand_y = arms.shoulder_y_m + arms.length_m * math.sin(arms.angle_rad)
+        if hand_y < 0:
+            lo = -math.degrees(math.asin(min(1.0, arms.shoulder_y_m / arms.length_m)))
+            ctx.fail("robot.arms.angle_deg", f"expected angle_deg >= {lo:.1f} (the hands would cross: each hand "
+                     f"{-hand_y:.3f} m beyond the middle), got {a['angle_deg']:g}", raw["arms"], "angle_deg")
     baggage = None
     if raw.get("baggage") is not None:
         if arms is None:
@@ -421,6 +434,9 @@ def _robot(raw: Any, ctx: _Ctx, root: Any) -> RobotSpec:
             ctx.fail("robot.baggage.z_max", f"expected z_max > z_min ({c['z_min']:g}), got {c['z_max']:g}",
                      raw["baggage"], "z_max")
         baggage = Baggage(c["length"], c["depth"], c["z_min"], c["z_max"])
+        if baggage.length_m is None and arms.shoulder_y_m + arms.length_m * math.sin(arms.angle_rad) <= 0:
+            ctx.fail("robot.baggage.length", "expected a length: the hands meet, so the distance between them "
+                     "is 0", raw["baggage"])
     circles = None
     if raw.get("circles") is not None:
         lst = raw["circles"]
@@ -462,14 +478,21 @@ def _obstacles(raw: Any, ctx: _Ctx, root: Any, base_dir: Path | None) -> tuple[O
         p = f"obstacles[{i}]"
         if not isinstance(item, dict):
             ctx.fail(p, f"expected a mapping, got {_show(item)}", raw, i)
+        for k in item:
+            if k != "box" and k not in _OBSTACLE:
+                ctx.fail(_join(p, str(k)), "unknown field, expected one of: name, box, mesh, x, y, yaw_deg, z_min, "
+                         "scale", item, k)
         has_box, has_mesh = item.get("box") is not None, item.get("mesh") is not None
         if has_box == has_mesh:
             ctx.fail(p, "expected exactly one of box: [sx, sy, sz] or mesh: FILE", raw, i)
         fields = dict(_OBSTACLE)
         plain = {k: v for k, v in item.items() if k != "box"}
         o = _section(plain, p, fields, ctx, raw, i)
+        if has_box and item.get("scale") is not None:
+            ctx.fail(p + ".scale", "expected scale only with mesh: FILE (a box gives its size in box: [sx, sy, sz])",
+                     item, "scale")
         if o["name"] in names:
-            ctx.fail(p + ".name", f"duplicate obstacle name {o['name']!r}", item, "name")
+            ctx.fail(p + ".name", f"expected a name no other obstacle has, got {o['name']!r} again", item, "name")
         names.add(o["name"])
         box = None
         mesh = None
@@ -478,24 +501,27 @@ def _obstacles(raw: Any, ctx: _Ctx, root: Any, base_dir: Path | None) -> tuple[O
         else:
             mesh = resolve_asset(o["mesh"], base_dir)
             if mesh is None:
-                ctx.fail(p + ".mesh", f"mesh file {o['mesh']!r} not found (looked next to the scene file and in "
-                         f"{ASSETS_DIR})", item, "mesh")
+                looked = ", ".join(str(c) for c in asset_candidates(o["mesh"], base_dir))
+                ctx.fail(p + ".mesh", f"expected an existing mesh file, {o['mesh']!r} not found (looked at: {looked})",
+                         item, "mesh")
         out.append(ObstacleSpec(name=o["name"], x_m=o["x"], y_m=o["y"], yaw_rad=math.radians(o["yaw_deg"]), box=box,
                                 z_min_m=o["z_min"], mesh=mesh, scale=o["scale"]))
     return tuple(out)
 
 
-def resolve_asset(name: str, base_dir: Path | None) -> Path | None:
-    """A mesh path: next to the scene file, then the project root, then ``assets/``."""
-    candidates = []
-    p = Path(name)
+def asset_candidates(name: str, base_dir: Path | None) -> list[Path]:
+    """Where a mesh path is looked for, in order: as given if absolute; else next to the scene file, then
+    the project root, then ``assets/``."""
+    p = Path(name).expanduser()
     if p.is_absolute():
-        candidates.append(p)
-    else:
-        if base_dir is not None:
-            candidates.append(base_dir / p)
-        candidates += [PROJECT_ROOT / p, ASSETS_DIR / p]
-    for c in candidates:
+        return [p]
+    out = [base_dir.absolute() / p] if base_dir is not None else []
+    return out + [PROJECT_ROOT / p, ASSETS_DIR / p]
+
+
+def resolve_asset(name: str, base_dir: Path | None) -> Path | None:
+    """A mesh path: next to the scene file, then the project root, then ``assets/`` (the first that is a file)."""
+    for c in asset_candidates(name, base_dir):
         if c.is_file():
             return c.resolve()
     return None
@@ -517,22 +543,25 @@ def _sensors(raw: Any, ctx: _Ctx, root: Any, robot: RobotSpec) -> tuple[SensorSp
     for i, s in enumerate(sensors):
         if s.height_m > top:
             item = raw[i] if raw is not None else None
-            ctx.fail(f"sensors[{i}].height", f"{s.height_m:g} m is above the robot (its top is at {top:g} m)",
-                     item, "height")
+            ctx.fail(f"sensors[{i}].height", f"expected a height on the robot (at most robot.body.height = "
+                     f"{top:g} m), got {s.height_m:g}", item, "height")
     names = [s.name for s in sensors]
     if len(set(names)) != len(names):
-        ctx.fail("sensors", f"sensor names must differ, got {names}", root, "sensors")
+        ctx.fail("sensors", f"expected a different name for every sensor, got {names}", root, "sensors")
     return sensors
 
 
 def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path | None = None) -> Scene:
     """Validate a parsed YAML mapping into a :class:`Scene` (no geometry checks; see ``check_scene``)."""
     ctx = _Ctx(file)
+    if raw is None:
+        ctx.fail("", "the file is empty: expected a mapping with name, robot and obstacles")
     if not isinstance(raw, dict):
-        ctx.fail("", f"expected a mapping at the top of the file, got {_show(raw)}")
+        ctx.fail("", f"expected a mapping with name, robot and obstacles at the top of the file, got {_show(raw)}",
+                 raw)
     for k in raw:
         if k not in _TOP:
-            ctx.fail(str(k), f"unknown field (known here: {', '.join(sorted(_TOP))})", raw, k)
+            ctx.fail(str(k), f"unknown field, expected one of: {', '.join(_TOP_ORDER)}", raw, k)
     name = _value("str", raw["name"], "name", ctx, raw, "name") if "name" in raw else ctx.fail(
         "name", "required field is missing (expected a text)", raw)
     description = raw.get("description") or ""
@@ -552,7 +581,7 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
         model=c["model"], d_s=c["d_s"], d_r=c["d_r"], eta=c["eta"], epsilon=c["epsilon"],
         zeta_rad=math.radians(c["zeta_deg"]), influence=c["influence"], lookahead=c["lookahead"],
         grid_rad=math.radians(c["grid_deg"]), rot_goal=c["rot_goal"], turn_horizon_s=c["turn_horizon"],
-        turn_clearance_m=c["turn_clearance"], tie_tolerance=c["tie_tolerance"],
+        turn_clearance_m=c["turn_clearance"], tie_tolerance=c["tie_tolerance"], memory_s=c["memory"],
     )
     sim = SimParams(**_section(raw.get("sim"), "sim", _SIM, ctx, raw, "sim"))
     obstacles = _obstacles(raw["obstacles"], ctx, raw, base_dir)
@@ -621,20 +650,33 @@ def apply_overrides(raw: Any, overrides: list[str], file: str | Path | None = No
     ``sensors.0.noise_std=0.01``. Values are read as YAML scalars (numbers, true/false, text)."""
     for item in overrides:
         if "=" not in item:
-            raise SceneError(file, item, "expected --set FIELD.PATH=VALUE")
+            raise SceneError(file, f"--set {item}", "expected --set FIELD.PATH=VALUE, e.g. controller.d_s=0.3")
         key, text = item.split("=", 1)
-        parts = [p for p in key.strip().split(".") if p]
-        if not parts:
-            raise SceneError(file, key, "expected a field path such as controller.d_s")
-        value = parse_yaml(text.strip() or "null", f"--set {key}")
+        parts = key.strip().split(".")
+        if not key.strip() or any(not p.strip() for p in parts):
+            raise SceneError(file, f"--set {item}", "expected a field path such as controller.d_s or "
+                             "obstacles.obstacle_1.x before '='")
+        parts = [p.strip() for p in parts]
+        try:
+            value = yaml_rt().load(io.StringIO(text.strip() or "null"))
+        except YAMLError as e:
+            problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+            raise SceneError(file, key.strip(), f"expected a YAML value (a number, true/false, a text, a flow list "
+                             f"or mapping), got {text.strip()!r} ({problem})") from None
         node = raw
+        if node is None:
+            raise SceneError(file, key.strip(), "cannot set a field: the file is empty")
         for i, part in enumerate(parts):
             last = i == len(parts) - 1
             where = ".".join(parts[: i + 1])
             if isinstance(node, list):
                 idx = _list_index(node, part)
                 if idx is None:
-                    raise SceneError(file, where, f"no list item {part!r} (use an index or an obstacle name)")
+                    names = [str(x["name"]) for x in node if isinstance(x, dict) and "name" in x]
+                    choices = f"an index 0..{len(node) - 1}" if node else "nothing (the list is empty)"
+                    if names:
+                        choices += " or a name (" + ", ".join(names) + ")"
+                    raise SceneError(file, where, f"expected {choices}, got {part!r}")
                 if last:
                     node[idx] = value
                 else:
@@ -647,7 +689,9 @@ def apply_overrides(raw: Any, overrides: list[str], file: str | Path | None = No
                         node[part] = {}
                     node = node[part]
             else:
-                raise SceneError(file, where, f"cannot set a field inside {_show(node)}")
+                parent = ".".join(parts[:i]) or "(top level)"
+                raise SceneError(file, where, f"expected {parent} to be a mapping or a list, but it is "
+                                 f"{_show(node)}")
 
 
 def _list_index(lst: list, part: str) -> int | None:
@@ -666,13 +710,19 @@ def check_scene(scene: Scene) -> None:
     from .world import World
 
     world = World.from_scene(scene)
-    robot = RobotModel.from_spec(scene.robot)
+    try:
+        robot = RobotModel.from_spec(scene.robot)
+    except ValueError as e:
+        field_path = "robot.baggage" if scene.robot.baggage is not None else "robot"
+        raise SceneError(scene.source, field_path, f"expected every part narrower than the body circle "
+                         f"(diameter {2 * scene.robot.body.radius_m:g} m) across its long axis, but {e}") from None
     start = scene.robot.start
     hit = world.first_collision(robot, (start.x_m, start.y_m, start.yaw_rad))
     if hit is not None:
-        raise SceneError(scene.source, "robot.start",
-                         f"the robot at ({start.x_m:g}, {start.y_m:g}) overlaps obstacle {hit!r}")
+        raise SceneError(scene.source, "robot.start", f"expected a start where the robot is clear of every "
+                         f"obstacle, but at ({start.x_m:g}, {start.y_m:g}) it overlaps obstacle {hit!r}")
     gx, gy = scene.robot.goal
     inside = world.obstacle_at_point(gx, gy, 0.0, robot.top_m)
     if inside is not None:
-        raise SceneError(scene.source, "robot.goal", f"the goal ({gx:g}, {gy:g}) is inside obstacle {inside!r}")
+        raise SceneError(scene.source, "robot.goal", f"expected a goal outside every obstacle, but ({gx:g}, {gy:g}) "
+                         f"is inside obstacle {inside!r}")

@@ -34,57 +34,89 @@ class Scan:
 
 
 class Lrf:
+    """One 2-D laser range finder at a height, mounted at the robot centre, beams across its field of view."""
+
     def __init__(self, spec: SensorSpec):
         self.spec = spec
         full = spec.fov_rad >= TWO_PI - 1e-9
         n = int(round(spec.fov_rad / spec.resolution_rad)) + (0 if full else 1)
         self.angles_rad = -spec.fov_rad / 2 + np.arange(n) * spec.resolution_rad
         self.cos, self.sin = np.cos(self.angles_rad), np.sin(self.angles_rad)
-        self._lo = -spec.fov_rad / 2
 
     @property
     def n_beams(self) -> int:
         return len(self.angles_rad)
 
     def scan(self, section: Section, pose: tuple[float, float, float], rng: np.random.Generator | None) -> Scan:
-        x, y, yaw = pose
-        spec = self.spec
-        alpha = spec.range_m
-        n = self.n_beams
-        ranges = np.full(n, np.inf)
-        seg = section.segments
-        if len(seg):
-            b = section.bounds
-            near = (b[:, 0] <= x + alpha) & (b[:, 2] >= x - alpha) & (b[:, 1] <= y + alpha) & (b[:, 3] >= y - alpha)
-            seg = seg[near]
-        if len(seg):
-            self._cast(seg, x, y, yaw, ranges)
-        if rng is not None and spec.noise_std_m > 0:
-            noise = rng.normal(0.0, spec.noise_std_m, n)  # drawn for every beam: same stream whatever is hit
-            ranges = np.where(np.isfinite(ranges), np.maximum(ranges + noise, 0.0), ranges)
-        hit = ranges < alpha
-        ranges = np.where(hit, ranges, alpha)
-        pts = np.column_stack([ranges[hit] * self.cos[hit], ranges[hit] * self.sin[hit]])
-        return Scan(spec.name, spec.height_m, alpha, spec.fov_rad, self.angles_rad, ranges, hit, pts)
+        return LrfArray([self], [section]).scan(pose, rng)[0]
 
-    def _cast(self, seg: np.ndarray, x: float, y: float, yaw: float, ranges: np.ndarray) -> None:
-        res = self.spec.resolution_rad
-        n = len(ranges)
+
+class LrfArray:
+    """All the robot's LRFs against their sections, cast together in one vectorised pass.
+
+    Segments of every height are stacked once per scene (with the sensor they belong to); each step, each
+    segment is intersected only with the beams inside the angle it spans as seen from the sensor."""
+
+    def __init__(self, lrfs: list[Lrf], sections: list[Section]):
+        self.lrfs = lrfs
+        counts = [lrf.n_beams for lrf in lrfs]
+        self.offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        self.n_total = int(self.offsets[-1])
+        self.cos = np.concatenate([lrf.cos for lrf in lrfs])
+        self.sin = np.concatenate([lrf.sin for lrf in lrfs])
+        segs, sensor = [], []
+        for i, sec in enumerate(sections):
+            segs.append(sec.segments)
+            sensor.append(np.full(len(sec.segments), i, dtype=np.int64))
+        self.segments = np.vstack(segs) if segs else np.empty((0, 4))
+        self.sensor = np.concatenate(sensor) if sensor else np.empty(0, dtype=np.int64)
+        s = self.segments
+        self.bounds = np.column_stack([np.minimum(s[:, 0], s[:, 2]), np.minimum(s[:, 1], s[:, 3]),
+                                       np.maximum(s[:, 0], s[:, 2]), np.maximum(s[:, 1], s[:, 3])])
+        specs = [lrf.spec for lrf in lrfs]
+        self.seg_lo = np.array([-sp.fov_rad / 2 for sp in specs])[self.sensor]  # first beam angle
+        self.seg_res = np.array([sp.resolution_rad for sp in specs])[self.sensor]
+        self.seg_n = np.array(counts, dtype=np.int64)[self.sensor]
+        self.seg_off = self.offsets[:-1][self.sensor]
+        self.seg_range = np.array([sp.range_m for sp in specs])[self.sensor]
+
+    def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None) -> tuple[Scan, ...]:
+        x, y, yaw = pose
+        ranges = np.full(self.n_total, np.inf)
+        if len(self.segments):
+            b, alpha = self.bounds, self.seg_range
+            near = np.flatnonzero((b[:, 0] <= x + alpha) & (b[:, 2] >= x - alpha)
+                                  & (b[:, 1] <= y + alpha) & (b[:, 3] >= y - alpha))
+            if len(near):
+                self._cast(near, x, y, yaw, ranges)
+        out = []
+        for i, lrf in enumerate(self.lrfs):
+            spec = lrf.spec
+            r = ranges[self.offsets[i]: self.offsets[i + 1]]
+            if rng is not None and spec.noise_std_m > 0:
+                noise = rng.normal(0.0, spec.noise_std_m, len(r))  # every beam: same stream whatever is hit
+                r = np.where(np.isfinite(r), np.maximum(r + noise, 0.0), r)
+            hit = r < spec.range_m
+            r = np.where(hit, r, spec.range_m)
+            pts = np.column_stack([r[hit] * lrf.cos[hit], r[hit] * lrf.sin[hit]])
+            out.append(Scan(spec.name, spec.height_m, spec.range_m, spec.fov_rad, lrf.angles_rad, r, hit, pts))
+        return tuple(out)
+
+    def _cast(self, near: np.ndarray, x: float, y: float, yaw: float, ranges: np.ndarray) -> None:
+        seg = self.segments[near]
+        res, first, n = self.seg_res[near], self.seg_lo[near], self.seg_n[near]
         ax, ay = seg[:, 0] - x, seg[:, 1] - y
         ex, ey = seg[:, 2] - seg[:, 0], seg[:, 3] - seg[:, 1]
         # the angular interval each segment spans, relative to the sensor's front
-        ta = np.arctan2(ay, ax) - yaw
+        ta = (np.arctan2(ay, ax) - yaw + math.pi) % TWO_PI - math.pi
         tb = np.arctan2(ay + ey, ax + ex) - yaw
-        ta = (ta + math.pi) % TWO_PI - math.pi
         span = (tb - ta + math.pi) % TWO_PI - math.pi
-        lo = np.where(span < 0, ta + span, ta)
+        lo = np.where(span < 0, ta + span, ta) - first
         width = np.abs(span)
         segs, beams = [], []
         for shift in (0.0, -TWO_PI, TWO_PI):
-            i0 = np.floor((lo + shift - self._lo) / res).astype(np.int64)
-            i1 = np.ceil((lo + shift + width - self._lo) / res).astype(np.int64)
-            i0 = np.maximum(i0, 0)
-            i1 = np.minimum(i1, n - 1)
+            i0 = np.maximum(np.floor((lo + shift) / res).astype(np.int64), 0)
+            i1 = np.minimum(np.ceil((lo + shift + width) / res).astype(np.int64), n - 1)
             cnt = np.maximum(i1 - i0 + 1, 0)
             total = int(cnt.sum())
             if total == 0:
@@ -95,15 +127,17 @@ class Lrf:
             beams.append(start + np.arange(total))
         if not segs:
             return
-        s_idx = np.concatenate(segs)
-        b_idx = np.concatenate(beams)
+        s_idx = np.concatenate(segs) if len(segs) > 1 else segs[0]
+        b_idx = (np.concatenate(beams) if len(beams) > 1 else beams[0]) + self.seg_off[near][s_idx]
         c, s = math.cos(yaw), math.sin(yaw)
-        dx = c * self.cos[b_idx] - s * self.sin[b_idx]
-        dy = s * self.cos[b_idx] + c * self.sin[b_idx]
+        bc, bs = self.cos[b_idx], self.sin[b_idx]
+        dx = c * bc - s * bs
+        dy = s * bc + c * bs
         sax, say, sex, sey = ax[s_idx], ay[s_idx], ex[s_idx], ey[s_idx]
         denom = dx * sey - dy * sex
         with np.errstate(divide="ignore", invalid="ignore"):
-            t = (sax * sey - say * sex) / denom
-            u = (sax * dy - say * dx) / denom
+            inv = 1.0 / denom
+            t = (sax * sey - say * sex) * inv
+            u = (sax * dy - say * dx) * inv
         ok = (np.abs(denom) > 1e-12) & (t > 0) & (u >= -1e-12) & (u <= 1 + 1e-12)
         np.minimum.at(ranges, b_idx[ok], t[ok])

@@ -16,7 +16,7 @@ import numpy as np
 from .controller import ControlRecord, Controller
 from .robot import RobotModel
 from .scene import Scene
-from .sensors import Lrf, Scan
+from .sensors import Lrf, LrfArray, Scan
 from .world import World
 
 
@@ -74,6 +74,7 @@ class Simulator:
         self.robot = RobotModel.from_spec(sc.robot)
         self.lrfs = [Lrf(s) for s in sc.sensors]
         self.sections = [self.world.section(s.height_m) for s in sc.sensors]
+        self.lrf_array = LrfArray(self.lrfs, self.sections)
         self.controller = Controller(sc.controller, self.robot, [s.height_m for s in sc.sensors],
                                      sc.robot.limits)
         if keep_state:
@@ -125,7 +126,7 @@ class Simulator:
         return (c * dx + s * dy, -s * dx + c * dy)
 
     def sense(self) -> tuple[Scan, ...]:
-        return tuple(lrf.scan(sec, self.pose, self.rng) for lrf, sec in zip(self.lrfs, self.sections))
+        return self.lrf_array.scan(self.pose, self.rng)
 
     def step(self) -> StepRecord:
         if self.done:
@@ -134,7 +135,7 @@ class Simulator:
         pose = self.pose
         scans = self.sense()
         t0 = time.perf_counter()
-        rec = self.controller.step(list(scans), self.goal_in_robot_frame(pose), pose[2])
+        rec = self.controller.step(list(scans), self.goal_in_robot_frame(pose), pose, self.t_s)
         ctrl_s = time.perf_counter() - t0
         new_pose = integrate_se2(pose, rec.v, rec.phi_out_rad, rec.omega, sc.sim.dt)
         self.pose = new_pose

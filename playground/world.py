@@ -17,7 +17,7 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
-from .scene import ObstacleSpec, Scene
+from .scene import ObstacleSpec, Scene, SceneError
 
 _EPS_Z = 1e-6
 
@@ -70,63 +70,130 @@ class BoxSolid(Solid):
 
 
 def load_mesh(path: Path, scale: float = 1.0):
-    """A trimesh mesh from a file (a glTF scene is flattened into one mesh)."""
+    """A trimesh mesh from a file (a glTF scene is flattened into one mesh).
+
+    Raises ``ValueError`` when the file is not a mesh trimesh can read or holds no triangles."""
     import trimesh
 
-    mesh = trimesh.load(str(path), force="mesh")
+    try:
+        mesh = trimesh.load(str(path), force="mesh")
+    except Exception as e:  # noqa: BLE001 - trimesh raises many kinds for a file it cannot parse
+        raise ValueError(f"cannot read it as a mesh ({type(e).__name__}: {e})") from None
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise ValueError("it holds no triangles")
     if scale != 1.0:
         mesh = mesh.copy()
         mesh.apply_scale(scale)
     return mesh
 
 
+_SNAP_M = 1e-6  # mesh files store float32: snap vertices to micrometres so 0.69999999 is 0.7 again
+_LEVEL_TOL = 2e-6  # a height this close to a vertex level is *at* that level
+_EPS_LEVEL = 1e-5  # at a level, the section is the union of the sections this far below and above
+_ROUND_XY = 7  # decimals of section end points, so the pieces of one outline join exactly
+
+
 class MeshSolid(Solid):
-    """A mesh obstacle (a table, a shelf): exact sections at sensor heights with ``trimesh``."""
+    """A mesh obstacle (a table, a shelf): exact sections at sensor heights with ``trimesh``.
+
+    The mesh may be several closed parts concatenated (the boxes of a table); each connected part is
+    sectioned on its own with the even–odd rule (a ring-shaped section keeps its hole) and the parts'
+    sections are united (overlapping parts are fine). Like a box, the solid is closed: at a height where
+    it has a horizontal face (a vertex level, e.g. the underside of a table top) the section is the union
+    of the sections just below and just above."""
 
     def __init__(self, spec: ObstacleSpec):
         import trimesh
 
         self.name = spec.name
-        mesh = load_mesh(spec.mesh, spec.scale).copy()
+        mesh = load_mesh(spec.mesh, spec.scale)
+        v = np.round(np.asarray(mesh.vertices, dtype=float) / _SNAP_M) * _SNAP_M
         c, s = math.cos(spec.yaw_rad), math.sin(spec.yaw_rad)
-        tf = np.array([[c, -s, 0, spec.x_m], [s, c, 0, spec.y_m], [0, 0, 1, spec.z_min_m], [0, 0, 0, 1.0]])
-        mesh.apply_transform(tf)
-        self.mesh = mesh
+        xy = v[:, :2] @ np.array([[c, s], [-s, c]]) + (spec.x_m, spec.y_m)
+        verts = np.column_stack([xy, v[:, 2] + spec.z_min_m])
+        self.mesh = trimesh.Trimesh(verts, np.asarray(mesh.faces), process=False)
         self._trimesh = trimesh
-        self.z_min_m = float(mesh.bounds[0, 2])
-        self.z_max_m = float(mesh.bounds[1, 2])
-        self._levels = np.unique(np.round(mesh.vertices[:, 2], 9))
+        self.z_min_m = float(verts[:, 2].min())
+        self.z_max_m = float(verts[:, 2].max())
+        self._levels = np.unique(np.round(verts[:, 2], 9))
+        #: connected part of every face (the boxes of a concatenated mesh)
+        self._part = trimesh.graph.connected_component_labels(self.mesh.face_adjacency,
+                                                             node_count=len(self.mesh.faces))
+
+    def _at_level(self, height_m: float) -> bool:
+        return bool(len(self._levels)) and float(np.min(np.abs(self._levels - height_m))) <= _LEVEL_TOL
+
+    def _raw_section(self, height_m: float) -> tuple[np.ndarray, np.ndarray]:
+        """Segments (n, 4) of the plane z = h through the mesh (h not at a level), and each one's part."""
+        if not (self.z_min_m < height_m < self.z_max_m):
+            return np.empty((0, 4)), np.empty(0, dtype=int)
+        lines, faces = self._trimesh.intersections.mesh_plane(self.mesh, [0.0, 0.0, 1.0], [0.0, 0.0, height_m],
+                                                               return_faces=True)
+        if len(lines) == 0:
+            return np.empty((0, 4)), np.empty(0, dtype=int)
+        seg = np.round(np.asarray(lines)[:, :, :2].reshape(-1, 4), _ROUND_XY)
+        keep = (seg[:, 0] != seg[:, 2]) | (seg[:, 1] != seg[:, 3])  # a face touching the plane at a point
+        return np.ascontiguousarray(seg[keep]), self._part[np.asarray(faces)[keep]]
+
+    def _heights(self, height_m: float) -> list[float]:
+        """Where to section for height h: h itself, or just below and just above a vertex level."""
+        if self._at_level(height_m):
+            return [height_m - _EPS_LEVEL, height_m + _EPS_LEVEL]
+        return [height_m]
 
     def segments_at(self, height_m: float) -> np.ndarray:
-        if not (self.z_min_m < height_m < self.z_max_m):
+        if not (self.z_min_m - _LEVEL_TOL <= height_m <= self.z_max_m + _LEVEL_TOL):
             return np.empty((0, 4))
-        lines = self._trimesh.intersections.mesh_plane(self.mesh, [0.0, 0.0, 1.0], [0.0, 0.0, height_m])
-        if len(lines) == 0:
-            return np.empty((0, 4))
-        return np.ascontiguousarray(lines[:, :, :2].reshape(-1, 4))
+        segs = [self._raw_section(h)[0] for h in self._heights(height_m)]
+        return np.ascontiguousarray(np.vstack(segs))
 
     def footprint_at(self, height_m: float) -> BaseGeometry | None:
-        seg = self.segments_at(height_m)
-        if len(seg) == 0:
+        if not (self.z_min_m - _LEVEL_TOL <= height_m <= self.z_max_m + _LEVEL_TOL):
             return None
-        lines = shapely.linestrings(seg.reshape(-1, 2, 2))
-        polys = shapely.get_parts(shapely.polygonize([shapely.union_all(lines)]))
-        if len(polys) == 0:
-            return None
-        return shapely.union_all(polys)
+        polys = []
+        for h in self._heights(height_m):
+            seg, part = self._raw_section(h)
+            for k in np.unique(part):
+                polys += _even_odd_faces(seg[part == k])
+        return shapely.union_all(polys) if polys else None
 
     def slab_footprint(self, z0: float, z1: float) -> BaseGeometry | None:
-        """What the mesh covers for z in (z0, z1): the union of its sections at the slab's ends and at every
-        vertex level inside (exact for meshes made of prisms, such as tables and shelves)."""
+        """What the mesh covers for z in (z0, z1): the union of its sections just inside the slab's ends and
+        just either side of every vertex level inside (exact for meshes made of prisms, such as tables and
+        shelves)."""
         lo, hi = max(z0, self.z_min_m), min(z1, self.z_max_m)
-        if lo >= hi:
+        if hi - lo <= _LEVEL_TOL:
             return None
-        levels = [lo + _EPS_Z, hi - _EPS_Z]
-        inner = self._levels[(self._levels > lo) & (self._levels < hi)]
+        eps = min(_EPS_LEVEL, (hi - lo) / 4)
+        levels = [lo + eps, hi - eps]
+        inner = self._levels[(self._levels > lo + eps) & (self._levels < hi - eps)]
         for z in inner:
-            levels += [z - _EPS_Z, z + _EPS_Z]
-        parts = [g for z in levels if (g := self.footprint_at(float(z))) is not None]
+            levels += [z - eps, z + eps]
+        parts = []
+        for z in levels:
+            seg, part = self._raw_section(float(z))
+            for k in np.unique(part):
+                parts += _even_odd_faces(seg[part == k])
         return shapely.union_all(parts) if parts else None
+
+
+def _even_odd_faces(seg: np.ndarray) -> list[BaseGeometry]:
+    """The solid faces of one closed part's section: polygonize its outline and keep the faces at even
+    nesting depth (the outside of a ring is solid, its hole is not, an island in the hole is again)."""
+    if len(seg) == 0:
+        return []
+    lines = shapely.union_all(shapely.linestrings(seg.reshape(-1, 2, 2)))
+    faces = list(shapely.get_parts(shapely.polygonize([lines])))
+    if len(faces) <= 1:
+        return faces
+    shells = [Polygon(f.exterior) for f in faces]
+    out = []
+    for i, f in enumerate(faces):
+        pt = f.representative_point()
+        depth = sum(1 for j, sh in enumerate(shells) if j != i and sh.contains(pt))
+        if depth % 2 == 0:
+            out.append(f)
+    return out
 
 
 def make_solid(spec: ObstacleSpec) -> Solid:
@@ -169,7 +236,17 @@ class World:
 
     @classmethod
     def from_scene(cls, scene: Scene) -> "World":
-        return cls([make_solid(o) for o in scene.obstacles])
+        """The scene's obstacles as solids; a mesh file that cannot be used is a :class:`SceneError`."""
+        solids = []
+        for i, o in enumerate(scene.obstacles):
+            try:
+                solids.append(make_solid(o))
+            except ValueError as e:
+                if o.mesh is None:
+                    raise
+                raise SceneError(scene.source, f"obstacles[{i}].mesh", f"expected a mesh file trimesh can read "
+                                 f"(GLB, glTF, STL, OBJ, PLY), but {o.mesh}: {e}") from None
+        return cls(solids)
 
     def section(self, height_m: float) -> Section:
         """Segments at a height, computed once and cached."""

@@ -1,0 +1,577 @@
+"""Scene families of the scenario suite, and a seeded generator for more of them.
+
+Every family is a function ``family(rng_or_None, **params) -> SceneDraft``: a plain mapping in the scene
+format (SPEC §10) plus the comment written above it. The hand-picked suite in ``scenes/suite/`` was made by
+:func:`write_suite` from fixed parameters; ``playground generate --seed N --count K`` draws the parameters
+from each family's ranges (kept clear of the thresholds where the outcome flips, so that the ``expect:``
+written from the family's geometric rule is a fair prediction).
+
+Geometry (SPEC §1, §9): x forward along the passage, y left; walls are 0.1 m boxes, 1.5 m tall. The robot with
+long baggage is 1.20 m wide at the arms' height (0.60 m) and 0.85 m deep there; with short baggage 0.80 m wide;
+the body is 0.60 m across at every height. With d_s = d_r = 0.2 m the long-baggage robot must turn in a gap
+narrower than 1.20 + 2 d_s + d_r = 1.80 m and, turned, fits a gap wider than about 0.85 + 2 d_s = 1.25 m.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import random
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from ..scene import PROJECT_ROOT, loads_scene
+
+SUITE_DIR = PROJECT_ROOT / "scenes" / "suite"
+
+# ----------------------------------------------------------------------------------------------
+# Building blocks
+
+ROBOTS: dict[str, dict[str, Any]] = {
+    # the paper's robot with long baggage (situations B, C): 1.2 m wide at 0.60 m
+    "long": {
+        "body": {"radius": 0.3, "height": 1.2},
+        "arms": {"angle_deg": 20.0, "length": 0.35, "shoulder_y": 0.22, "height": 0.6, "thickness": 0.06},
+        "baggage": {"length": 1.15, "depth": 0.2, "z_min": 0.5, "z_max": 0.75},
+    },
+    # short baggage (situation D): 0.8 m wide at 0.60 m
+    "short": {
+        "body": {"radius": 0.3, "height": 1.2},
+        "arms": {"angle_deg": 0.0, "length": 0.35, "shoulder_y": 0.22, "height": 0.6, "thickness": 0.06},
+        "baggage": {"length": 0.75, "depth": 0.2, "z_min": 0.5, "z_max": 0.75},
+    },
+    # a low robot (0.70 m body) with long baggage: it fits under a 0.80 m table top
+    "low": {
+        "body": {"radius": 0.3, "height": 0.7},
+        "arms": {"angle_deg": 20.0, "length": 0.35, "shoulder_y": 0.22, "height": 0.6, "thickness": 0.06},
+        "baggage": {"length": 1.15, "depth": 0.2, "z_min": 0.5, "z_max": 0.75},
+    },
+}
+ROBOT_TEXT = {"long": "long baggage (1.2 m wide at 0.60 m)", "short": "short baggage (0.8 m wide at 0.60 m)",
+              "low": "a 0.7 m tall body with long baggage"}
+SENSORS = [
+    {"name": "base", "height": 0.23, "range": 4.0, "fov_deg": 240, "resolution_deg": 0.5, "noise_std": 0.0},
+    {"name": "arms", "height": 0.60, "range": 4.0, "fov_deg": 240, "resolution_deg": 0.5, "noise_std": 0.0},
+]
+WALL_T = 0.1
+WALL_H = 1.5
+
+
+@dataclass
+class SceneDraft:
+    family: str
+    data: dict[str, Any]  # the scene mapping, in file order
+    comment: str  # the lines written above it (without '#')
+
+    @property
+    def expect(self) -> str:
+        return self.data["expect"]
+
+    def text(self) -> str:
+        return scene_text(self.data, self.comment)
+
+
+def _r(v: float, nd: int = 3) -> float:
+    """Round for the file (so the text is short and the same on every machine)."""
+    v = round(float(v), nd)
+    return 0.0 if v == 0 else v
+
+
+def box(name: str, sx: float, sy: float, sz: float, x: float, y: float, z_min: float = 0.0,
+        yaw_deg: float = 0.0) -> dict[str, Any]:
+    d: dict[str, Any] = {"name": name, "box": [_r(sx), _r(sy), _r(sz)], "x": _r(x), "y": _r(y)}
+    if z_min:
+        d["z_min"] = _r(z_min)
+    if yaw_deg:
+        d["yaw_deg"] = _r(yaw_deg, 1)
+    return d
+
+
+def corridor_walls(width: float, x0: float, x1: float, prefix: str = "wall") -> list[dict[str, Any]]:
+    """Two walls whose inner faces are at y = ±width/2, from x0 to x1."""
+    cx, length = (x0 + x1) / 2, x1 - x0
+    off = width / 2 + WALL_T / 2
+    return [box(f"{prefix}_left", length, WALL_T, WALL_H, cx, off),
+            box(f"{prefix}_right", length, WALL_T, WALL_H, cx, -off)]
+
+
+def base_scene(name: str, description: str, expect: str, robot: str, goal_x: float, obstacles: list,
+               model: str = "by_height", max_time: float = 40.0, goal_y: float = 0.0) -> dict[str, Any]:
+    rb = ROBOTS[robot]
+    data: dict[str, Any] = {
+        "expect": expect,
+        "name": name,
+        "description": description,
+        "robot": {
+            "start": {"x": 0.0, "y": 0.0, "yaw_deg": 0.0},
+            "goal": {"x": _r(goal_x), "y": _r(goal_y)},
+            **{k: dict(v) for k, v in rb.items()},
+            "limits": {"v_max": 0.5, "v_min": 0.0, "omega_max": 1.0, "omega_min": 0.0},
+        },
+        "sensors": [dict(s) for s in SENSORS],
+        "controller": {"model": model, "d_s": 0.2, "d_r": 0.2},
+        "sim": {"dt": 0.05, "max_time": _r(max_time, 1), "goal_tolerance": 0.1, "seed": 0},
+        "obstacles": obstacles,
+    }
+    return data
+
+
+# ----------------------------------------------------------------------------------------------
+# YAML text (flow style for the small mappings, like the paper scenes)
+
+
+def _scalar(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        s = repr(v)
+        return s
+    if isinstance(v, str):
+        plain = v and all(c.isalnum() or c in "_-." for c in v) and v not in ("true", "false", "null", "yes", "no")
+        return v if plain else json.dumps(v, ensure_ascii=False)
+    if isinstance(v, list):
+        return "[" + ", ".join(_scalar(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}: {_scalar(x)}" for k, x in v.items()) + "}"
+    raise TypeError(type(v))
+
+
+def scene_text(data: dict[str, Any], comment: str = "") -> str:
+    lines = [f"# {c}".rstrip() for c in comment.strip().splitlines()] if comment.strip() else []
+    for key, val in data.items():
+        if isinstance(val, dict) and key == "robot":
+            lines.append(f"{key}:")
+            lines += [f"  {k}: {_scalar(v)}" for k, v in val.items()]
+        elif isinstance(val, list):
+            if not val:
+                lines.append(f"{key}: []")
+            else:
+                lines.append(f"{key}:")
+                lines += [f"  - {_scalar(v)}" for v in val]
+        else:
+            lines.append(f"{key}: {_scalar(val)}")
+    return "\n".join(lines) + "\n"
+
+
+# ----------------------------------------------------------------------------------------------
+# Families. Each takes the parameters that define one scene; ``draw_*`` draws them from a seeded RNG.
+
+# thresholds of the long-baggage robot with d_s = d_r = 0.2 (see the module docstring)
+TURN_BELOW = 1.80  # a gap narrower than this needs a turn
+FITS_TURNED = 1.30  # a gap wider than this is passable turned sideways (0.85 + 2 d_s, with a margin)
+
+
+def gap(width: float, gap_w: float, side: str = "right", height: float = 0.8, robot: str = "long",
+        length: float = 6.0, at: float = 2.5, name: str | None = None) -> SceneDraft:
+    """A corridor with one block on a wall leaving a gap of ``gap_w`` beside it."""
+    assert gap_w < width
+    sign = -1.0 if side == "right" else 1.0
+    across = width - gap_w
+    y = sign * (width / 2 - across / 2)
+    obstacles = corridor_walls(width, -1.5, length + 1.5) + [box("block", 0.5, across, height, at, y)]
+    low = height < 0.6 - 1e-9
+    if robot == "long" and not low:
+        if gap_w >= TURN_BELOW + 0.05:
+            expect, how = "reached", "wide enough to pass facing the goal"
+        elif gap_w >= FITS_TURNED + 0.05:
+            expect, how = "reached", "it must turn sideways to pass"
+        else:
+            expect, how = "not_reached", "too narrow even turned sideways: it must stop without collision"
+    elif low:
+        # the block is below the arms: the body (0.6 m) must keep d_s from the block and, at the same time, the
+        # baggage (half width 0.6 m) must keep d_s from the opposite wall: gap >= 0.5 + 0.8 = 1.3 m
+        half = 0.6 if robot == "long" else 0.4
+        if gap_w >= 0.5 + half + 0.2 + 0.05:
+            expect, how = "reached", "the block is below the arms: the robot passes without a turn"
+        elif gap_w >= 1.0 + 0.05:
+            expect = "not_reached"
+            how = ("KNOWN LIMIT: the body fits the floor-level gap, but there the baggage would come within d_s "
+                   "of the opposite wall; neither height alone needs a turn (eq. 5), so the robot stops "
+                   "although it would pass turned sideways")
+        else:
+            expect, how = "not_reached", "too narrow for the body with d_s on both sides"
+    else:
+        expect = "reached" if gap_w >= 0.8 + 0.4 + 0.1 else "not_reached"
+        how = "the short baggage fits" if expect == "reached" else "too narrow for the short baggage"
+    nm = name or f"gap {gap_w:.2f} m {side}, {'low' if low else 'tall'} block"
+    desc = f"{width:.2f} m corridor, {height:.2f} m block on the {side} wall leaves {gap_w:.2f} m; {how}"
+    comment = (f"Family gap: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+    return SceneDraft("gap", base_scene(nm, desc, expect, robot, length, obstacles), comment)
+
+
+def narrow(width: float, narrow_w: float, section: float = 2.0, robot: str = "long", length: float = 6.0,
+           at: float = 3.0, name: str | None = None) -> SceneDraft:
+    """A corridor that narrows to ``narrow_w`` over ``section`` metres (both walls step in)."""
+    step = (width - narrow_w) / 2
+    y = width / 2 - step / 2
+    obstacles = corridor_walls(width, -1.5, length + 1.5) + [
+        box("narrow_left", section, step, WALL_H, at, y), box("narrow_right", section, step, WALL_H, at, -y)]
+    if robot == "long":
+        if narrow_w >= TURN_BELOW + 0.05:
+            expect, how = "reached", "no turn needed"
+        elif narrow_w >= FITS_TURNED + 0.05:
+            expect, how = "reached", "it passes the narrow part turned sideways"
+        else:
+            expect, how = "not_reached", "too narrow even turned sideways"
+    else:
+        expect = "reached" if narrow_w >= 0.8 + 0.5 else "not_reached"
+        how = "the short baggage fits" if expect == "reached" else "too narrow"
+    nm = name or f"narrow {narrow_w:.2f} m"
+    desc = f"{width:.2f} m corridor narrowing to {narrow_w:.2f} m over {section:.1f} m; {how}"
+    return SceneDraft("narrow", base_scene(nm, desc, expect, robot, length, obstacles),
+                      f"Family narrow: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
+def door(width: float, door_w: float, offset: float = 0.0, robot: str = "long", length: float = 6.0,
+         at: float = 3.0, name: str | None = None) -> SceneDraft:
+    """A wall across the corridor with a doorway ``door_w`` wide centred at y = ``offset``."""
+    t = 0.15
+    lo, hi = offset - door_w / 2, offset + door_w / 2
+    left_len, right_len = width / 2 - hi, lo + width / 2
+    obstacles = corridor_walls(width, -1.5, length + 1.5)
+    if left_len > 1e-6:
+        obstacles.append(box("door_left", t, left_len, WALL_H, at, hi + left_len / 2))
+    if right_len > 1e-6:
+        obstacles.append(box("door_right", t, right_len, WALL_H, at, lo - right_len / 2))
+    if robot == "long":
+        if door_w >= TURN_BELOW + 0.05:
+            expect, how = "reached", "no turn needed"
+        elif door_w >= FITS_TURNED + 0.05:
+            expect, how = "reached", "it passes the doorway turned sideways"
+        else:
+            expect, how = "not_reached", "too narrow even turned sideways"
+    else:
+        expect = "reached" if door_w >= 0.8 + 0.5 else "not_reached"
+        how = "the short baggage fits" if expect == "reached" else "too narrow"
+    nm = name or f"door {door_w:.2f} m"
+    desc = f"{width:.2f} m corridor, a doorway {door_w:.2f} m wide at y = {offset:+.2f} m; {how}"
+    return SceneDraft("door", base_scene(nm, desc, expect, robot, length, obstacles),
+                      f"Family door: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
+def low_boxes(width: float, low_gap: float, box_h: float = 0.35, robot: str = "long", length: float = 6.0,
+              at: float = 3.0, depth: float = 1.0, name: str | None = None) -> SceneDraft:
+    """Low boxes on both walls, under the arms: the floor-level gap is ``low_gap``; the arms' height is free."""
+    across = (width - low_gap) / 2
+    y = width / 2 - across / 2
+    obstacles = corridor_walls(width, -1.5, length + 1.5) + [
+        box("low_left", depth, across, box_h, at, y), box("low_right", depth, across, box_h, at, -y)]
+    ok = low_gap >= 0.6 + 0.4 + 0.1
+    expect = "reached" if ok else "not_reached"
+    how = ("the boxes are below the arms and the baggage: only the body must fit, no turn" if ok
+           else "too narrow for the body")
+    nm = name or f"low boxes {low_gap:.2f} m"
+    desc = f"{width:.2f} m corridor, {box_h:.2f} m tall boxes on both walls leave {low_gap:.2f} m at the floor; {how}"
+    return SceneDraft("low", base_scene(nm, desc, expect, robot, length, obstacles),
+                      f"Family low: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model. The footprint model "
+                      "treats the boxes as tall and needs the baggage to fit too.")
+
+
+def shelf(width: float, reach: float, side: str = "left", z_min: float = 0.45, board: float = 0.35,
+          robot: str = "long", length: float = 6.0, at: float = 3.0, span: float = 1.2,
+          name: str | None = None) -> SceneDraft:
+    """A shelf board sticking ``reach`` metres out of a wall at z_min..z_min+board (an overhang: the floor
+    below it is free, so the lower LRF does not see it; the arms' LRF at 0.60 m does)."""
+    sign = 1.0 if side == "left" else -1.0
+    y = sign * (width / 2 - reach / 2)
+    obstacles = corridor_walls(width, -1.5, length + 1.5) + [
+        box("shelf_board", span, reach, board, at, y, z_min=z_min)]
+    g = width - reach
+    seen = z_min <= 0.6 <= z_min + board
+    if not seen:
+        expect, how = "collided", "the board is between the sensor heights: invisible, the body hits it"
+    elif g >= TURN_BELOW + 0.05:
+        expect, how = "reached", "wide enough facing the goal"
+    elif g >= FITS_TURNED + 0.05:
+        expect, how = "reached", "the arms' LRF sees the board and the robot turns sideways to pass it"
+    else:
+        expect, how = "not_reached", "too narrow at the arms' height"
+    nm = name or f"shelf {reach:.2f} m {side}"
+    desc = (f"{width:.2f} m corridor, a shelf board at {z_min:.2f}-{z_min + board:.2f} m reaches {reach:.2f} m out "
+            f"of the {side} wall (free floor below); {how}")
+    return SceneDraft("shelf", base_scene(nm, desc, expect, robot, length, obstacles),
+                      f"Family shelf (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
+def table(width: float, top_z: float, robot: str, legs_w: float = 1.8, legs_l: float = 1.2,
+          length: float = 6.0, at: float = 3.0, y: float = 0.0, name: str | None = None) -> SceneDraft:
+    """A table across the path: four 0.05 m legs (seen by the lower LRF) and a 0.04 m top at ``top_z``."""
+    leg = 0.05
+    top_t = 0.04
+    obstacles = corridor_walls(width, -1.5, length + 1.5)
+    for i, (sx, sy) in enumerate([(1, 1), (1, -1), (-1, 1), (-1, -1)]):
+        obstacles.append(box(f"leg_{i + 1}", leg, leg, top_z, at + sx * (legs_l / 2 - leg / 2),
+                             y + sy * (legs_w / 2 - leg / 2)))
+    obstacles.append(box("table_top", legs_l, legs_w, top_t, at, y, z_min=top_z))
+    body_h = ROBOTS[robot]["body"]["height"]
+    top_seen = any(top_z <= s["height"] <= top_z + top_t for s in SENSORS)
+    inner = legs_w - 2 * leg
+    if robot == "low" and top_z > 0.75 + 0.02:
+        expect, how = "reached", f"the robot fits under the top; it drives between the legs ({inner:.2f} m apart)"
+    elif top_seen:
+        expect, how = "reached", "the arms' LRF sees the top and the robot goes around the table"
+    else:
+        expect = "collided"
+        how = (f"the top ({top_z:.2f} m) is between or above the sensor heights and below the body's top "
+               f"({body_h:.2f} m): invisible, the robot drives between the legs into it")
+    nm = name or f"table top {top_z:.2f} m, {robot} robot"
+    desc = f"a {legs_l:.1f} x {legs_w:.1f} m table with its top at {top_z:.2f} m across the path; {how}"
+    return SceneDraft("table", base_scene(nm, desc, expect, robot, length, obstacles),
+                      f"Family table (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
+def dead_end(width: float = 2.3, depth: float = 3.0, robot: str = "long", goal_x: float = 6.0,
+             name: str | None = None) -> SceneDraft:
+    """A corridor closed by a wall ``depth`` metres ahead, with the goal behind the wall: a reactive method
+    cannot plan around it; it must stop in front of the wall without collision."""
+    obstacles = corridor_walls(width, -1.5, depth) + [
+        box("end_wall", 0.15, width + 2 * WALL_T, WALL_H, depth + 0.075, 0.0)]
+    desc = (f"{width:.2f} m corridor closed {depth:.1f} m ahead, goal behind the wall: stops in front of the wall "
+            "(a local method cannot plan around it)")
+    nm = name or f"dead end {depth:.1f} m"
+    return SceneDraft("dead_end", base_scene(nm, desc, "not_reached", robot, goal_x, obstacles, max_time=25.0),
+                      f"Family dead_end: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
+def invisible_bar(width: float = 2.3, z_min: float = 0.32, thick: float = 0.16, robot: str = "long",
+                  at: float = 2.5, name: str | None = None) -> SceneDraft:
+    """A bar across the corridor between the two sensor heights (0.23 m and 0.60 m): neither LRF sees it, and
+    the body runs into it. A real limit of the method (SPEC §3); the simulator must show the collision."""
+    obstacles = corridor_walls(width, -1.5, 7.5) + [box("bar", 0.1, width, thick, at, 0.0, z_min=z_min)]
+    desc = (f"a bar across the corridor at {z_min:.2f}-{z_min + thick:.2f} m, between the sensor heights: invisible, "
+            "the body hits it")
+    nm = name or f"invisible bar {z_min:.2f} m"
+    return SceneDraft("invisible", base_scene(nm, desc, "collided", robot, 6.0, obstacles),
+                      f"Family invisible: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
+def clutter(rng: random.Random, count: int = 6, width: float = 4.0, length: float = 7.0, robot: str = "long",
+            lane: float = 1.9, name: str | None = None) -> SceneDraft:
+    """A room with ``count`` boxes of mixed heights placed by ``rng``: tall boxes (0.9-1.2 m) keep out of a
+    lane ``lane`` metres wide around the straight line to the goal; low boxes (0.25-0.4 m, under the arms)
+    may reach into it up to 0.6-0.9 m from the line, where only the body has to clear them. With a lane of
+    1.9 m or more the goal is reachable without a turn by the by_height model (the ``expect:`` is that
+    prediction); the footprint model treats the low boxes as tall and detours or turns."""
+    obstacles = corridor_walls(width, -1.5, length + 1.5)
+    half = width / 2
+    placed: list[tuple[float, float, float, float]] = []
+    tries = 0
+    while len(placed) < count and tries < 1000:
+        tries += 1
+        sx, sy = round(rng.uniform(0.3, 0.7), 2), round(rng.uniform(0.3, 0.7), 2)
+        x = round(rng.uniform(1.2, length - 1.0), 2)
+        side = rng.choice((-1.0, 1.0))
+        tall = rng.random() < 0.5
+        inner = rng.uniform(lane / 2, lane / 2 + 0.6) if tall else rng.uniform(0.6, 0.9)
+        y = round(side * (inner + sy / 2), 2)
+        if abs(y) + sy / 2 > half - 0.05:
+            continue
+        if any(abs(x - px) < (sx + psx) / 2 + 1.0 for px, py, psx, psy in placed):
+            continue
+        placed.append((x, y, sx, sy))
+        h = rng.choice((0.9, 1.0, 1.2)) if tall else rng.choice((0.25, 0.3, 0.4))
+        obstacles.append(box(f"{'tall' if tall else 'low'}_{len(placed)}", sx, sy, h, x, y))
+    n_low = sum(1 for o in obstacles if o["name"].startswith("low_"))
+    desc = (f"{width:.1f} m room with {len(placed)} boxes ({n_low} low, under the arms); tall ones keep out of a "
+            f"{lane:.1f} m lane to the goal")
+    expect = "reached"
+    nm = name or f"clutter {len(placed)} boxes"
+    return SceneDraft("clutter", base_scene(nm, desc, expect, robot, length, obstacles, max_time=45.0),
+                      f"Family clutter: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
+# ----------------------------------------------------------------------------------------------
+# Drawing parameters (the generator). Bands avoid the thresholds of each family's rule.
+
+
+def _pick(rng: random.Random, *bands: tuple[float, float]) -> float:
+    lo, hi = rng.choice(bands)
+    return round(rng.uniform(lo, hi), 2)
+
+
+def draw_gap(rng: random.Random) -> SceneDraft:
+    width = round(rng.uniform(2.2, 2.8), 2)
+    tall = rng.random() < 0.7
+    robot = rng.choice(("long", "long", "short"))
+    if tall and robot == "long":
+        g = _pick(rng, (1.40, 1.60), (1.95, min(2.1, width - 0.3)), (0.9, 1.1))
+    elif tall:
+        g = _pick(rng, (1.4, 1.8), (0.8, 1.0))
+    else:
+        g = _pick(rng, (1.45, 1.7), (0.7, 0.9))
+    g = min(g, width - 0.3)
+    return gap(width, g, rng.choice(("left", "right")), 0.8 if tall else 0.35, robot, at=round(rng.uniform(2.0, 3.5), 2))
+
+
+def draw_narrow(rng: random.Random) -> SceneDraft:
+    width = round(rng.uniform(2.3, 2.8), 2)
+    robot = rng.choice(("long", "long", "short"))
+    w = _pick(rng, (1.4, 1.6), (1.95, 2.2), (0.9, 1.1)) if robot == "long" else _pick(rng, (1.4, 1.8), (0.9, 1.1))
+    return narrow(width, min(w, width - 0.2), round(rng.uniform(1.0, 2.5), 1), robot)
+
+
+def draw_door(rng: random.Random) -> SceneDraft:
+    width = round(rng.uniform(2.4, 3.0), 2)
+    robot = rng.choice(("long", "long", "short"))
+    w = _pick(rng, (1.45, 1.65), (2.0, 2.2), (0.9, 1.1)) if robot == "long" else _pick(rng, (1.4, 1.8), (0.9, 1.1))
+    w = min(w, width - 0.2)
+    off = round(rng.uniform(-1, 1) * max(0.0, min(0.3, (width - w) / 2 - 0.05)), 2)
+    return door(width, w, off, robot)
+
+
+def draw_low(rng: random.Random) -> SceneDraft:
+    width = round(rng.uniform(2.4, 3.0), 2)
+    g = _pick(rng, (1.15, 1.45), (0.7, 0.9))
+    return low_boxes(width, g, rng.choice((0.25, 0.3, 0.35, 0.4)), rng.choice(("long", "short")))
+
+
+def draw_shelf(rng: random.Random) -> SceneDraft:
+    width = 2.3
+    reach = _pick(rng, (0.7, 0.85), (0.2, 0.4), (1.15, 1.3))
+    return shelf(width, reach, rng.choice(("left", "right")))
+
+
+def draw_table(rng: random.Random) -> SceneDraft:
+    kind = rng.choice(("under", "invisible"))
+    if kind == "under":
+        return table(2.6, round(rng.uniform(0.8, 0.9), 2), "low", legs_w=round(rng.uniform(1.9, 2.2), 2))
+    return table(2.6, round(rng.uniform(0.66, 0.9), 2), "long", legs_w=round(rng.uniform(1.9, 2.2), 2))
+
+
+def draw_dead_end(rng: random.Random) -> SceneDraft:
+    return dead_end(round(rng.uniform(2.0, 2.8), 2), round(rng.uniform(2.0, 3.5), 1))
+
+
+def draw_invisible(rng: random.Random) -> SceneDraft:
+    z = round(rng.uniform(0.27, 0.40), 2)
+    return invisible_bar(round(rng.uniform(2.0, 2.8), 2), z, round(rng.uniform(0.05, 0.55 - z), 2))
+
+
+def draw_clutter(rng: random.Random) -> SceneDraft:
+    return clutter(rng, rng.randint(3, 7), round(rng.uniform(3.6, 4.4), 1), lane=round(rng.uniform(1.9, 2.2), 2))
+
+
+FAMILIES: dict[str, Callable[[random.Random], SceneDraft]] = {
+    "gap": draw_gap, "narrow": draw_narrow, "door": draw_door, "low": draw_low, "shelf": draw_shelf,
+    "table": draw_table, "dead_end": draw_dead_end, "invisible": draw_invisible, "clutter": draw_clutter,
+}
+
+
+def generate(seed: int, count: int, families: list[str] | None = None) -> list[tuple[str, SceneDraft]]:
+    """``count`` scenes drawn with ``random.Random(seed)``, cycling through the families; each with a file
+    name. The same seed gives the same files, byte for byte."""
+    fams = families or list(FAMILIES)
+    for f in fams:
+        if f not in FAMILIES:
+            raise ValueError(f"unknown family {f!r} (known: {', '.join(FAMILIES)})")
+    rng = random.Random(seed)
+    out = []
+    for i in range(count):
+        fam = fams[i % len(fams)]
+        d = FAMILIES[fam](rng)
+        d.data["name"] = f"gen {seed}-{i:03d} {d.data['name']}"
+        d.data["sim"]["seed"] = seed
+        out.append((f"gen_{seed}_{i:03d}_{fam}.yaml", d))
+    return out
+
+
+def write_atomic(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+
+
+def write_scenes(drafts: list[tuple[str, SceneDraft]], out_dir: Path) -> list[Path]:
+    paths = []
+    for fname, d in drafts:
+        text = d.text()
+        loads_scene(text, fname, base_dir=out_dir)  # never write a scene that does not validate
+        p = out_dir / fname
+        write_atomic(p, text)
+        paths.append(p)
+    return paths
+
+
+# ----------------------------------------------------------------------------------------------
+# The hand-picked suite (scenes/suite/)
+
+
+def suite_drafts() -> list[tuple[str, SceneDraft]]:
+    rng = random.Random(2026)  # the clutter layouts
+    s: list[tuple[str, SceneDraft]] = [
+        # corridors with a block: turn or not
+        ("gap_145_right.yaml", gap(2.3, 1.45, "right", name="gap 1.45 m right (turn)")),
+        ("gap_145_left.yaml", gap(2.3, 1.45, "left", name="gap 1.45 m left (turn, mirror)")),
+        ("gap_160_right.yaml", gap(2.6, 1.60, "right", at=3.0, name="gap 1.60 m right (turn)")),
+        ("gap_200_left.yaml", gap(2.6, 2.00, "left", name="gap 2.00 m left (no turn)")),
+        ("gap_100_right.yaml", gap(2.3, 1.00, "right", name="gap 1.00 m (too narrow)")),
+        ("gap_145_short.yaml", gap(2.3, 1.45, "right", robot="short", name="gap 1.45 m, short baggage (no turn)")),
+        ("gap_145_low_block.yaml", gap(2.3, 1.45, "left", height=0.35, name="gap 1.45 m beside a low block (no turn)")),
+        ("gap_115_low_block.yaml", gap(2.3, 1.15, "left", height=0.35,
+                                       name="gap 1.15 m beside a low block (known limit)")),
+        # corridors of several widths
+        ("narrow_150.yaml", narrow(2.6, 1.50, 2.0, name="narrow 1.50 m (sideways)")),
+        ("narrow_200.yaml", narrow(2.6, 2.00, 2.0, name="narrow 2.00 m (no turn)")),
+        ("narrow_110.yaml", narrow(2.6, 1.10, 2.0, name="narrow 1.10 m (too narrow)")),
+        ("narrow_110_short.yaml", narrow(2.6, 1.40, 2.0, robot="short", name="narrow 1.40 m, short baggage")),
+        ("door_150_offset.yaml", door(2.6, 1.50, 0.3, name="door 1.50 m off-centre (turn)")),
+        ("door_210.yaml", door(2.6, 2.10, 0.0, name="door 2.10 m (no turn)")),
+        ("door_100.yaml", door(2.6, 1.00, 0.0, name="door 1.00 m (too narrow)")),
+        # mixed heights: low boxes under the arms
+        ("low_boxes_120.yaml", low_boxes(2.6, 1.20, 0.35, name="low boxes, 1.20 m at the floor")),
+        ("low_boxes_090.yaml", low_boxes(2.6, 0.90, 0.35, name="low boxes, 0.90 m at the floor (too narrow)")),
+        # overhangs
+        ("shelf_085_left.yaml", shelf(2.3, 0.85, "left", name="shelf 0.85 m out of the left wall (turn)")),
+        ("shelf_030_right.yaml", shelf(2.3, 0.30, "right", name="shelf 0.30 m out of the right wall (no turn)")),
+        ("table_under_low_robot.yaml", table(2.6, 0.82, "low", legs_w=2.0, name="table: low robot drives under")),
+        ("table_top_invisible.yaml", table(2.6, 0.72, "long", legs_w=2.0,
+                                           name="table top at 0.72 m: invisible, collides")),
+        ("shelf_invisible.yaml", shelf(2.3, 0.85, "left", z_min=0.30, board=0.2,
+                                       name="shelf board between the sensor heights: collides")),
+        ("bar_invisible.yaml", invisible_bar(2.3, 0.32, 0.16, name="bar between the sensor heights: collides")),
+        # dead ends
+        ("dead_end_3m.yaml", dead_end(2.3, 3.0, name="dead end 3 m ahead")),
+        ("dead_end_wide.yaml", dead_end(2.8, 2.0, robot="short", name="dead end 2 m ahead, short baggage")),
+        # clutter
+        ("clutter_a.yaml", clutter(rng, 5, 4.0, lane=1.9, name="clutter A")),
+        ("clutter_b.yaml", clutter(rng, 6, 4.2, lane=2.0, name="clutter B")),
+        ("clutter_c.yaml", clutter(rng, 7, 4.4, lane=1.9, name="clutter C")),
+    ]
+    return s
+
+
+def write_suite(out_dir: Path = SUITE_DIR) -> list[Path]:
+    return write_scenes(suite_drafts(), out_dir)
+
+
+# ----------------------------------------------------------------------------------------------
+# CLI: playground generate
+
+
+def add_parser(sub: Any) -> None:
+    g = sub.add_parser("generate", help="write seeded scenes of the suite's families (corridors, gaps, "
+                       "low boxes, overhangs, clutter, dead ends)")
+    g.add_argument("--seed", type=int, required=True, help="random seed: the same seed gives the same files")
+    g.add_argument("--count", type=int, required=True, help="how many scenes")
+    g.add_argument("--out", default="scenes/generated", help="output folder (default: scenes/generated)")
+    g.add_argument("--family", action="append", default=None, choices=sorted(FAMILIES),
+                   help="only these families (repeatable; default: all, in turn)")
+    g.set_defaults(func=cmd_generate)
+
+
+def cmd_generate(args: argparse.Namespace) -> int:
+    if args.count < 1:
+        raise SystemExit("error: --count must be at least 1")
+    paths = write_scenes(generate(args.seed, args.count, args.family), Path(args.out))
+    counts: dict[str, int] = {}
+    for p in paths:
+        fam = p.stem.split("_", 3)[-1]
+        counts[fam] = counts.get(fam, 0) + 1
+    print(f"wrote {len(paths)} scenes to {args.out} ({', '.join(f'{k} {v}' for k, v in counts.items())})")
+    return 0

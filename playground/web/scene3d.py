@@ -1,0 +1,259 @@
+"""The 3-D scene in viser: floor, obstacles shaded by the sensor heights they reach, the robot's parts and
+its multi-circle model, each LRF's scan in its colour at its height, goal, trail, commanded velocity and
+rotation. Static geometry is rebuilt only when the scene's geometry changes; the rest moves per update.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+
+from ..robot import RobotModel
+from ..sim import Simulator
+from ..world import BoxSolid, MeshSolid
+from .panels import GOAL_RGB, H_RGB, MIX_RGB, sensor_rgb
+from .state import Snapshot
+
+TOP_Z = 1.32  # height of the velocity arrow and the rotation marker (just above the 1.2 m body)
+RAY_STRIDE = 3  # draw every n-th beam as a ray (all hits are drawn as points)
+TRAIL_MAX = 600
+
+
+def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
+    return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+
+
+def prism(shape, z0: float, z1: float) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices and faces of a shapely shape's convex hull extruded from z0 to z1 (robot parts are convex:
+    boxes and capsules)."""
+    ring = np.asarray(shapely.convex_hull(shape).exterior.coords)[:-1]
+    if shapely.Polygon(ring).exterior.is_ccw is False:
+        ring = ring[::-1]
+    n = len(ring)
+    v = np.vstack([np.column_stack([ring, np.full(n, z0)]), np.column_stack([ring, np.full(n, z1)])])
+    faces = []
+    for i in range(1, n - 1):  # fans: bottom (facing down), top (facing up)
+        faces.append((0, i + 1, i))
+        faces.append((n, n + i, n + i + 1))
+    for i in range(n):
+        j = (i + 1) % n
+        faces.append((i, j, n + j))
+        faces.append((i, n + j, n + i))
+    return v.astype(np.float32), np.array(faces, dtype=np.uint32)
+
+
+def _mix(a: tuple[int, int, int], b: tuple[int, int, int], t: float) -> tuple[int, int, int]:
+    return tuple(int(round(a[k] * (1 - t) + b[k] * t)) for k in range(3))  # type: ignore[return-value]
+
+
+def obstacle_reach(sim: Simulator) -> list[list[int]]:
+    """For each obstacle (scene order), the indices of the sensor heights whose section it appears in."""
+    reach = [[] for _ in sim.world.solids]
+    for i, sec in enumerate(sim.sections):
+        for owner in np.unique(sec.owner):
+            reach[int(owner)].append(i)
+    return reach
+
+
+def obstacle_rgb(reach: list[int], n_sensors: int) -> tuple[int, int, int]:
+    """Grey: every sensor sees it. Tinted with the sensors' colours: only those see it. Red: none does
+    (invisible to the controller)."""
+    if not reach:
+        return (225, 60, 60)
+    if len(reach) == n_sensors:
+        return (150, 150, 155)
+    c = np.mean([sensor_rgb(i) for i in reach], axis=0)
+    return _mix(tuple(int(x) for x in c), (255, 255, 255), 0.25)
+
+
+class Scene3D:
+    def __init__(self, server):
+        self.server = server
+        self._static: list = []
+        self._robot = None
+        self._circles = None
+        self._dyn: dict[str, object] = {}
+        self.show_circles = True
+        self.show_rays = True
+        self.geometry_version = -1
+        self.scene_version = -1
+
+    # ------------------------------------------------------------------ static geometry
+    def _clear_static(self) -> None:
+        for h in self._static:
+            try:
+                h.remove()
+            except Exception:  # noqa: BLE001 - already gone
+                pass
+        self._static.clear()
+
+    def build(self, snap: Snapshot) -> None:
+        """(Re)build everything that depends only on the scene's geometry."""
+        sc = self.server.scene
+        sim = snap.sim
+        scene = snap.scene
+        self._clear_static()
+        add = self._static.append
+        x0, y0, x1, y1 = sim.world.bounds
+        gx, gy = scene.robot.goal
+        st = scene.robot.start
+        xs = [x0, x1, gx, st.x_m]
+        ys = [y0, y1, gy, st.y_m]
+        cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+        w, h = max(xs) - min(xs) + 4, max(ys) - min(ys) + 4
+        if self.scene_version != snap.scene_version:
+            # from behind the start, to its right, looking at the middle of the way to the goal
+            mx, my = (st.x_m + gx) / 2, (st.y_m + gy) / 2
+            d = max(4.0, math.hypot(gx - st.x_m, gy - st.y_m))
+            ux, uy = (gx - st.x_m) / d, (gy - st.y_m) / d
+            pos = (mx - 0.45 * d * ux + 0.7 * d * uy, my - 0.45 * d * uy - 0.7 * d * ux, 0.8 * d)
+            self.server.initial_camera.position = pos
+            self.server.initial_camera.look_at = (mx - 0.05 * d * ux, my - 0.05 * d * uy, 0.0)
+            for client in self.server.get_clients().values():
+                client.camera.position = self.server.initial_camera.position
+                client.camera.look_at = self.server.initial_camera.look_at
+        add(sc.add_grid("/world/floor", width=math.ceil(w), height=math.ceil(h), position=(cx, cy, 0.0),
+                        cell_size=0.5, section_size=1.0, plane_color=(245, 245, 240), plane_opacity=1.0,
+                        shadow_opacity=0.2))
+        n_s = len(scene.sensors)
+        reach = obstacle_reach(sim)
+        for solid, spec, r in zip(sim.world.solids, scene.obstacles, reach):
+            rgb = obstacle_rgb(r, n_s)
+            wall = "wall" in spec.name.lower()
+            op = 0.45 if wall else 0.92
+            name = f"/world/obstacles/{spec.name}"
+            if isinstance(solid, BoxSolid):
+                sx, sy, sz = spec.box
+                add(sc.add_box(name, color=rgb, dimensions=(sx, sy, sz), opacity=op,
+                               position=(spec.x_m, spec.y_m, spec.z_min_m + sz / 2), wxyz=yaw_wxyz(spec.yaw_rad)))
+            elif isinstance(solid, MeshSolid):
+                add(sc.add_mesh_simple(name, vertices=np.asarray(solid.mesh.vertices, dtype=np.float32),
+                                       faces=np.asarray(solid.mesh.faces, dtype=np.uint32), color=rgb, opacity=op,
+                                       flat_shading=True))
+            if not wall:
+                seen = ", ".join(scene.sensors[i].name for i in r) or "NO sensor (invisible)"
+                add(sc.add_label(f"/world/labels/{spec.name}",
+                                 f"{spec.name} · top {solid.z_max_m:.2f} m · seen by {seen}",
+                                 position=(spec.x_m, spec.y_m, solid.z_max_m + 0.15), font_screen_scale=0.8))
+        # each sensor height's section of the world, outlined in that sensor's colour
+        for i, (sec, sensor) in enumerate(zip(sim.sections, scene.sensors)):
+            if len(sec.segments) == 0:
+                continue
+            z = sensor.height_m
+            seg = sec.segments
+            pts = np.stack([np.column_stack([seg[:, 0], seg[:, 1], np.full(len(seg), z)]),
+                            np.column_stack([seg[:, 2], seg[:, 3], np.full(len(seg), z)])], axis=1)
+            add(sc.add_line_segments(f"/world/sections/{sensor.name}", points=pts.astype(np.float32),
+                                     colors=sensor_rgb(i), thickness=3.0, thickness_units="screen"))
+        # goal
+        add(sc.add_cylinder("/world/goal/disc", radius=max(scene.sim.goal_tolerance, 0.08), height=0.02,
+                            color=GOAL_RGB, position=(gx, gy, 0.01)))
+        add(sc.add_cylinder("/world/goal/pole", radius=0.02, height=1.4, color=GOAL_RGB, position=(gx, gy, 0.7)))
+        add(sc.add_label("/world/goal/label", "goal", position=(gx, gy, 1.5)))
+        self._build_robot(snap)
+        self.geometry_version = snap.geometry_version
+        self.scene_version = snap.scene_version
+
+    def _build_robot(self, snap: Snapshot) -> None:
+        sc = self.server.scene
+        sim = snap.sim
+        robot: RobotModel = sim.robot
+        self._robot = sc.add_frame("/robot", show_axes=False, position=(*snap.pose[:2], 0.0),
+                                   wxyz=yaw_wxyz(snap.pose[2]))
+        self._static.append(self._robot)  # removing the frame removes its children
+
+        def add(_handle) -> None:
+            return None
+
+        colours = {"body": (190, 200, 215), "baggage": (200, 150, 80)}
+        for part in robot.parts:
+            name = f"/robot/parts/{part.name}"
+            rgb = colours.get(part.name, (90, 90, 100))
+            if part.name == "body":
+                r = float(shapely.minimum_bounding_radius(part.shape))
+                add(sc.add_cylinder(name, radius=r, height=part.z_max_m - part.z_min_m, color=rgb,
+                                    position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2), opacity=0.95))
+                # the front: a small block on top of the body
+                add(sc.add_box("/robot/parts/front", color=(40, 40, 40), dimensions=(0.16, 0.06, 0.04),
+                               position=(r - 0.08, 0.0, part.z_max_m + 0.02)))
+            else:
+                v, f = prism(part.shape, part.z_min_m, part.z_max_m)
+                add(sc.add_mesh_simple(name, vertices=v, faces=f, color=rgb, flat_shading=True))
+        # the model the controller uses at each sensor height (mode-dependent), as translucent cylinders
+        self._circles = sc.add_frame("/robot/circles", show_axes=False, visible=self.show_circles)
+        for i, (circ, sensor) in enumerate(zip(sim.controller.circles_h, snap.scene.sensors)):
+            for j in range(len(circ)):
+                x, y = circ.xy[j]
+                add(sc.add_cylinder(f"/robot/circles/{sensor.name}_{j}", radius=float(circ.r[j]), height=0.1,
+                                    color=sensor_rgb(i), opacity=0.3, position=(float(x), float(y), sensor.height_m),
+                                    cast_shadow=False, receive_shadow=False))
+
+    def set_show_circles(self, show: bool) -> None:
+        self.show_circles = bool(show)
+        if self._circles is not None:
+            self._circles.visible = self.show_circles
+
+    # ------------------------------------------------------------------ per update
+    def update(self, snap: Snapshot) -> None:
+        if snap.geometry_version != self.geometry_version or snap.scene_version != self.scene_version:
+            self.build(snap)
+        sc = self.server.scene
+        x, y, yaw = snap.pose
+        self._robot.position = (x, y, 0.0)
+        self._robot.wxyz = yaw_wxyz(yaw)
+        # scans, world frame, from where they were taken
+        sx, sy, syaw = snap.sensed_pose
+        for i, scan in enumerate(snap.scans):
+            ang = scan.angles_rad + syaw
+            end = np.column_stack([sx + scan.ranges_m * np.cos(ang), sy + scan.ranges_m * np.sin(ang),
+                                   np.full(len(ang), scan.height_m)])
+            hits = end[scan.hit]
+            rgb = sensor_rgb(i)
+            name = scan.name
+            if len(hits):
+                sc.add_point_cloud(f"/scan/{name}/hits", points=hits.astype(np.float32), colors=rgb,
+                                   point_size=0.05, point_shape="circle", visible=self.show_rays)
+            else:
+                sc.add_point_cloud(f"/scan/{name}/hits", points=np.zeros((1, 3), np.float32), colors=rgb,
+                                   point_size=0.0, visible=False)
+            idx = np.flatnonzero(scan.hit)[::RAY_STRIDE]
+            origin = np.array([sx, sy, scan.height_m], dtype=np.float32)
+            if len(idx):
+                pts = np.stack([np.broadcast_to(origin, (len(idx), 3)), end[idx]], axis=1).astype(np.float32)
+            else:
+                pts = np.zeros((1, 2, 3), np.float32)
+            sc.add_line_segments(f"/scan/{name}/rays", points=pts, colors=_mix(rgb, (255, 255, 255), 0.35),
+                                 thickness=1.0, thickness_units="screen", visible=self.show_rays and len(idx) > 0)
+        # trail
+        tr = snap.trail
+        if len(tr) > TRAIL_MAX:
+            tr = tr[np.linspace(0, len(tr) - 1, TRAIL_MAX).astype(int)]
+        if len(tr) >= 2:
+            p = np.column_stack([tr, np.full(len(tr), 0.02)]).astype(np.float32)
+            sc.add_line_segments("/trail", points=np.stack([p[:-1], p[1:]], axis=1), colors=MIX_RGB,
+                                 thickness=3.0, thickness_units="screen")
+        else:
+            sc.add_line_segments("/trail", points=np.zeros((1, 2, 3), np.float32), colors=MIX_RGB, visible=False)
+        # commanded velocity (world frame) and rotation: from the control record
+        c = snap.control
+        heading = syaw + c.phi_out_rad
+        length = 2.0 * c.v  # the distance covered in 2 s
+        if length > 1e-3:
+            a = np.array([[[x, y, TOP_Z], [x + length * math.cos(heading), y + length * math.sin(heading), TOP_Z]]],
+                         dtype=np.float32)
+            sc.add_arrows("/command/velocity", points=a, colors=MIX_RGB, shaft_radius=0.025, head_radius=0.06,
+                          head_length=0.12)
+        else:
+            sc.add_arrows("/command/velocity", points=np.zeros((1, 2, 3), np.float32) + [[[x, y, TOP_Z]]],
+                          colors=MIX_RGB, visible=False)
+        # rotation: an arc from the present front to the chosen orientation ψ_ori, and a ball at its end
+        psi = c.psi_ori_rad
+        n = max(2, int(abs(psi) / math.radians(5)) + 2)
+        th = yaw + np.linspace(0.0, psi, n)
+        r = 0.55
+        arc = np.column_stack([x + r * np.cos(th), y + r * np.sin(th), np.full(n, TOP_Z)]).astype(np.float32)
+        sc.add_line_segments("/command/rotation", points=np.stack([arc[:-1], arc[1:]], axis=1), colors=H_RGB,
+                             thickness=4.0, thickness_units="screen", visible=abs(c.omega) > 1e-6 or abs(psi) > 1e-6)
+        sc.add_icosphere("/command/orientation", radius=0.05, color=H_RGB, position=tuple(arc[-1]))

@@ -1,0 +1,21 @@
+# Family shelf (overhang): 2.30 m corridor, a shelf board at 0.30-0.50 m reaches 0.85 m out of the left wall (free floor below); the board is between the sensor heights: invisible, the body hits it.
+# Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
+expect: collided
+name: "shelf board between the sensor heights: collides"
+description: "2.30 m corridor, a shelf board at 0.30-0.50 m reaches 0.85 m out of the left wall (free floor below); the board is between the sensor heights: invisible, the body hits it"
+robot:
+  start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
+  goal: {x: 6.0, y: 0.0}
+  body: {radius: 0.3, height: 1.2}
+  arms: {angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}
+  baggage: {length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}
+  limits: {v_max: 0.5, v_min: 0.0, omega_max: 1.0, omega_min: 0.0}
+sensors:
+  - {name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+  - {name: arms, height: 0.6, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+controller: {model: by_height, d_s: 0.2, d_r: 0.2}
+sim: {dt: 0.05, max_time: 40.0, goal_tolerance: 0.1, seed: 0}
+obstacles:
+  - {name: wall_left, box: [9.0, 0.1, 1.5], x: 3.0, y: 1.2}
+  - {name: wall_right, box: [9.0, 0.1, 1.5], x: 3.0, y: -1.2}
+  - {name: shelf_board, box: [1.2, 0.85, 0.2], x: 3.0, y: 0.725, z_min: 0.3}
