@@ -69,6 +69,12 @@ def build_parser() -> argparse.ArgumentParser:
     srv.add_argument("--host", default="127.0.0.1")
     srv.add_argument("--port", type=int, default=8080)
     srv.set_defaults(func=cmd_serve)
+    # batch evaluation (issue 5): playground generate | sweep | report
+    from .batch import generate as _generate, report as _report, sweep as _sweep
+
+    _generate.add_parser(sub)
+    _sweep.add_parser(sub)
+    _report.add_parser(sub)
     return ap
 
 

@@ -98,6 +98,7 @@ class Controller:
     def reset(self) -> None:
         self._memory = PointMemory(self.p.memory_s, self.step_rad)
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
+        self._travel_yaw: float | None = None  # world direction of the previous step's travel
         self._turn_side: float | None = None  # +1: front turned left of the goal, -1: right, for this turn
 
     # -----------------------------------------------------------------------------------------
@@ -122,7 +123,10 @@ class Controller:
         mu_o = mu_o_h.min(axis=0)  # eq. (3)
         mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
         mu_mix = np.minimum(mu_g, mu_o)
-        phi_out, v, _ = fpm.defuzzify_translation(mu_mix, phi, phi_g, lim.v_max, lim.v_min)
+        prev = None if self._travel_yaw is None else float(fpm.wrap(self._travel_yaw - yaw_rad))
+        phi_out, v, _ = fpm.defuzzify_translation(mu_mix, phi, phi_g, lim.v_max, lim.v_min, p.travel_tie_tolerance,
+                                                  prev)
+        self._travel_yaw = yaw_rad + phi_out if v > 0 else None
 
         # --- rotation: L_a, L_r, eq. (5), eq. (6) per height (footprint: one group for all scans)
         if p.model == "footprint":
@@ -150,7 +154,13 @@ class Controller:
         rmu_g = fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
         rmu_mix = np.minimum(rmu_g, rmu_o)
         h = fpm.orientation_score(rmu_mix, p.zeta_rad)
-        k = self._choose_orientation(h, phi_g, need_g, la_g, lr_g, sides, yaw_rad)
+        if need_g.any() and not rmu_o.any():
+            # no orientation keeps d_s (an obstacle right on the path): rotation cannot help, hold the
+            # orientation and let the translational PMF find the way round
+            self._target_yaw = None
+            k = int(np.argmin(np.abs(phi)))
+        else:
+            k = self._choose_orientation(h, phi_g, need_g, la_g, lr_g, sides, yaw_rad)
         psi_ori = float(phi[k])
         omega0 = fpm.angular_speed(psi_ori, lim.omega_max, lim.omega_min, self.step_rad)
 

@@ -168,11 +168,17 @@ def integrate(pmfs: list[np.ndarray]) -> np.ndarray:
 
 
 def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad: float, v_max: float,
-                          v_min: float) -> tuple[float, float, int]:
-    """φ_out = argmax tμ_mix (ties: closest to φ_g) and eq. (4) v_out = tμ_mix(φ_out)(v_max − v_min) + v_min."""
+                          v_min: float, tie_tolerance: float = 0.0,
+                          phi_prev_rad: float | None = None) -> tuple[float, float, int]:
+    """φ_out = argmax tμ_mix and eq. (4) v_out = tμ_mix(φ_out)(v_max − v_min) + v_min.
+
+    Ties — grades within ``tie_tolerance`` (relative) of the best — go to the direction closest to the
+    previous step's ``phi_prev_rad`` when given (no chatter between two equal ways round an obstacle),
+    else to the one closest to φ_g (SPEC §5)."""
     best = mu_mix.max()
-    cand = np.flatnonzero(mu_mix >= best - 1e-12)
-    k = int(cand[np.argmin(np.abs(wrap(phi_rad[cand] - phi_goal_rad)))])
+    cand = np.flatnonzero(mu_mix >= best * (1.0 - tie_tolerance) - 1e-12)
+    ref = phi_goal_rad if phi_prev_rad is None else phi_prev_rad
+    k = int(cand[np.argmin(np.abs(wrap(phi_rad[cand] - ref)))])
     return float(phi_rad[k]), float(mu_mix[k] * (v_max - v_min) + v_min), k
 
 

@@ -125,7 +125,8 @@ class ControllerParams:
     rot_goal: str = "goal"  # rμ_g peaked at the goal direction, or at φ_out ("travel")
     turn_horizon_s: float = 0.5
     turn_clearance_m: float | None = None  # None: d_s
-    tie_tolerance: float = 0.05
+    tie_tolerance: float = 0.05  # near-ties of h(ψ), relative
+    travel_tie_tolerance: float = 0.01  # near-ties of tμ_mix, relative
     memory_s: float = 2.0  # keep what left the field of view this long (0: the paper's purely reactive FPM)
 
 
@@ -264,12 +265,21 @@ def _value(kind: str, v: Any, path: str, ctx: _Ctx, node: Any, key: Any) -> Any:
 
 
 def _show(v: Any) -> str:
+    """A value as the user wrote it: ``str 'abc'``, ``int 5``, ``a list`` (never ruamel's own type names)."""
     if v is None:
         return "nothing (null)"
     if isinstance(v, dict):
         return "a mapping"
     if isinstance(v, list):
         return "a list"
+    if isinstance(v, bool):
+        return f"bool {'true' if v else 'false'}"
+    if isinstance(v, str):
+        return f"str {str(v)!r}"
+    if isinstance(v, int):
+        return f"int {int(v)}"
+    if isinstance(v, float):
+        return f"float {float(v)!r}"
     return f"{type(v).__name__} {v!r}"
 
 
@@ -374,6 +384,7 @@ _CONTROLLER = {
     "turn_horizon": F("number", 0.5, non_negative),
     "turn_clearance": F("number", None, non_negative),
     "tie_tolerance": F("number", 0.05, in_range(0.0, 1.0)),
+    "travel_tie_tolerance": F("number", 0.01, in_range(0.0, 1.0)),
     "memory": F("number", 2.0, in_range(0.0, 60.0)),
 }
 _SIM = {
@@ -582,6 +593,7 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
         zeta_rad=math.radians(c["zeta_deg"]), influence=c["influence"], lookahead=c["lookahead"],
         grid_rad=math.radians(c["grid_deg"]), rot_goal=c["rot_goal"], turn_horizon_s=c["turn_horizon"],
         turn_clearance_m=c["turn_clearance"], tie_tolerance=c["tie_tolerance"], memory_s=c["memory"],
+        travel_tie_tolerance=c["travel_tie_tolerance"],
     )
     sim = SimParams(**_section(raw.get("sim"), "sim", _SIM, ctx, raw, "sim"))
     obstacles = _obstacles(raw["obstacles"], ctx, raw, base_dir)

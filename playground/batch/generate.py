@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import random
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -142,7 +142,9 @@ def _scalar(v: Any) -> str:
 
 
 def scene_text(data: dict[str, Any], comment: str = "") -> str:
-    lines = [f"# {c}".rstrip() for c in comment.strip().splitlines()] if comment.strip() else []
+    lines = []
+    for c in comment.strip().splitlines():
+        lines += [f"# {w}" for w in textwrap.wrap(c, 108)] or ["#"]
     for key, val in data.items():
         if isinstance(val, dict) and key == "robot":
             lines.append(f"{key}:")
@@ -270,6 +272,28 @@ def low_boxes(width: float, low_gap: float, box_h: float = 0.35, robot: str = "l
     return SceneDraft("low", base_scene(nm, desc, expect, robot, length, obstacles),
                       f"Family low: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model. The footprint model "
                       "treats the boxes as tall and needs the baggage to fit too.")
+
+
+def low_slalom(width: float = 2.6, gap_w: float = 1.7, count: int = 3, box_h: float = 0.3, robot: str = "long",
+               length: float = 7.0, first: float = 2.0, spacing: float = 1.6,
+               name: str | None = None) -> SceneDraft:
+    """Low boxes on alternating walls, each leaving ``gap_w`` at the floor. Under the arms: the by_height
+    model passes without turning if the body fits; the footprint model takes them for tall obstacles and
+    turns at each one where ``gap_w`` < 1.8 m."""
+    across = width - gap_w
+    obstacles = corridor_walls(width, -1.5, length + 1.5)
+    for i in range(count):
+        sign = 1.0 if i % 2 == 0 else -1.0
+        obstacles.append(box(f"low_{i + 1}", 0.5, across, box_h, first + i * spacing, sign * (width / 2 - across / 2)))
+    ok = gap_w >= 0.5 + 0.6 + 0.2 + 0.05
+    expect = "reached" if ok else "not_reached"
+    how = "below the arms: the body weaves through without a turn" if ok else "too narrow for the body"
+    nm = name or f"low slalom {gap_w:.2f} m"
+    desc = (f"{width:.2f} m corridor, {count} boxes {box_h:.2f} m tall on alternating walls leave {gap_w:.2f} m "
+            f"at the floor; {how}")
+    return SceneDraft("low", base_scene(nm, desc, expect, robot, length, obstacles),
+                      f"Family low (slalom): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model. The footprint "
+                      "model takes the boxes for tall ones and turns at each.")
 
 
 def shelf(width: float, reach: float, side: str = "left", z_min: float = 0.45, board: float = 0.35,
@@ -405,7 +429,8 @@ def draw_gap(rng: random.Random) -> SceneDraft:
     else:
         g = _pick(rng, (1.45, 1.7), (0.7, 0.9))
     g = min(g, width - 0.3)
-    return gap(width, g, rng.choice(("left", "right")), 0.8 if tall else 0.35, robot, at=round(rng.uniform(2.0, 3.5), 2))
+    side = rng.choice(("left", "right"))
+    return gap(width, g, side, 0.8 if tall else 0.35, robot, at=round(rng.uniform(2.0, 3.5), 2))
 
 
 def draw_narrow(rng: random.Random) -> SceneDraft:
@@ -426,8 +451,12 @@ def draw_door(rng: random.Random) -> SceneDraft:
 
 def draw_low(rng: random.Random) -> SceneDraft:
     width = round(rng.uniform(2.4, 3.0), 2)
-    g = _pick(rng, (1.15, 1.45), (0.7, 0.9))
-    return low_boxes(width, g, rng.choice((0.25, 0.3, 0.35, 0.4)), rng.choice(("long", "short")))
+    if rng.random() < 0.5:
+        g = _pick(rng, (1.15, 1.45), (0.7, 0.9))
+        return low_boxes(width, g, rng.choice((0.25, 0.3, 0.35, 0.4)), rng.choice(("long", "short")))
+    g = _pick(rng, (1.45, 1.75), (0.8, 1.0))
+    return low_slalom(width, min(g, width - 0.5), rng.randint(2, 4), rng.choice((0.25, 0.3, 0.4)),
+                      rng.choice(("long", "short")), spacing=round(rng.uniform(1.4, 2.0), 2))
 
 
 def draw_shelf(rng: random.Random) -> SceneDraft:
@@ -525,6 +554,8 @@ def suite_drafts() -> list[tuple[str, SceneDraft]]:
         ("door_100.yaml", door(2.6, 1.00, 0.0, name="door 1.00 m (too narrow)")),
         # mixed heights: low boxes under the arms
         ("low_boxes_120.yaml", low_boxes(2.6, 1.20, 0.35, name="low boxes, 1.20 m at the floor")),
+        ("low_boxes_140.yaml", low_boxes(2.6, 1.40, 0.4, name="low boxes, 1.40 m at the floor (no turn)")),
+        ("low_slalom_170.yaml", low_slalom(2.6, 1.70, 3, name="low slalom, 1.70 m gaps")),
         ("low_boxes_090.yaml", low_boxes(2.6, 0.90, 0.35, name="low boxes, 0.90 m at the floor (too narrow)")),
         # overhangs
         ("shelf_085_left.yaml", shelf(2.3, 0.85, "left", name="shelf 0.85 m out of the left wall (turn)")),

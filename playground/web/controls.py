@@ -211,9 +211,13 @@ class Controls:
         self.plots["translational"].data = P.translational_data(rec)
         self.plots["rotational"].data = P.rotational_data(rec, snap.scene.controller.zeta_rad)
         self.plots["yaw"].data = P.yaw_data(list(snap.yaw_t), list(snap.yaw), list(snap.bearing))
-        self.readout.content = P.readout_markdown(rec, [s.name for s in snap.scene.sensors])
-        self.status.content = P.status_markdown(snap.status, snap.t_s, snap.clearance_m, snap.min_clearance_m,
+        text = P.readout_markdown(rec, [s.name for s in snap.scene.sensors])
+        if text != self.readout.content:  # unchanged text: send nothing
+            self.readout.content = text
+        status = P.status_markdown(snap.status, snap.t_s, snap.clearance_m, snap.min_clearance_m,
                                                 snap.nearest_part, snap.nearest_obstacle, snap.playing, snap.speed)
+        if status != self.status.content:
+            self.status.content = status
         if speed_label(snap.speed) != self.speed.value:
             self._syncing = True
             try:

@@ -74,7 +74,7 @@ class Scene3D:
         self._static: list = []
         self._robot = None
         self._circles = None
-        self._dyn: dict[str, object] = {}
+        self._ball = None
         self.show_circles = True
         self.show_rays = True
         self.geometry_version = -1
@@ -105,18 +105,18 @@ class Scene3D:
         w, h = max(xs) - min(xs) + 4, max(ys) - min(ys) + 4
         if self.scene_version != snap.scene_version:
             # from behind the start, to its right, looking at the middle of the way to the goal
-            mx, my = (st.x_m + gx) / 2, (st.y_m + gy) / 2
             d = max(4.0, math.hypot(gx - st.x_m, gy - st.y_m))
             ux, uy = (gx - st.x_m) / d, (gy - st.y_m) / d
-            pos = (mx - 0.45 * d * ux + 0.7 * d * uy, my - 0.45 * d * uy - 0.7 * d * ux, 0.8 * d)
+            lx, ly = st.x_m + 0.62 * d * ux, st.y_m + 0.62 * d * uy  # the panels cover the canvas' sides
+            pos = (lx - 0.5 * d * ux + 0.7 * d * uy, ly - 0.5 * d * uy - 0.7 * d * ux, 0.75 * d)
             self.server.initial_camera.position = pos
-            self.server.initial_camera.look_at = (mx - 0.05 * d * ux, my - 0.05 * d * uy, 0.0)
+            self.server.initial_camera.look_at = (lx, ly, 0.0)
             for client in self.server.get_clients().values():
                 client.camera.position = self.server.initial_camera.position
                 client.camera.look_at = self.server.initial_camera.look_at
         add(sc.add_grid("/world/floor", width=math.ceil(w), height=math.ceil(h), position=(cx, cy, 0.0),
                         cell_size=0.5, section_size=1.0, plane_color=(245, 245, 240), plane_opacity=1.0,
-                        shadow_opacity=0.2))
+                        shadow_opacity=0.0))
         n_s = len(scene.sensors)
         reach = obstacle_reach(sim)
         for solid, spec, r in zip(sim.world.solids, scene.obstacles, reach):
@@ -126,12 +126,12 @@ class Scene3D:
             name = f"/world/obstacles/{spec.name}"
             if isinstance(solid, BoxSolid):
                 sx, sy, sz = spec.box
-                add(sc.add_box(name, color=rgb, dimensions=(sx, sy, sz), opacity=op,
-                               position=(spec.x_m, spec.y_m, spec.z_min_m + sz / 2), wxyz=yaw_wxyz(spec.yaw_rad)))
+                add(sc.add_box(name, color=rgb, dimensions=(sx, sy, sz), opacity=op, cast_shadow=False,
+                               receive_shadow=False, position=(spec.x_m, spec.y_m, spec.z_min_m + sz / 2), wxyz=yaw_wxyz(spec.yaw_rad)))
             elif isinstance(solid, MeshSolid):
                 add(sc.add_mesh_simple(name, vertices=np.asarray(solid.mesh.vertices, dtype=np.float32),
                                        faces=np.asarray(solid.mesh.faces, dtype=np.uint32), color=rgb, opacity=op,
-                                       flat_shading=True))
+                                       flat_shading=True, cast_shadow=False, receive_shadow=False))
             if not wall:
                 seen = ", ".join(scene.sensors[i].name for i in r) or "NO sensor (invisible)"
                 add(sc.add_label(f"/world/labels/{spec.name}",
@@ -149,8 +149,10 @@ class Scene3D:
                                      colors=sensor_rgb(i), thickness=3.0, thickness_units="screen"))
         # goal
         add(sc.add_cylinder("/world/goal/disc", radius=max(scene.sim.goal_tolerance, 0.08), height=0.02,
-                            color=GOAL_RGB, position=(gx, gy, 0.01)))
-        add(sc.add_cylinder("/world/goal/pole", radius=0.02, height=1.4, color=GOAL_RGB, position=(gx, gy, 0.7)))
+                            color=GOAL_RGB, position=(gx, gy, 0.01), cast_shadow=False,
+                            receive_shadow=False))
+        add(sc.add_cylinder("/world/goal/pole", radius=0.02, height=1.4, color=GOAL_RGB, position=(gx, gy, 0.7),
+                            cast_shadow=False, receive_shadow=False))
         add(sc.add_label("/world/goal/label", "goal", position=(gx, gy, 1.5)))
         self._build_robot(snap)
         self.geometry_version = snap.geometry_version
@@ -174,13 +176,16 @@ class Scene3D:
             if part.name == "body":
                 r = float(shapely.minimum_bounding_radius(part.shape))
                 add(sc.add_cylinder(name, radius=r, height=part.z_max_m - part.z_min_m, color=rgb,
-                                    position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2), opacity=0.95))
+                                    position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2), opacity=0.95,
+                                    cast_shadow=False, receive_shadow=False))
                 # the front: a small block on top of the body
                 add(sc.add_box("/robot/parts/front", color=(40, 40, 40), dimensions=(0.16, 0.06, 0.04),
-                               position=(r - 0.08, 0.0, part.z_max_m + 0.02)))
+                               position=(r - 0.08, 0.0, part.z_max_m + 0.02), cast_shadow=False,
+                               receive_shadow=False))
             else:
                 v, f = prism(part.shape, part.z_min_m, part.z_max_m)
-                add(sc.add_mesh_simple(name, vertices=v, faces=f, color=rgb, flat_shading=True))
+                add(sc.add_mesh_simple(name, vertices=v, faces=f, color=rgb, flat_shading=True, cast_shadow=False,
+                                       receive_shadow=False))
         # the model the controller uses at each sensor height (mode-dependent), as translucent cylinders
         self._circles = sc.add_frame("/robot/circles", show_axes=False, visible=self.show_circles)
         for i, (circ, sensor) in enumerate(zip(sim.controller.circles_h, snap.scene.sensors)):
@@ -256,4 +261,8 @@ class Scene3D:
         arc = np.column_stack([x + r * np.cos(th), y + r * np.sin(th), np.full(n, TOP_Z)]).astype(np.float32)
         sc.add_line_segments("/command/rotation", points=np.stack([arc[:-1], arc[1:]], axis=1), colors=H_RGB,
                              thickness=4.0, thickness_units="screen", visible=abs(c.omega) > 1e-6 or abs(psi) > 1e-6)
-        sc.add_icosphere("/command/orientation", radius=0.05, color=H_RGB, position=tuple(arc[-1]))
+        if self._ball is None:
+            self._ball = sc.add_icosphere("/command/orientation", radius=0.05, color=H_RGB, cast_shadow=False,
+                                          receive_shadow=False, position=tuple(arc[-1]))
+        else:
+            self._ball.position = tuple(float(v) for v in arc[-1])

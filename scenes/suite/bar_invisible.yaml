@@ -1,4 +1,5 @@
-# Family invisible: a bar across the corridor at 0.32-0.48 m, between the sensor heights: invisible, the body hits it.
+# Family invisible: a bar across the corridor at 0.32-0.48 m, between the sensor heights: invisible, the body
+# hits it.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: collided
 name: "bar between the sensor heights: collides"

@@ -1,4 +1,5 @@
-# Family clutter: 4.0 m room with 3 boxes (2 low, under the arms); tall ones keep out of a 1.9 m lane to the goal.
+# Family clutter: 4.0 m room with 3 boxes (2 low, under the arms); tall ones keep out of a 1.9 m lane to the
+# goal.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
 name: "clutter A"

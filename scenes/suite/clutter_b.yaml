@@ -1,4 +1,5 @@
-# Family clutter: 4.2 m room with 3 boxes (1 low, under the arms); tall ones keep out of a 2.0 m lane to the goal.
+# Family clutter: 4.2 m room with 3 boxes (1 low, under the arms); tall ones keep out of a 2.0 m lane to the
+# goal.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
 name: "clutter B"

@@ -1,4 +1,5 @@
-# Family dead_end: 2.30 m corridor closed 3.0 m ahead, goal behind the wall: stops in front of the wall (a local method cannot plan around it).
+# Family dead_end: 2.30 m corridor closed 3.0 m ahead, goal behind the wall: stops in front of the wall (a
+# local method cannot plan around it).
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: not_reached
 name: "dead end 3 m ahead"

@@ -1,4 +1,5 @@
-# Family gap: 2.30 m corridor, 0.80 m block on the right wall leaves 1.00 m; too narrow even turned sideways: it must stop without collision.
+# Family gap: 2.30 m corridor, 0.80 m block on the right wall leaves 1.00 m; too narrow even turned sideways:
+# it must stop without collision.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: not_reached
 name: "gap 1.00 m (too narrow)"

@@ -1,4 +1,5 @@
-# Family gap: 2.30 m corridor, 0.35 m block on the left wall leaves 1.45 m; the block is below the arms: the robot passes without a turn.
+# Family gap: 2.30 m corridor, 0.35 m block on the left wall leaves 1.45 m; the block is below the arms: the
+# robot passes without a turn.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
 name: "gap 1.45 m beside a low block (no turn)"

@@ -1,4 +1,5 @@
-# Family gap: 2.60 m corridor, 0.80 m block on the left wall leaves 2.00 m; wide enough to pass facing the goal.
+# Family gap: 2.60 m corridor, 0.80 m block on the left wall leaves 2.00 m; wide enough to pass facing the
+# goal.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
 name: "gap 2.00 m left (no turn)"

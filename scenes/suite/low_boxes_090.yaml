@@ -1,5 +1,7 @@
-# Family low: 2.60 m corridor, 0.35 m tall boxes on both walls leave 0.90 m at the floor; too narrow for the body.
-# Robot: long baggage (1.2 m wide at 0.60 m), by_height model. The footprint model treats the boxes as tall and needs the baggage to fit too.
+# Family low: 2.60 m corridor, 0.35 m tall boxes on both walls leave 0.90 m at the floor; too narrow for the
+# body.
+# Robot: long baggage (1.2 m wide at 0.60 m), by_height model. The footprint model treats the boxes as tall
+# and needs the baggage to fit too.
 expect: not_reached
 name: "low boxes, 0.90 m at the floor (too narrow)"
 description: "2.60 m corridor, 0.35 m tall boxes on both walls leave 0.90 m at the floor; too narrow for the body"

@@ -1,4 +1,5 @@
-# Family table (overhang): a 1.2 x 2.0 m table with its top at 0.82 m across the path; the robot fits under the top; it drives between the legs (1.90 m apart).
+# Family table (overhang): a 1.2 x 2.0 m table with its top at 0.82 m across the path; the robot fits under
+# the top; it drives between the legs (1.90 m apart).
 # Robot: a 0.7 m tall body with long baggage, by_height model.
 expect: reached
 name: "table: low robot drives under"

@@ -1,0 +1,94 @@
+"""Benchmark of the web playground (not a test): real-time factor and panel update rate with one headless
+Chromium tab connected and every panel on.
+
+    python benchmarks/bench_web.py [--seconds 30] [--speed 1] [--scene scenes/paper_situation_c.yaml]
+
+Prints: simulated time / wall time over the window (target >= 0.95 at x1), the server's push rate and the
+rate at which the browser's translational uPlot chart actually received new data (target >= 10 Hz).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from playwright.sync_api import sync_playwright  # noqa: E402
+
+from playground.scene import SCENES_DIR  # noqa: E402
+from playground.web.app import App, free_port  # noqa: E402
+
+ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+        "--disable-sync", "--no-first-run", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+
+COUNTER_JS = """([uuids]) => {
+  window.__benchCounts = {}; window.__benchLast = {};
+  for (const u of uuids) { window.__benchCounts[u] = 0; window.__benchLast[u] = null; }
+  window.__benchTimer = setInterval(() => {
+    const reg = (window.__viserTestpoints || {}).uplots || {};
+    for (const u of uuids) {
+      const t = reg[u]; if (!t) continue;
+      const d = t.chart.data;
+      if (d !== window.__benchLast[u]) { window.__benchCounts[u] += 1; window.__benchLast[u] = d; }
+    }
+  }, 5);
+}"""
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=30.0)
+    ap.add_argument("--speed", type=float, default=1.0)
+    ap.add_argument("--scene", default=str(SCENES_DIR / "paper_situation_c.yaml"))
+    a = ap.parse_args()
+    app = App(a.scene, port=free_port())
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=ARGS)
+            page = browser.new_page(viewport={"width": 1280, "height": 800})
+            page.goto(app.url)
+            page.get_by_text("Play", exact=True).first.wait_for(state="visible", timeout=30000)
+            uuids = [h._impl.uuid for h in app.controls.plots.values()]
+            end = time.time() + 20
+            while time.time() < end and not page.evaluate(
+                    "(us) => us.every(u => ((window.__viserTestpoints || {}).uplots || {})[u])", uuids):
+                time.sleep(0.1)
+            page.evaluate(COUNTER_JS, [uuids])
+            app.reset()
+            app.set_speed(a.speed)
+            pushes0 = app.pushes
+            sim0 = app.play_sim_s
+            t0 = time.perf_counter()
+            app.play()
+            samples = []  # (wall, sim) once a second, for the per-second ratios
+            while time.perf_counter() - t0 < a.seconds and not app.sim.done:
+                time.sleep(1.0)
+                samples.append((time.perf_counter() - t0, app.play_sim_s - sim0))
+            wall = time.perf_counter() - t0
+            sim_s = app.play_sim_s - sim0
+            app.pause()
+            counts = page.evaluate("() => window.__benchCounts")
+            browser.close()
+        pushes = app.pushes - pushes0
+        per_s = [(s1 - s0) / (w1 - w0) for (w0, s0), (w1, s1) in zip([(0.0, 0.0)] + samples[:-1], samples)]
+        print(f"scene: {app.sim.scene.name}, speed x{a.speed:g}, window {wall:.1f} s wall "
+              f"(episode {'ended' if app.sim.done else 'still running'}: {app.sim.status})")
+        print(f"real-time factor (sim time / wall time / speed): {sim_s / wall / a.speed:.3f}  "
+              f"[{sim_s:.2f} s simulated in {wall:.2f} s]; per-second median {statistics.median(per_s) / a.speed:.3f}, "
+              f"min {min(per_s) / a.speed:.3f}")
+        print(f"server panel push rate: {pushes / wall:.1f} Hz ({pushes} pushes)")
+        names = list(app.controls.plots)
+        for name, u in zip(names, uuids):
+            print(f"browser chart updates, {name}: {counts.get(u, 0) / wall:.1f} Hz ({counts.get(u, 0)})")
+        print(f"errors in the push thread: {app.last_error or 'none'}")
+    finally:
+        app.close()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,289 @@
+"""Paper-style figures (PNG): Fig. 6 (top views of situations A–D with robot outlines), Fig. 7 (yaw history
+of B–D) and a heatmap of a sweep (success rate over two swept parameters). matplotlib is an optional extra
+(``pip install 'fpm-playground[batch]'``); the figures are drawn from the core's own episodes and the
+robot's own part footprints (``RobotModel.posed_parts``), nothing is recomputed on the side.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..scene import SCENES_DIR, Scene, load_scene
+
+PAPER = {k: SCENES_DIR / f"paper_situation_{k.lower()}.yaml" for k in "ABCD"}
+PART_COLOURS = {"body": "#1f3b73", "arm_left": "#3c7dd9", "arm_right": "#3c7dd9", "baggage": "#e07b00"}
+
+
+def _mpl():
+    try:
+        import matplotlib
+    except ImportError:
+        raise SystemExit("error: the figures need matplotlib: pip install 'fpm-playground[batch]'") from None
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return matplotlib, plt
+
+
+def _save(fig, path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.png")
+    fig.savefig(tmp, dpi=130, bbox_inches="tight")
+    tmp.replace(path)
+    return path
+
+
+def run_episode(scene: Scene):
+    from ..sim import Simulator
+
+    sim = Simulator(scene)
+    ep = sim.run()
+    return sim, ep
+
+
+def _obstacle_footprints(sim) -> list[tuple[str, Any, float, float]]:
+    """(name, footprint, z_min, z_max) for every obstacle, from the world's own solids."""
+    out = []
+    for s in sim.world.solids:
+        g = s.slab_footprint(s.z_min_m, s.z_max_m)
+        if g is not None and not g.is_empty:
+            out.append((s.name, g, s.z_min_m, s.z_max_m))
+    return out
+
+
+def _fill(ax, geom, **kw) -> None:
+    for poly in getattr(geom, "geoms", [geom]):
+        if poly.geom_type != "Polygon":
+            continue
+        x, y = poly.exterior.xy
+        ax.fill(x, y, **kw)
+
+
+def _outline(ax, geom, **kw) -> None:
+    for poly in getattr(geom, "geoms", [geom]):
+        if poly.geom_type != "Polygon":
+            continue
+        x, y = poly.exterior.xy
+        ax.plot(x, y, **kw)
+
+
+def draw_top_view(ax, sim, ep, norm, cmap, every_s: float = 2.0, title: str | None = None) -> None:
+    """Obstacles coloured by their height (overhangs hatched, with their z-range), the trajectory, and the
+    robot's parts at intervals."""
+    for name, g, z0, z1 in _obstacle_footprints(sim):
+        colour = cmap(norm(z1))
+        _fill(ax, g, facecolor=colour, edgecolor="0.25", linewidth=0.6, hatch="///" if z0 > 0 else None,
+              alpha=0.9, zorder=1)
+        if not name.startswith("wall") and not name.startswith("leg"):
+            c = g.centroid
+            label = f"{z1:.2f} m" if z0 <= 0 else f"{z0:.2f}-{z1:.2f} m"
+            ax.annotate(label, (c.x, c.y), ha="center", va="center", fontsize=7, zorder=5,
+                        bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.75))
+    traj = ep.trajectory
+    dt = sim.scene.sim.dt
+    step = max(1, int(round(every_s / dt)))
+    idx = list(range(0, len(traj), step))
+    if idx[-1] != len(traj) - 1:
+        idx.append(len(traj) - 1)
+    names = [p.name for p in sim.robot.parts]
+    for i in idx:
+        pose = tuple(traj[i, 1:4])
+        last = i == len(traj) - 1
+        for name, poly in zip(names, sim.robot.posed_parts(pose)):
+            _outline(ax, poly, color=PART_COLOURS.get(name, "k"), linewidth=1.2 if last else 0.8,
+                     alpha=1.0 if last else 0.6, zorder=3)
+        # the robot's front
+        x, y, yaw = pose
+        ax.plot([x, x + 0.25 * math.cos(yaw)], [y, y + 0.25 * math.sin(yaw)], color="k", linewidth=0.8, zorder=4)
+    ax.plot(traj[:, 1], traj[:, 2], color="#c0392b", linewidth=1.4, zorder=4, label="trajectory")
+    st = sim.scene.robot.start
+    gx, gy = sim.scene.robot.goal
+    ax.plot([st.x_m], [st.y_m], "o", color="#2e7d32", markersize=5, zorder=6)
+    ax.plot([gx], [gy], "*", color="#2e7d32", markersize=12, zorder=6)
+    ax.set_aspect("equal")
+    ax.grid(True, linewidth=0.3, alpha=0.5)
+    if title:
+        ax.set_title(title, fontsize=10, loc="left")
+
+
+def _outcome_text(m: dict) -> str:
+    if m["reached"]:
+        return f"reached the goal in {m['time_s']:.1f} s, total |dyaw| {m['total_abs_dyaw_deg']:.0f} deg"
+    if m["collided"]:
+        return f"COLLIDED with {m['collided_with']} at {m['time_s']:.1f} s"
+    return f"did not reach the goal ({m['time_s']:.0f} s), no collision"
+
+
+def fig6(out_dir: Path, scenes: dict[str, Path] | None = None, every_s: float = 2.0) -> Path:
+    """Top views of situations A–D: obstacles by height, trajectories and robot outlines at intervals."""
+    matplotlib, plt = _mpl()
+    scenes = scenes or PAPER
+    runs = {k: run_episode(load_scene(p)) for k, p in scenes.items()}
+    zmax = max(s.z_max_m for sim, _ in runs.values() for s in sim.world.solids)
+    norm = matplotlib.colors.Normalize(0.0, zmax)
+    cmap = matplotlib.colormaps["viridis"]
+    fig, axes = plt.subplots(len(runs), 1, figsize=(11, 2.1 * len(runs) + 0.9), sharex=True, squeeze=False,
+                             layout="constrained")
+    for ax, (k, (sim, ep)) in zip(axes[:, 0], runs.items()):
+        sc = sim.scene
+        draw_top_view(ax, sim, ep, norm, cmap, every_s,
+                      f"({k.lower()}) {sc.name}: model {sc.controller.model} — {_outcome_text(ep.metrics())}")
+        ax.set_ylabel("y (m)")
+        ax.set_ylim(-1.5, 1.5)
+    axes[-1, 0].set_xlabel("x (m)")
+    sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
+    cb = fig.colorbar(sm, ax=axes[:, 0].tolist(), orientation="horizontal", fraction=0.04, pad=0.01, aspect=60,
+                      shrink=0.6)
+    cb.set_label("obstacle height (m): the colour of a solid is its top; hatched: an overhang (z_min > 0)")
+    fig.suptitle(f"Fig. 6 — trajectories (red) and the robot's parts every {every_s:g} s: body dark blue, arms "
+                 "light blue, baggage orange, front as a black tick", fontsize=10, x=0.01, ha="left")
+    path = _save(fig, out_dir / "fig6_trajectories.png")
+    plt.close(fig)
+    return path
+
+
+def fig7(out_dir: Path, scenes: dict[str, Path] | None = None) -> Path:
+    """Yaw history of situations B–D: against time (as in the paper) and against x with the obstacles."""
+    matplotlib, plt = _mpl()
+    scenes = scenes or {k: PAPER[k] for k in "BCD"}
+    colours = {"B": "#c0392b", "C": "#1f77b4", "D": "#2ca02c"}
+    styles = {"B": dict(linewidth=3.2, alpha=0.75, zorder=2), "C": dict(linewidth=1.5, linestyle="--", zorder=3),
+              "D": dict(linewidth=1.5, zorder=3)}
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.2))
+    obstacles = None
+    for k, p in scenes.items():
+        sim, ep = run_episode(load_scene(p))
+        traj = ep.trajectory
+        yaw = np.degrees(np.unwrap(traj[:, 3]))
+        label = f"{k}: {sim.scene.controller.model}, {sim.scene.name}"
+        st = styles.get(k, dict(linewidth=1.5))
+        a1.plot(traj[:, 0], yaw, color=colours.get(k), label=label, **st)
+        a2.plot(traj[:, 1], yaw, color=colours.get(k), label=label, **st)
+        if obstacles is None:
+            obstacles = [(s.name, s.slab_footprint(s.z_min_m, s.z_max_m), s.z_max_m) for s in sim.world.solids
+                         if not s.name.startswith("wall")]
+    for name, g, z1 in obstacles or []:
+        x0, _, x1, _ = g.bounds
+        a2.axvspan(x0, x1, color="0.85", zorder=0)
+        a2.annotate(f"{name}\n{z1:.2f} m tall", ((x0 + x1) / 2, 0.98), xycoords=("data", "axes fraction"),
+                    ha="center", va="top", fontsize=8)
+    a1.set_xlabel("time (s)")
+    a2.set_xlabel("x (m)")
+    for a in (a1, a2):
+        a.set_ylabel("yaw (deg)")
+        a.axhline(0.0, color="0.4", linewidth=0.6)
+        a.grid(True, linewidth=0.3, alpha=0.5)
+    a1.legend(fontsize=8, loc="lower right")
+    a1.set_title("Fig. 7 — time history of the yaw angle in situations B-D", fontsize=10, loc="left")
+    a2.set_title("the same against x: B turns at both obstacles, C at obstacle 1 only, D never", fontsize=10,
+                 loc="left")
+    fig.tight_layout()
+    path = _save(fig, out_dir / "fig7_yaw.png")
+    plt.close(fig)
+    return path
+
+
+def _sort_key(v: str) -> tuple:
+    try:
+        return (0, float(v), "")
+    except ValueError:
+        return (1, 0.0, v)
+
+
+def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "success_rate",
+            name: str | None = None) -> Path:
+    """A sweep's ``value`` (success_rate, mean_rotation_deg, mean_time_s, collision_rate) over two swept
+    fields, averaged over everything else in the CSV (scenes, seeds, other fields)."""
+    from .sweep import group_value, read_rows
+
+    matplotlib, plt = _mpl()
+    rows = read_rows(csv_path)
+    if not rows:
+        raise SystemExit(f"error: {csv_path}: no rows")
+    cells: dict[tuple[str, str], list] = defaultdict(list)
+    for r in rows:
+        cells[(group_value(r, x), group_value(r, y))].append(r)
+    xs = sorted({k[0] for k in cells}, key=_sort_key)
+    ys = sorted({k[1] for k in cells}, key=_sort_key)
+
+    def val(rs: list) -> float:
+        if value == "success_rate":
+            return sum(1 for r in rs if r["reached"]) / len(rs)
+        if value == "collision_rate":
+            return sum(1 for r in rs if r["collided"]) / len(rs)
+        if value == "mean_rotation_deg":
+            return float(np.mean([r["total_abs_dyaw_deg"] for r in rs]))
+        if value == "mean_time_s":
+            t = [r["time_s"] for r in rs if r["reached"]]
+            return float(np.mean(t)) if t else math.nan
+        raise SystemExit(f"error: unknown --value {value!r} (success_rate, collision_rate, mean_rotation_deg, "
+                         "mean_time_s)")
+
+    grid = np.full((len(ys), len(xs)), np.nan)
+    counts = np.zeros((len(ys), len(xs)), dtype=int)
+    for (xv, yv), rs in cells.items():
+        grid[ys.index(yv), xs.index(xv)] = val(rs)
+        counts[ys.index(yv), xs.index(xv)] = len(rs)
+    rate = value.endswith("_rate")
+    fig, ax = plt.subplots(figsize=(1.3 * len(xs) + 2.5, 0.8 * len(ys) + 1.8))
+    im = ax.imshow(grid, cmap="RdYlGn" if value == "success_rate" else "viridis", origin="lower", aspect="auto",
+                   vmin=0 if rate else None, vmax=1 if rate else None)
+    for i in range(len(ys)):
+        for j in range(len(xs)):
+            if not math.isnan(grid[i, j]):
+                txt = f"{100 * grid[i, j]:.0f}%" if rate else f"{grid[i, j]:.1f}"
+                ax.text(j, i, f"{txt}\nn={counts[i, j]}", ha="center", va="center", fontsize=8,
+                        color="black")
+    ax.set_xticks(range(len(xs)), xs)
+    ax.set_yticks(range(len(ys)), ys)
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    cb = fig.colorbar(im, ax=ax)
+    cb.set_label(value.replace("_", " "))
+    ax.set_title(f"{value.replace('_', ' ')} over {x} and {y} ({len(rows)} episodes, {Path(csv_path).name})",
+                 fontsize=9, loc="left")
+    fig.tight_layout()
+    fname = name or f"heatmap_{value}_{x.split('.')[-1]}_{y.split('.')[-1]}.png"
+    path = _save(fig, out_dir / fname)
+    plt.close(fig)
+    return path
+
+
+# ----------------------------------------------------------------------------------------------
+# CLI: playground report
+
+
+def add_parser(sub: Any) -> None:
+    rp = sub.add_parser("report", help="write the paper's Fig. 6 and Fig. 7 (and a sweep heatmap) as PNG",
+                        description="Example: playground report --sweep results.csv --x controller.d_s "
+                        "--y controller.d_r")
+    rp.add_argument("--out", default="docs/figures", help="output folder (default: docs/figures)")
+    rp.add_argument("--sweep", help="a sweep CSV: also draw a heatmap over --x and --y")
+    rp.add_argument("--x", help="swept field on the heatmap's x axis (e.g. controller.d_s)")
+    rp.add_argument("--y", help="swept field on the heatmap's y axis (e.g. controller.model)")
+    rp.add_argument("--value", default="success_rate",
+                    help="heatmap value: success_rate (default), collision_rate, mean_rotation_deg, mean_time_s")
+    rp.add_argument("--no-paper", action="store_true", help="skip Fig. 6 and Fig. 7")
+    rp.add_argument("--every", type=float, default=2.0, help="seconds between robot outlines in Fig. 6")
+    rp.set_defaults(func=cmd_report)
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    written = []
+    if not args.no_paper:
+        written += [fig6(out, every_s=args.every), fig7(out)]
+    if args.sweep:
+        if not (args.x and args.y):
+            raise SystemExit("error: --sweep needs --x FIELD and --y FIELD")
+        written.append(heatmap(args.sweep, args.x, args.y, out, args.value))
+    for p in written:
+        print(f"wrote {p}")
+    return 0

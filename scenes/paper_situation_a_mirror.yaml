@@ -1,0 +1,29 @@
+# Mirror image (y -> -y) of paper_situation_a.yaml, written by playground.transforms.mirror_mapping;
+# tests check it stays the exact mirror and that the robot's trajectory mirrors too.
+# Paper situation A (Fig. 6a): the robot is one circle that encloses it whole, translation only.
+# Regarded as one circle 1.2 m or more across, it does not fit the 1.45 m gap beside obstacle 1 with d_s on
+# both sides, so it never reaches the goal; it must not collide either.
+expect: not_reached
+name: Paper situation A (mirror)
+description: one-circle model — cannot pass the 1.45 m gap (1.45 < 1.2 + 2 d_s), stops without collision
+robot:
+  start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
+  goal: {x: 10.0, y: 0.0}
+  body: {radius: 0.3, height: 1.2}
+  arms: {angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}
+  baggage: {length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}
+  limits: {v_max: 0.5, v_min: 0.0, omega_max: 1.0, omega_min: 0.0}
+sensors:
+  - {name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+  - {name: arms, height: 0.60, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+controller: {model: circle, d_s: 0.2, d_r: 0.2, eta: 0.3, epsilon: 0.5, zeta_deg: 10, influence: 2.0, lookahead: 2.0, 
+    grid_deg: 1.0}
+sim: {dt: 0.05, max_time: 90.0, goal_tolerance: 0.1, seed: 0}
+obstacles:
+  # the passage: 2.3 m between the walls' inner faces (y = ±1.15)
+  - {name: wall_left, box: [14.0, 0.1, 1.5], x: 5.0, y: -1.2}
+  - {name: wall_right, box: [14.0, 0.1, 1.5], x: 5.0, y: 1.2}
+  # 0.25 m off the right wall: the gap beside it is 1.45 m at both sensor heights
+  - {name: obstacle_1, box: [0.5, 0.6, 0.8], x: 3.0, y: 0.6}
+  # 0.25 m off the left wall, 0.4 m tall: below the arms' LRF
+  - {name: obstacle_2, box: [0.5, 0.6, 0.4], x: 6.5, y: -0.6}

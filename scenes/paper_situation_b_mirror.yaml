@@ -1,0 +1,29 @@
+# Mirror image (y -> -y) of paper_situation_b.yaml, written by playground.transforms.mirror_mapping;
+# tests check it stays the exact mirror and that the robot's trajectory mirrors too.
+# Paper situation B (Fig. 6b, Fig. 7): multi-circle model, but no evaluation by heights.
+# All circles of the model are checked against the union of both scans, as if every obstacle were as tall
+# as the robot: it turns at obstacle 1 and, needlessly, at obstacle 2, which its baggage would pass over.
+expect: reached
+name: Paper situation B (mirror)
+description: footprint model, long baggage — turns at obstacle 1 and, needlessly, at obstacle 2
+robot:
+  start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
+  goal: {x: 10.0, y: 0.0}
+  body: {radius: 0.3, height: 1.2}
+  arms: {angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}
+  baggage: {length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}
+  limits: {v_max: 0.5, v_min: 0.0, omega_max: 1.0, omega_min: 0.0}
+sensors:
+  - {name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+  - {name: arms, height: 0.60, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+controller: {model: footprint, d_s: 0.2, d_r: 0.2, eta: 0.3, epsilon: 0.5, zeta_deg: 10, influence: 2.0, lookahead: 2.0, 
+    grid_deg: 1.0}
+sim: {dt: 0.05, max_time: 90.0, goal_tolerance: 0.1, seed: 0}
+obstacles:
+  # the passage: 2.3 m between the walls' inner faces (y = ±1.15)
+  - {name: wall_left, box: [14.0, 0.1, 1.5], x: 5.0, y: -1.2}
+  - {name: wall_right, box: [14.0, 0.1, 1.5], x: 5.0, y: 1.2}
+  # 0.25 m off the right wall: the gap beside it is 1.45 m at both sensor heights
+  - {name: obstacle_1, box: [0.5, 0.6, 0.8], x: 3.0, y: 0.6}
+  # 0.25 m off the left wall, 0.4 m tall: below the arms' LRF
+  - {name: obstacle_2, box: [0.5, 0.6, 0.4], x: 6.5, y: -0.6}

@@ -1,0 +1,25 @@
+# Family low (slalom): 2.60 m corridor, 3 boxes 0.30 m tall on alternating walls leave 1.70 m at the floor;
+# below the arms: the body weaves through without a turn.
+# Robot: long baggage (1.2 m wide at 0.60 m), by_height model. The footprint model takes the boxes for tall
+# ones and turns at each.
+expect: reached
+name: "low slalom, 1.70 m gaps"
+description: "2.60 m corridor, 3 boxes 0.30 m tall on alternating walls leave 1.70 m at the floor; below the arms: the body weaves through without a turn"
+robot:
+  start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
+  goal: {x: 7.0, y: 0.0}
+  body: {radius: 0.3, height: 1.2}
+  arms: {angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}
+  baggage: {length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}
+  limits: {v_max: 0.5, v_min: 0.0, omega_max: 1.0, omega_min: 0.0}
+sensors:
+  - {name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+  - {name: arms, height: 0.6, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+controller: {model: by_height, d_s: 0.2, d_r: 0.2}
+sim: {dt: 0.05, max_time: 40.0, goal_tolerance: 0.1, seed: 0}
+obstacles:
+  - {name: wall_left, box: [10.0, 0.1, 1.5], x: 3.5, y: 1.35}
+  - {name: wall_right, box: [10.0, 0.1, 1.5], x: 3.5, y: -1.35}
+  - {name: low_1, box: [0.5, 0.9, 0.3], x: 2.0, y: 0.85}
+  - {name: low_2, box: [0.5, 0.9, 0.3], x: 3.6, y: -0.85}
+  - {name: low_3, box: [0.5, 0.9, 0.3], x: 5.2, y: 0.85}

@@ -1,0 +1,210 @@
+"""Each equation of the paper against values computed by hand (SPEC §5–§6)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from playground import fpm
+
+PHI = fpm.direction_grid(math.radians(1.0))
+DEG = np.degrees(PHI)
+
+
+def at(deg: float) -> int:
+    return int(np.argmin(np.abs(DEG - deg)))
+
+
+# ---- eqs. (1)-(2): the goal triangle
+
+
+def test_goal_heights_far_and_near():
+    assert fpm.goal_heights(2.0, 0.5, 0.3) == (1.0, pytest.approx(0.3))
+    g_a, g_b = fpm.goal_heights(0.25, 0.5, 0.3)
+    assert g_a == pytest.approx(0.5) and g_b == pytest.approx(0.15)
+
+
+def test_goal_pmf_is_a_triangle_peaked_at_the_goal():
+    mu = fpm.mu_goal(PHI, 0.0, 2.0, 0.5, 0.3)
+    assert mu[at(0)] == pytest.approx(1.0)
+    assert mu[at(90)] == pytest.approx(1.0 - 0.7 * 0.5)
+    assert mu[at(-90)] == pytest.approx(0.65)
+    assert mu[at(-180)] == pytest.approx(0.3)
+    near = fpm.mu_goal(PHI, math.radians(30), 0.25, 0.5, 0.3)  # g_a = 0.5, g_b = 0.15
+    assert near[at(30)] == pytest.approx(0.5)
+    assert near[at(120)] == pytest.approx(0.5 - 0.35 * 0.5)
+    assert near.argmax() == at(30)
+
+
+# ---- the obstacle PMF: a single point's notch against the closed form
+
+
+def test_single_point_notch_width_and_depth():
+    d_s, d_inf, r = 0.2, 2.0, 0.3
+    p = np.array([[2.0, 0.0]])
+    mu = fpm.mu_obstacle(p, np.zeros((1, 2)), np.array([r]), PHI, 2 * math.pi, d_s, d_inf)
+    depth = (d_inf - (2.0 - r)) / (d_inf - d_s)  # 1/6
+    half_width = math.degrees(math.asin((r + d_s) / 2.0))  # 14.48 deg
+    inside = np.abs(DEG) <= half_width
+    assert np.allclose(mu[inside], 1.0 - depth)
+    assert np.allclose(mu[~inside], 1.0)
+    assert inside.sum() == 2 * math.floor(half_width) + 1
+
+
+def test_notch_of_an_offset_circle_is_centred_on_it():
+    # a point straight left of a circle centred at (0.5, 0): blocked directions centred at 90 deg from it
+    p = np.array([[0.5, 1.5]])
+    mu = fpm.mu_obstacle(p, np.array([[0.5, 0.0]]), np.array([0.2]), PHI, 2 * math.pi, 0.2, 2.0)
+    blocked = DEG[mu < 1]
+    half = math.degrees(math.asin(0.4 / 1.5))
+    assert blocked.min() == pytest.approx(90 - math.floor(half))
+    assert blocked.max() == pytest.approx(90 + math.floor(half))
+    assert mu.min() == pytest.approx(1 - (2.0 - 1.3) / 1.8)
+
+
+def test_point_within_d_s_blocks_a_half_plane_completely():
+    p = np.array([[0.0, -0.45]])  # 0.15 m from a 0.3 m circle: inside d_s
+    mu = fpm.mu_obstacle(p, np.zeros((1, 2)), np.array([0.3]), PHI, 2 * math.pi, 0.2, 2.0)
+    assert np.all(mu[(DEG >= -180) & (DEG <= 0)] == 0.0)
+    assert np.all(mu[(DEG > 0) & (DEG < 180)] == 1.0)
+
+
+def test_outside_the_field_of_view_is_not_free():
+    mu = fpm.mu_obstacle(np.empty((0, 2)), np.zeros((1, 2)), np.array([0.3]), PHI, math.radians(240), 0.2, 2.0)
+    assert np.all(mu[np.abs(DEG) <= 120 + 1e-6] == 1.0)
+    assert np.all(mu[np.abs(DEG) > 120 + 1e-6] == 0.0)
+    assert (mu == 1.0).sum() == 241
+
+
+def test_multi_circle_notch_is_the_union_of_the_circles_notches():
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(-3, 3, (40, 2))
+    xy = np.array([[0.0, 0.0], [0.35, 0.4], [0.35, -0.4]])
+    r = np.array([0.3, 0.2, 0.2])
+    both = fpm.mu_obstacle(pts, xy, r, PHI, 2 * math.pi, 0.2, 2.0)
+    # brute force over (point, circle, direction) straight from the SPEC's definition
+    q = pts[:, None, :] - xy[None]
+    rho = np.hypot(q[..., 0], q[..., 1])
+    depth = np.clip((2.0 - (rho - r).min(axis=1)) / 1.8, 0, 1)
+    w = np.arcsin(np.minimum(1, (r + 0.2) / rho))
+    beta = np.arctan2(q[..., 1], q[..., 0])
+    blocked = (np.abs(fpm.wrap(PHI[None, None, :] - beta[..., None])) <= w[..., None] + 1e-9).any(axis=1)
+    brute = (1 - depth[:, None] * blocked).min(axis=0)
+    assert np.allclose(both, brute)
+
+
+def test_paint_max_equals_brute_force():
+    rng = np.random.default_rng(0)
+    k = 360
+    lo = rng.integers(-90, 400, 300)
+    hi = lo + rng.integers(0, 180, 300)
+    val = rng.uniform(0, 1, 300)
+    got = fpm.paint_max(lo, hi, val, k)[0]
+    want = np.zeros(k)
+    for a, b, v in zip(lo, hi, val):
+        idx = np.arange(a, b + 1) % k
+        want[idx] = np.maximum(want[idx], v)
+    assert np.array_equal(got, want)
+
+
+# ---- eq. (3), eq. (4)
+
+
+def test_logical_product_is_the_pointwise_minimum():
+    a, b = np.array([0.2, 0.9, 0.5]), np.array([0.4, 0.1, 0.5])
+    assert np.array_equal(fpm.integrate([a, b]), [0.2, 0.1, 0.5])
+
+
+def test_defuzzification_and_eq4_speed():
+    mix = np.full(360, 0.2)
+    mix[at(40)] = 0.7
+    phi_out, v, k = fpm.defuzzify_translation(mix, PHI, 0.0, 0.5, 0.1)
+    assert k == at(40) and phi_out == pytest.approx(math.radians(40))
+    assert v == pytest.approx(0.7 * (0.5 - 0.1) + 0.1)
+
+
+def test_defuzzification_ties_go_to_the_goal_then_to_the_previous_direction():
+    mix = np.zeros(360)
+    mix[[at(-30), at(20)]] = 0.6
+    assert fpm.defuzzify_translation(mix, PHI, 0.0, 0.5, 0.0)[2] == at(20)
+    assert fpm.defuzzify_translation(mix, PHI, math.radians(-25), 0.5, 0.0)[2] == at(-30)
+    mix[at(-30)] = 0.598  # a near-tie: within 1 % it follows where the robot went last
+    assert fpm.defuzzify_translation(mix, PHI, 0.0, 0.5, 0.0, 0.01, math.radians(-35))[2] == at(-30)
+    assert fpm.defuzzify_translation(mix, PHI, 0.0, 0.5, 0.0, 0.0, math.radians(-35))[2] == at(20)
+
+
+# ---- L_a, L_r, eq. (5), eq. (6)
+
+
+def test_movable_width_next_to_obstacle_1():
+    # the paper's Fig. 6 geometry: wall at +1.15, obstacle 1's face at -0.3, goal straight ahead
+    pts = np.array([[1.0, 1.15], [1.5, 1.15], [1.8, -0.3], [2.5, -0.3], [-0.5, 0.1], [3.0, 0.05]])
+    la, left, right = fpm.movable_width(pts, 0.0, 2.0, 4.0)
+    assert (la, left, right) == (pytest.approx(1.45), pytest.approx(1.15), pytest.approx(0.3))
+    assert fpm.movable_width(pts[:2], 0.0, 2.0, 4.0)[0] == pytest.approx(1.15 + 4.0)  # a side with no point: α
+
+
+def test_movable_width_follows_the_goal_direction():
+    pts = np.array([[-1.15, 1.0], [0.3, 1.5]])  # goal to the left: lateral axis is -x
+    la, left, right = fpm.movable_width(pts, math.pi / 2, 2.0, 4.0)
+    assert (left, right) == (pytest.approx(1.15), pytest.approx(0.3))
+
+
+def test_robot_width_turns_with_the_model():
+    xy, r = np.array([[0.0, 0.4], [0.0, -0.4]]), np.array([0.2, 0.2])
+    lr = fpm.robot_width(xy, r, np.array([0.0, math.pi / 2, math.pi / 4]), 0.0)
+    assert lr == pytest.approx([1.2, 0.4, 0.4 + 0.8 * math.cos(math.pi / 4)])
+    # facing a goal to the left, the same width across that direction
+    assert fpm.robot_width(xy, r, math.pi / 2, math.pi / 2)[0] == pytest.approx(1.2)
+
+
+def test_eq5_rotation_decision_matches_the_paper():
+    assert fpm.needs_rotation(1.45, 1.2, 0.2, 0.2)  # situations B, C at obstacle 1
+    assert not fpm.needs_rotation(1.45, 0.8, 0.2, 0.2)  # situation D: 1.45 > 1.4
+    assert not fpm.needs_rotation(2.3, 1.1, 0.2, 0.2)  # the paper's L_a^{h1} check, 2.3 > 1.7
+
+
+def test_eq6_rotational_obstacle_pmf():
+    lr = np.array([1.2, 0.87, 0.9, 1.0])
+    assert fpm.mu_obstacle_rot(1.45, lr, 0.2, 0.2) == pytest.approx([0.0, 0.9, 0.75, 0.25])
+    assert list(fpm.mu_obstacle_rot(1.45, lr, 0.2, 0.0)) == [0.0, 1.0, 1.0, 1.0]  # d_r = 0: a step
+
+
+# ---- eq. (7), eq. (8)
+
+
+def test_h_integrates_over_plus_minus_zeta():
+    step = 2 * math.pi / 360
+    assert fpm.orientation_score(np.ones(360), math.radians(10)) == pytest.approx(np.full(360, 21 * step))
+    spike = np.zeros(360)
+    spike[at(0)] = 1.0
+    h = fpm.orientation_score(spike, math.radians(10))
+    assert np.flatnonzero(h).tolist() == list(range(at(-10), at(10) + 1))
+    wrap = np.zeros(360)
+    wrap[0] = 1.0  # -180 deg: the window wraps round to +170..179
+    assert np.flatnonzero(fpm.orientation_score(wrap, math.radians(10))).tolist() == list(range(0, 11)) + list(
+        range(350, 360))
+
+
+def test_eq8_angular_speed_signs_and_size():
+    grid = math.radians(1.0)
+    assert fpm.angular_speed(math.pi / 2, 1.0, 0.1, grid) == pytest.approx(0.5 * 0.9 + 0.1)
+    assert fpm.angular_speed(-math.pi / 2, 1.0, 0.1, grid) == pytest.approx(-(0.5 * 0.9 + 0.1))
+    assert fpm.angular_speed(math.radians(0.4), 1.0, 0.1, grid) == 0.0
+    assert fpm.angular_speed(-math.pi, 1.0, 0.0, grid) == pytest.approx(-1.0)
+
+
+# ---- the turning limit
+
+
+def test_turn_limit_stops_a_swing_into_a_point():
+    # baggage circle at the front-left; a point just behind where it would swing to
+    xy, r = np.array([[0.0, 0.0], [0.35, 0.4]]), np.array([0.3, 0.2])
+    ang = math.radians(25)
+    swung = np.array([0.35 * math.cos(ang) - 0.4 * math.sin(ang), 0.35 * math.sin(ang) + 0.4 * math.cos(ang)])
+    point = swung * (np.hypot(*swung) + 0.2) / np.hypot(*swung)  # right at the circle's edge after 25 deg
+    pts = point[None]
+    f = fpm.turn_limit_factor(xy, r, pts, math.radians(50), 0.0)
+    assert 0.0 < f < 0.55  # it may turn part of the way, not into the point
+    assert fpm.turn_limit_factor(xy, r, pts, -math.radians(50), 0.0) == 1.0  # turning away is free
+    assert fpm.turn_limit_factor(xy, r, np.empty((0, 2)), math.radians(50), 0.2) == 1.0

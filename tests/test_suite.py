@@ -1,0 +1,32 @@
+"""The scenario suite: every scene in scenes/suite/ ends as its ``expect:`` says, under its own settings."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from playground.batch.sweep import make_jobs, read_rows, sweep
+from playground.scene import load_scene
+
+SUITE = Path(__file__).resolve().parent.parent / "scenes" / "suite"
+
+
+def test_suite_has_twenty_scenes_with_expectations() -> None:
+    files = sorted(SUITE.glob("*.yaml"))
+    assert len(files) >= 20
+    scenes = [load_scene(f) for f in files]
+    assert all(s.expect in ("reached", "not_reached", "collided") for s in scenes)
+    assert len({s.name for s in scenes}) == len(scenes)
+    # every kind of outcome is in the suite, and so are overhangs (boxes that do not reach the floor)
+    assert {s.expect for s in scenes} == {"reached", "not_reached", "collided"}
+    assert any(o.z_min_m > 0 for s in scenes for o in s.obstacles)
+
+
+def test_every_suite_scene_ends_as_expected(tmp_path: Path) -> None:
+    out = tmp_path / "suite.csv"
+    res = sweep(make_jobs([SUITE]), out, workers=2, progress=False)
+    assert not res.interrupted
+    rows = read_rows(out)
+    assert len(rows) == len(list(SUITE.glob("*.yaml")))
+    wrong = [f"{r['scene_file']}: expected {r['expect']}, got {r['outcome']} ({r['status']}, "
+             f"collided with {r['collided_with'] or '-'})" for r in rows if r["outcome"] != r["expect"]]
+    assert not wrong, "\n".join(wrong)
