@@ -16,7 +16,8 @@ an omnidirectional robot. Both run headless (no plotting), in this one process, 
   sensor and IR-SIM's own collision check; the robot is a 0.25 m circle (IR-SIM has no multi-part robot;
   driving straight along y = 0 it passes both obstacles without touching them).
 
-Each figure is the median over ``--repeats`` runs; the ratio is ours / IR-SIM. Other processes on the
+Each figure is the median over ``--repeats`` interleaved runs (ours, then IR-SIM, in turn); the ratio is
+ours / IR-SIM, also per pair of runs. Other processes on the
 machine change the absolute numbers; the ratio is measured in one run, so both see the same load.
 """
 
@@ -94,58 +95,51 @@ obstacle:
 """
 
 
-def bench_ours(steps: int, repeats: int) -> tuple[float, float, int]:
-    scene = loads_scene(OURS, "bench_corridor.yaml")
-    assert len(scene.sensors) == 1 and len(Simulator(scene).sense()[0].ranges_m) == BEAMS
-    sim = Simulator(scene)
-    full, replay = [], []
-    n = 0
-    for _ in range(repeats):
+class Ours:
+    def __init__(self) -> None:
+        scene = loads_scene(OURS, "bench_corridor.yaml")
+        self.sim = Simulator(scene)
+        assert len(scene.sensors) == 1 and len(self.sim.sense()[0].ranges_m) == BEAMS
+
+    def run(self, steps: int) -> tuple[float, float]:
+        """(full steps/s, scan + truth only steps/s) over ``steps`` steps."""
+        sim = self.sim
         sim.reset()
         poses = []
         t0 = time.perf_counter()
-        n = 0
-        while n < steps:
+        for _ in range(steps):
             if sim.done:
                 sim.reset()
             poses.append(sim.pose)
             sim.step()
-            n += 1
-        full.append(n / (time.perf_counter() - t0))
-        # the same poses, sensing and ground truth only
+        full = steps / (time.perf_counter() - t0)
         t0 = time.perf_counter()
-        for pose in poses:
+        for pose in poses:  # the same poses, sensing and ground truth only
             sim.pose = pose
             sim.sense()
             sim.world.clearance(sim.robot, pose)
-        replay.append(len(poses) / (time.perf_counter() - t0))
-    return statistics.median(full), statistics.median(replay), n
+        return full, steps / (time.perf_counter() - t0)
 
 
-def bench_irsim(steps: int, repeats: int) -> tuple[float, int] | None:
-    try:
+class Peer:
+    def __init__(self, folder: str) -> None:
         import irsim
-    except ImportError:
-        return None
-    with tempfile.TemporaryDirectory() as d:
-        world = Path(d) / "bench_corridor.yaml"
+
+        world = Path(folder) / "bench_corridor.yaml"
         world.write_text(IRSIM)
-        env = irsim.make(str(world), display=False, headless=True, log_level="ERROR")
-        scan = env.get_lidar_scan()
-        assert len(scan["ranges"]) == BEAMS, len(scan["ranges"])
-        rates = []
-        for _ in range(repeats):
-            env.reset()
-            t0 = time.perf_counter()
-            n = 0
-            while n < steps:
-                if env.done():
-                    env.reset()
-                env.step()
-                n += 1
-            rates.append(n / (time.perf_counter() - t0))
-        env.end(0)
-    return statistics.median(rates), n
+        self.version = irsim.__version__
+        self.env = irsim.make(str(world), display=False, headless=True, log_level="ERROR")
+        assert len(self.env.get_lidar_scan()["ranges"]) == BEAMS
+
+    def run(self, steps: int) -> float:
+        env = self.env
+        env.reset()
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            if env.done():
+                env.reset()
+            env.step()
+        return steps / (time.perf_counter() - t0)
 
 
 def main() -> int:
@@ -155,19 +149,31 @@ def main() -> int:
     a = ap.parse_args()
     print(f"corridor, one LRF: {BEAMS} beams, {FOV_DEG:g} deg, {RANGE_M:g} m; dt {DT} s; {a.steps} steps x "
           f"{a.repeats} runs; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
-    ours, replay, n = bench_ours(a.steps, a.repeats)
-    peer = bench_irsim(a.steps, a.repeats)
+    ours = Ours()
+    try:
+        folder = tempfile.TemporaryDirectory()
+        peer = Peer(folder.name)
+    except ImportError:
+        peer = None
+    full, replay, other = [], [], []
+    for _ in range(a.repeats):  # interleaved, so both simulators see the same load
+        f, r = ours.run(a.steps)
+        full.append(f)
+        replay.append(r)
+        if peer is not None:
+            other.append(peer.run(a.steps))
+    med = statistics.median
     print(f"{'simulator':<60} {'steps/s (median)':>17}")
-    print(f"{'FPM Playground: scan + FPM controller + move + 3-D truth':<60} {ours:>17.0f}")
-    print(f"{'FPM Playground: scan + 3-D truth only (same poses)':<60} {replay:>17.0f}")
+    print(f"{'FPM Playground: scan + FPM controller + move + 3-D truth':<60} {med(full):>17.0f}")
+    print(f"{'FPM Playground: scan + 3-D truth only (same poses)':<60} {med(replay):>17.0f}")
     if peer is None:
         print("IR-SIM: not installed (pip install 'fpm-playground[irsim]'); no ratio")
         return 1
-    rate, _ = peer
-    import irsim
-
-    print(f"{'IR-SIM ' + irsim.__version__ + ': env.step() (dash + lidar2d + collision)':<60} {rate:>17.0f}")
-    print(f"ratio FPM Playground / IR-SIM: {ours / rate:.2f} (full step), {replay / rate:.2f} (scan + truth only)")
+    print(f"{'IR-SIM ' + peer.version + ': env.step() (dash + lidar2d + collision)':<60} {med(other):>17.0f}")
+    pair = sorted(f / o for f, o in zip(full, other))
+    print(f"ratio FPM Playground / IR-SIM: {med(full) / med(other):.2f} (full step), "
+          f"{med(replay) / med(other):.2f} (scan + truth only); per interleaved run, full step: "
+          f"median {med(pair):.2f}, range {pair[0]:.2f}-{pair[-1]:.2f}")
     return 0
 
 

@@ -96,7 +96,7 @@ class Controller:
         self._rot_multi = [mode != "circle" and c.is_multi for c in self._rot_circles]
 
     def reset(self) -> None:
-        self._memory = PointMemory(self.p.memory_s, self.step_rad)
+        self._memory = PointMemory(self.p.memory_s)
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
         self._travel_yaw: float | None = None  # world direction of the previous step's travel
         self._turn_side: float | None = None  # +1: front turned left of the goal, -1: right, for this turn
@@ -213,46 +213,42 @@ class Controller:
 
 
 class PointMemory:
-    """Short-term memory of what left the field of view (the project's addition to the paper, SPEC §6 note).
+    """Short-term memory of what left the field of view (the project's addition to the paper; docs/method.md).
 
     A turning or side-stepping robot otherwise forgets an obstacle the moment it leaves the ±120° view, and can
-    then drive its back or side into it. Per height, the memory keeps the nearest point per bearing bin (as seen
-    from the last pose) for ``memory_s`` seconds; the controller adds the remembered points that are outside the
-    current field of view to the scan. The world is static, odometry exact: nothing goes stale but by age."""
+    then drive its back or side into it. Per height, the memory holds the last scan's points plus the remembered
+    points that were out of view then, each with the time it was last seen, for ``memory_s`` seconds. A point
+    that comes back into view is dropped (the new scan sees it, or sees something nearer in front of it), so each
+    remembered point comes from the last scan that saw it. World static, odometry exact: nothing goes stale but
+    by age."""
 
-    def __init__(self, memory_s: float, bin_rad: float):
+    def __init__(self, memory_s: float):
         self.memory_s = memory_s
-        self.bin_rad = bin_rad
         self._xy: list[np.ndarray] = []  # world frame, per height
         self._t: list[np.ndarray] = []
 
     def update(self, scans: list[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
+        """The points to use now, robot frame, per height: the scan plus what is remembered out of view."""
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
+        to_robot = np.array([[c, -s], [s, c]])  # row vectors: (p - xy) @ to_robot = R(-yaw)(p - xy)
         if not self._xy:
             self._xy = [np.empty((0, 2)) for _ in scans]
             self._t = [np.empty(0) for _ in scans]
         used = []
         for i, scan in enumerate(scans):
-            mem, mem_t = self._xy[i], self._t[i]
-            dx, dy = mem[:, 0] - x, mem[:, 1] - y
-            rel = np.column_stack([c * dx + s * dy, -s * dx + c * dy])  # robot frame
-            bearing = np.arctan2(rel[:, 1], rel[:, 0])
-            rng = np.hypot(rel[:, 0], rel[:, 1])
-            fresh = (t_s - mem_t) <= self.memory_s
-            unseen = fresh & ((np.abs(bearing) > scan.fov_rad / 2) | (rng >= scan.range_m))
             pts = scan.points_m
-            used.append(np.vstack([pts, rel[unseen]]) if unseen.any() else pts)
-            # new memory: this scan plus what is remembered out of view; nearest per bearing bin
-            cand = np.vstack([pts, rel[unseen]])
-            cand_t = np.concatenate([np.full(len(pts), t_s), mem_t[unseen]])
-            if len(cand):
-                b = np.floor((np.arctan2(cand[:, 1], cand[:, 0]) + math.pi) / self.bin_rad).astype(np.int64)
-                order = np.lexsort((np.hypot(cand[:, 0], cand[:, 1]), b))
-                first = order[np.flatnonzero(np.r_[True, b[order][1:] != b[order][:-1]])]
-                keep = cand[first]
-                world = np.column_stack([x + c * keep[:, 0] - s * keep[:, 1], y + s * keep[:, 0] + c * keep[:, 1]])
-                self._xy[i], self._t[i] = world, cand_t[first]
+            rel = (self._xy[i] - (x, y)) @ to_robot
+            unseen = (((t_s - self._t[i]) <= self.memory_s)
+                      & ((np.abs(np.arctan2(rel[:, 1], rel[:, 0])) > scan.fov_rad / 2)
+                         | (rel[:, 0] ** 2 + rel[:, 1] ** 2 >= scan.range_m ** 2)))
+            if unseen.any():
+                kept = rel[unseen]
+                cand = np.vstack([pts, kept])
+                self._t[i] = np.concatenate([np.full(len(pts), t_s), self._t[i][unseen]])
             else:
-                self._xy[i], self._t[i] = np.empty((0, 2)), np.empty(0)
+                cand = pts
+                self._t[i] = np.full(len(pts), t_s)
+            used.append(cand)
+            self._xy[i] = cand @ to_robot.T + (x, y)
         return tuple(used)

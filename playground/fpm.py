@@ -62,16 +62,13 @@ def notch_intervals(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.nda
     clearance = np.min(rho - radii_m[:, :, None], axis=1)  # e(p): the model's clearance to p, (H, P)
     depth = obstacle_depth(clearance, d_s, influence_m)
     mask = (depth > 0)[:, None, :]
-    if valid is not None:
-        mask = mask & valid[:, :, None]
-    else:
-        mask = np.broadcast_to(mask, rho.shape)
-    dx, dy, rho = dx[mask], dy[mask], rho[mask]
-    r = np.broadcast_to(radii_m[:, :, None], mask.shape)[mask]
+    mask = mask & valid[:, :, None] if valid is not None else mask & np.ones(radii_m.shape, bool)[:, :, None]
+    hh, cc, pp = np.nonzero(mask)
+    dx, dy, rho = dx[hh, cc, pp], dy[hh, cc, pp], rho[hh, cc, pp]
     beta = np.arctan2(dy, dx)
-    w = np.arcsin(np.minimum(1.0, (r + d_s) / rho))
-    a = np.broadcast_to(depth[:, None, :], mask.shape)[mask]
-    row = np.broadcast_to(np.arange(mask.shape[0])[:, None, None], mask.shape)[mask]
+    w = np.arcsin(np.minimum(1.0, (radii_m[hh, cc] + d_s) / rho))
+    a = depth[hh, pp]
+    row = hh
     return beta, w, a, row
 
 

@@ -349,6 +349,41 @@ def table(width: float, top_z: float, robot: str, legs_w: float = 1.8, legs_l: f
                       f"Family table (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
 
 
+def mesh(name: str, asset: str, x: float, y: float, yaw_deg: float = 0.0) -> dict[str, Any]:
+    d: dict[str, Any] = {"name": name, "mesh": asset, "x": _r(x), "y": _r(y)}
+    if yaw_deg:
+        d["yaw_deg"] = _r(yaw_deg, 1)
+    return d
+
+
+def mesh_table(width: float, y: float, yaw_deg: float = 0.0, robot: str = "long", at: float = 3.0,
+               length: float = 6.0, expect: str = "reached", how: str = "", name: str | None = None) -> SceneDraft:
+    """The mesh table ``assets/table.glb`` (1.6 x 1.0 m, top at 0.70-0.75 m: above both LRFs, which see only
+    its four legs) in a corridor."""
+    obstacles = corridor_walls(width, -1.5, length + 1.5) + [mesh("table", "table.glb", at, y, yaw_deg)]
+    nm = name or f"mesh table at y = {y:+.2f} m"
+    desc = f"{width:.2f} m corridor, the mesh table (top at 0.70-0.75 m, only its legs are seen) at y = {y:+.2f} m, " \
+        f"yaw {yaw_deg:g} deg; {how}"
+    return SceneDraft("mesh", base_scene(nm, desc, expect, robot, length, obstacles),
+                      f"Family mesh (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
+def mesh_shelf(width: float, side: str = "right", robot: str = "long", at: float = 3.0, length: float = 6.0,
+               expect: str = "reached", how: str = "", name: str | None = None) -> SceneDraft:
+    """The mesh shelf ``assets/shelf.glb`` (1.2 x 0.4 x 1.5 m; its body from 0.30 m up overhangs a kick plate
+    recessed 0.10 m) with its back against a wall: the LRF at 0.23 m sees the kick plate, the one at
+    0.60 m the body."""
+    sign = -1.0 if side == "right" else 1.0
+    yaw = 0.0 if side == "right" else 180.0  # its front (+y) faces the corridor
+    obstacles = corridor_walls(width, -1.5, length + 1.5) + [
+        mesh("shelf", "shelf.glb", at, sign * (width / 2 - 0.2), yaw)]
+    nm = name or f"mesh shelf on the {side} wall, {width:.2f} m corridor"
+    desc = f"{width:.2f} m corridor, the mesh shelf (0.4 m deep, kick plate recessed 0.1 m) on the {side} wall " \
+        f"leaves {width - 0.4:.2f} m at the arms; {how}"
+    return SceneDraft("mesh", base_scene(nm, desc, expect, robot, length, obstacles),
+                      f"Family mesh (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.")
+
+
 def dead_end(width: float = 2.3, depth: float = 3.0, robot: str = "long", goal_x: float = 6.0,
              name: str | None = None) -> SceneDraft:
     """A corridor closed by a wall ``depth`` metres ahead, with the goal behind the wall: a reactive method
@@ -472,6 +507,15 @@ def draw_table(rng: random.Random) -> SceneDraft:
     return table(2.6, round(rng.uniform(0.66, 0.9), 2), "long", legs_w=round(rng.uniform(1.9, 2.2), 2))
 
 
+def draw_mesh(rng: random.Random) -> SceneDraft:
+    side = rng.choice(("left", "right"))
+    if rng.random() < 0.5:
+        w = round(rng.uniform(1.95, 2.05), 2)
+        return mesh_shelf(w, side, at=round(rng.uniform(2.5, 3.5), 2), how="the robot turns to pass")
+    w = round(rng.uniform(2.3, 2.7), 2)
+    return mesh_shelf(w, side, at=round(rng.uniform(2.5, 3.5), 2), how="it passes facing the goal")
+
+
 def draw_dead_end(rng: random.Random) -> SceneDraft:
     return dead_end(round(rng.uniform(2.0, 2.8), 2), round(rng.uniform(2.0, 3.5), 1))
 
@@ -487,7 +531,7 @@ def draw_clutter(rng: random.Random) -> SceneDraft:
 
 FAMILIES: dict[str, Callable[[random.Random], SceneDraft]] = {
     "gap": draw_gap, "narrow": draw_narrow, "door": draw_door, "low": draw_low, "shelf": draw_shelf,
-    "table": draw_table, "dead_end": draw_dead_end, "invisible": draw_invisible, "clutter": draw_clutter,
+    "table": draw_table, "mesh": draw_mesh, "dead_end": draw_dead_end, "invisible": draw_invisible, "clutter": draw_clutter,
 }
 
 
@@ -540,6 +584,11 @@ def suite_drafts() -> list[tuple[str, SceneDraft]]:
         ("gap_160_right.yaml", gap(2.6, 1.60, "right", at=3.0, name="gap 1.60 m right (turn)")),
         ("gap_200_left.yaml", gap(2.6, 2.00, "left", name="gap 2.00 m left (no turn)")),
         ("gap_100_right.yaml", gap(2.3, 1.00, "right", name="gap 1.00 m (too narrow)")),
+        ("gap_144_wide_block.yaml", known_limit(
+            gap(2.75, 1.44, "left", name="gap 1.44 m beside a wide block (known limit)"), "not_reached",
+            "a block 1.31 m across reaches to 0.07 m from the line to the goal; the 1.44 m gap beside it fits the "
+            "robot turned sideways (as gap_145_left does), but the robot turns and then dithers in front of the "
+            "block's corner (a local minimum of the reactive method) until max_time")),
         ("gap_145_short.yaml", gap(2.3, 1.45, "right", robot="short", name="gap 1.45 m, short baggage (no turn)")),
         ("gap_145_low_block.yaml", gap(2.3, 1.45, "left", height=0.35, name="gap 1.45 m beside a low block (no turn)")),
         ("gap_115_low_block.yaml", gap(2.3, 1.15, "left", height=0.35,
@@ -563,6 +612,18 @@ def suite_drafts() -> list[tuple[str, SceneDraft]]:
         ("table_under_low_robot.yaml", table(2.6, 0.82, "low", legs_w=2.0, name="table: low robot drives under")),
         ("table_top_invisible.yaml", table(2.6, 0.72, "long", legs_w=2.0,
                                            name="table top at 0.72 m: invisible, collides")),
+        ("mesh_table_across.yaml", mesh_table(
+            2.6, 0.0, 90.0, expect="collided", name="mesh table across the path: its top is invisible, collides",
+            how="its top is above both LRFs: the robot turns to pass between the legs (1.3 m apart) and its baggage "
+                "hits the top (a real limit of two LRFs)")),
+        ("mesh_table_side.yaml", mesh_table(
+            2.6, 0.8, 0.0, name="mesh table beside the path (overhang eats d_s)",
+            how="the robot passes beside it; the top overhangs the legs by 0.10 m, so the real clearance to the "
+                "top stays near 0.1 m, below d_s (the LRFs see only the legs)")),
+        ("mesh_shelf_right_200.yaml", mesh_shelf(2.0, "right", name="mesh shelf, 2.00 m corridor (turn)",
+                                                 how="1.6 m at the arms: the robot turns to pass")),
+        ("mesh_shelf_left_220.yaml", mesh_shelf(2.2, "left", name="mesh shelf, 2.20 m corridor (no turn)",
+                                                how="1.8 m at the arms: it passes facing the goal")),
         ("shelf_invisible.yaml", shelf(2.3, 0.85, "left", z_min=0.30, board=0.2,
                                        name="shelf board between the sensor heights: collides")),
         ("bar_invisible.yaml", invisible_bar(2.3, 0.32, 0.16, name="bar between the sensor heights: collides")),
@@ -575,6 +636,17 @@ def suite_drafts() -> list[tuple[str, SceneDraft]]:
         ("clutter_c.yaml", clutter(rng, 7, 4.4, lane=1.9, name="clutter C")),
     ]
     return s
+
+
+def known_limit(d: SceneDraft, expect: str, why: str) -> SceneDraft:
+    """A scene whose family rule predicts another outcome than the method gives: record what the method does,
+    and say why, in the file (never tune the scene to hide it)."""
+    rule = d.data["expect"]
+    d.data["expect"] = expect
+    d.data["description"] = f"KNOWN LIMIT: {why}"
+    d.comment = d.comment + f"\nKNOWN LIMIT: the family rule predicts {rule}" \
+        f"; the method gives {expect}: {why}"
+    return d
 
 
 def write_suite(out_dir: Path = SUITE_DIR) -> list[Path]:

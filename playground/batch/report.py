@@ -149,6 +149,37 @@ def fig6(out_dir: Path, scenes: dict[str, Path] | None = None, every_s: float = 
     return path
 
 
+def top_views(paths: list[Path], out_dir: Path, every_s: float = 2.0, name: str | None = None,
+              overrides: list[str] | None = None) -> Path:
+    """Top views of any scenes (one panel each), drawn like Fig. 6."""
+    matplotlib, plt = _mpl()
+    runs = [run_episode(load_scene(p, overrides=overrides)) for p in paths]
+    zmax = max(s.z_max_m for sim, _ in runs for s in sim.world.solids)
+    norm = matplotlib.colors.Normalize(0.0, zmax)
+    cmap = matplotlib.colormaps["viridis"]
+    spans = []
+    for sim, _ in runs:
+        x0, y0, x1, y1 = sim.world.bounds
+        spans.append((x1 - x0, y1 - y0))
+    w = max(sx for sx, _ in spans)
+    fig, axes = plt.subplots(len(runs), 1, figsize=(min(14, 1.0 * w + 2), sum(min(4, 0.9 * sy + 0.8) for _, sy in spans)),
+                             squeeze=False, layout="constrained")
+    for ax, (sim, ep) in zip(axes[:, 0], runs):
+        sc = sim.scene
+        draw_top_view(ax, sim, ep, norm, cmap, every_s,
+                      f"{sc.name}: model {sc.controller.model}, expect {sc.expect or '-'} — "
+                      f"{_outcome_text(ep.metrics())}")
+        ax.set_ylabel("y (m)")
+    axes[-1, 0].set_xlabel("x (m)")
+    sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
+    cb = fig.colorbar(sm, ax=axes[:, 0].tolist(), orientation="horizontal", fraction=0.05, pad=0.01, aspect=60,
+                      shrink=0.6)
+    cb.set_label("obstacle height (m); hatched: an overhang (z_min > 0)")
+    path = _save(fig, out_dir / (name or f"topview_{Path(paths[0]).stem}.png"))
+    plt.close(fig)
+    return path
+
+
 def fig7(out_dir: Path, scenes: dict[str, Path] | None = None) -> Path:
     """Yaw history of situations B–D: against time (as in the paper) and against x with the obstacles."""
     matplotlib, plt = _mpl()
@@ -232,15 +263,20 @@ def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "s
         grid[ys.index(yv), xs.index(xv)] = val(rs)
         counts[ys.index(yv), xs.index(xv)] = len(rs)
     rate = value.endswith("_rate")
-    fig, ax = plt.subplots(figsize=(1.3 * len(xs) + 2.5, 0.8 * len(ys) + 1.8))
+    row_h = 0.8 if len(ys) <= 10 else 0.36
+    label_w = max(len(v) for v in ys) * 0.07
+    fig, ax = plt.subplots(figsize=(1.3 * len(xs) + 2.5 + label_w, row_h * len(ys) + 1.8))
     im = ax.imshow(grid, cmap="RdYlGn" if value == "success_rate" else "viridis", origin="lower", aspect="auto",
                    vmin=0 if rate else None, vmax=1 if rate else None)
     for i in range(len(ys)):
         for j in range(len(xs)):
             if not math.isnan(grid[i, j]):
                 txt = f"{100 * grid[i, j]:.0f}%" if rate else f"{grid[i, j]:.1f}"
-                ax.text(j, i, f"{txt}\nn={counts[i, j]}", ha="center", va="center", fontsize=8,
-                        color="black")
+                r, g, b, _ = im.cmap(im.norm(grid[i, j]))
+                dark = 0.299 * r + 0.587 * g + 0.114 * b < 0.5
+                cell = f"{txt}\nn={counts[i, j]}" if row_h > 0.5 else f"{txt} (n={counts[i, j]})"
+                ax.text(j, i, cell, ha="center", va="center", fontsize=8,
+                        color="white" if dark else "black")
     ax.set_xticks(range(len(xs)), xs)
     ax.set_yticks(range(len(ys)), ys)
     ax.set_xlabel(x)
@@ -271,6 +307,10 @@ def add_parser(sub: Any) -> None:
     rp.add_argument("--value", default="success_rate",
                     help="heatmap value: success_rate (default), collision_rate, mean_rotation_deg, mean_time_s")
     rp.add_argument("--no-paper", action="store_true", help="skip Fig. 6 and Fig. 7")
+    rp.add_argument("--scene", action="append", default=[], metavar="SCENE",
+                    help="also draw top views of these scenes (repeatable; one figure, one panel each)")
+    rp.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                    help="override for the --scene top views, e.g. controller.model=footprint")
     rp.add_argument("--every", type=float, default=2.0, help="seconds between robot outlines in Fig. 6")
     rp.set_defaults(func=cmd_report)
 
@@ -280,6 +320,8 @@ def cmd_report(args: argparse.Namespace) -> int:
     written = []
     if not args.no_paper:
         written += [fig6(out, every_s=args.every), fig7(out)]
+    if args.scene:
+        written.append(top_views([Path(p) for p in args.scene], out, args.every, overrides=args.set))
     if args.sweep:
         if not (args.x and args.y):
             raise SystemExit("error: --sweep needs --x FIELD and --y FIELD")

@@ -136,15 +136,15 @@ def make_jobs(scenes: Iterable[str | Path], grid: list[tuple[str, list[str]]] | 
         seed_list = [None]
     else:
         seed_list = list(seeds)
-    jobs = []
-    for p in expand_scenes(scenes):
-        text = _read(p)
-        for combo in itertools.product(*[[(f, v) for v in vals] for f, vals in grid]):
-            ov = sorted(fixed + list(combo), key=lambda fv: fv[0])
-            overrides = tuple(f"{f}={v}" for f, v in ov)
-            for seed in seed_list:
-                jobs.append(Job(_scene_key(p), str(p.resolve()), text, overrides, seed))
-    return jobs
+    files = [(p, _read(p)) for p in expand_scenes(scenes)]
+    combos = []
+    for combo in itertools.product(*[[(f, v) for v in vals] for f, vals in grid]):
+        ov = sorted(fixed + list(combo), key=lambda fv: fv[0])
+        combos.append(tuple(f"{f}={v}" for f, v in ov))
+    # seeds outermost, scenes innermost: every stretch of the run is a sample of the whole sweep, so the
+    # progress bar's ETA is fair early on and an interrupted sweep has covered every scene and value
+    return [Job(_scene_key(p), str(p.resolve()), text, overrides, seed)
+            for seed in seed_list for overrides in combos for p, text in files]
 
 
 def _read(p: Path) -> str:

@@ -31,9 +31,17 @@ class App(Playground):
         super().__init__(scene_path, scene)
         self.server = server or viser.ViserServer(host=host, port=port, label="FPM Playground", verbose=verbose)
         self.server.gui.configure_theme(control_width="large", dark_mode=False, show_logo=False)
+        # no shadow maps and no environment map: each costs a full extra pass per frame in the browser, which
+        # matters with software WebGL (headless Chromium); the default lights still shade the solids
+        self.server.scene.configure_default_lights(enabled=True, cast_shadow=False)
+        self.server.scene.configure_environment_map(hdri=None)
         self.scene3d = Scene3D(self.server)
         self.controls = Controls(self.server, self)
         self._push_lock = threading.Lock()
+        self.scene_pushes = 0  # batches sent, for the benchmark
+        self.panel_pushes = 0
+        self._scene_shown = self._panels_shown = -1
+        self._scene_t = -1e9
         self.on_snapshot = self.push
         self.push(self.snapshot())
         if start:
@@ -46,11 +54,41 @@ class App(Playground):
             host = "127.0.0.1"
         return f"http://{host}:{self.server.get_port()}"
 
-    def push(self, snap: Snapshot) -> None:
-        """Send one snapshot to every tab, as one atomic batch."""
-        with self._push_lock, self.server.atomic():
-            self.scene3d.update(snap)
-            self.controls.update(snap)
+    #: The panels (GUI-only batches) and the 3-D scene never share a tick of the stepping thread: a browser
+    #: applies a batch that touches the 3-D scene with its next rendered frame (and queues what arrives
+    #: after it), but a GUI-only batch at once. The scene goes out at most ``scene_hz`` times a second, the
+    #: panels on the other ticks (up to PUSH_HZ); with a slow renderer (software WebGL) lower ``scene_hz``
+    #: ("3-D updates" in the page) so the panels are not held back.
+    PUSH_HZ = 30.0
+    SCENE_HZ_CHOICES = (15.0, 10.0, 5.0, 2.0)
+    scene_hz = 10.0
+
+    def push(self, snap: Snapshot) -> bool:
+        """Send what changed to every tab; True when both the scene and the panels show ``snap``."""
+        with self._push_lock:
+            now = time.perf_counter()
+            rebuild = (snap.geometry_version != self.scene3d.geometry_version
+                       or snap.scene_version != self.scene3d.scene_version)
+            idle = not snap.playing
+            scene_due = now - self._scene_t >= 1.0 / self.scene_hz - 0.5 / self.PUSH_HZ
+            sent_scene = False
+            if snap.version != self._scene_shown and (rebuild or idle or scene_due):
+                with self.server.atomic():
+                    self.scene3d.update(snap)
+                self._scene_shown, self._scene_t = snap.version, now
+                self.scene_pushes += 1
+                sent_scene = True
+            if snap.version != self._panels_shown and (idle or not sent_scene):
+                with self.server.atomic():
+                    self.controls.update(snap)
+                self._panels_shown = snap.version
+                self.panel_pushes += 1
+            return self._scene_shown == snap.version and self._panels_shown == snap.version
+
+    def set_scene_hz(self, hz: float) -> None:
+        if not hz > 0:
+            raise ValueError(f"the 3-D update rate must be positive, got {hz!r}")
+        self.scene_hz = float(hz)
 
     def close(self) -> None:
         self.stop()

@@ -68,6 +68,11 @@ class Controls:
         self.speed = gui.add_dropdown("Speed", tuple(speed_label(s) for s in SPEEDS),
                                       initial_value=speed_label(app.speed))
         self.speed.on_update(lambda _: self._guard(lambda: app.set_speed(float(self.speed.value[1:]))))
+        self.scene_rate = gui.add_dropdown("3-D updates", tuple(f"{h:g} Hz" for h in app.SCENE_HZ_CHOICES),
+                                           initial_value=f"{app.scene_hz:g} Hz",
+                                           hint="how often the 3-D view follows the robot; lower it when the "
+                                                "browser renders in software and the panels lag")
+        self.scene_rate.on_update(lambda _: self._guard(lambda: app.set_scene_hz(float(self.scene_rate.value[:-3]))))
         self.files = scene_files(app.scene_path)
         current = next((k for k, p in self.files.items()
                         if app.scene_path is not None and p.resolve() == Path(app.scene_path).resolve()),
@@ -81,7 +86,7 @@ class Controls:
         self.show_circles = gui.add_checkbox("Show multi-circle model", True)
         self.show_circles.on_update(lambda _: app.scene3d.set_show_circles(self.show_circles.value))
         self.show_rays = gui.add_checkbox("Show LRF rays", True)
-        self.show_rays.on_update(lambda _: setattr(app.scene3d, "show_rays", self.show_rays.value))
+        self.show_rays.on_update(lambda _: app.scene3d.set_show_rays(self.show_rays.value))
         self.sliders: dict[str, viser.GuiSliderHandle] = {}
         for folder, names in FOLDERS.items():
             with gui.add_folder(folder, expand_by_default=folder != "Limits"):

@@ -18,7 +18,8 @@ from .state import Snapshot
 
 TOP_Z = 1.32  # height of the velocity arrow and the rotation marker (just above the 1.2 m body)
 RAY_STRIDE = 3  # draw every n-th beam as a ray (all hits are drawn as points)
-TRAIL_MAX = 600
+TRAIL_MAX = 400
+ARC_N = 24
 
 
 def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
@@ -74,7 +75,7 @@ class Scene3D:
         self._static: list = []
         self._robot = None
         self._circles = None
-        self._ball = None
+        self._dyn_handles: list = []
         self.show_circles = True
         self.show_rays = True
         self.geometry_version = -1
@@ -176,7 +177,7 @@ class Scene3D:
             if part.name == "body":
                 r = float(shapely.minimum_bounding_radius(part.shape))
                 add(sc.add_cylinder(name, radius=r, height=part.z_max_m - part.z_min_m, color=rgb,
-                                    position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2), opacity=0.95,
+                                    position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2), opacity=1.0,
                                     cast_shadow=False, receive_shadow=False))
                 # the front: a small block on top of the body
                 add(sc.add_box("/robot/parts/front", color=(40, 40, 40), dimensions=(0.16, 0.06, 0.04),
@@ -201,68 +202,85 @@ class Scene3D:
             self._circles.visible = self.show_circles
 
     # ------------------------------------------------------------------ per update
+    # The moving things keep their scene nodes and a fixed array size: an update assigns new points to
+    # existing nodes (re-adding nodes would rebuild materials and recompile shaders in the browser).
+    def _dynamic_nodes(self, snap: Snapshot) -> None:
+        sc = self.server.scene
+        for h in self._dyn_handles:
+            try:
+                h.remove()
+            except Exception:  # noqa: BLE001 - already gone
+                pass
+        self._dyn_handles = []
+        self._scan_nodes = []
+        for i, scan in enumerate(snap.scans):
+            rgb = sensor_rgb(i)
+            n = len(scan.angles_rad)
+            hits = sc.add_point_cloud(f"/scan/{scan.name}/hits", points=np.zeros((n, 3), np.float32),
+                                      colors=np.tile(np.array(rgb, np.uint8), (n, 1)), point_size=0.05,
+                                      point_shape="circle", visible=self.show_rays)
+            m = len(range(0, n, RAY_STRIDE))
+            rays = sc.add_line_segments(f"/scan/{scan.name}/rays", points=np.zeros((m, 2, 3), np.float32),
+                                        colors=np.tile(np.array(_mix(rgb, (255, 255, 255), 0.35), np.uint8),
+                                                       (m, 2, 1)),
+                                        thickness=1.0, thickness_units="screen", visible=self.show_rays)
+            self._scan_nodes.append((hits, rays))
+            self._dyn_handles += [hits, rays]
+        self._trail = sc.add_line_segments("/trail", points=np.zeros((TRAIL_MAX, 2, 3), np.float32),
+                                           colors=np.tile(np.array(MIX_RGB, np.uint8), (TRAIL_MAX, 2, 1)),
+                                           thickness=3.0, thickness_units="screen")
+        self._arrow = sc.add_arrows("/command/velocity", points=np.zeros((1, 2, 3), np.float32),
+                                    colors=np.array([MIX_RGB], np.uint8), shaft_radius=0.025, head_radius=0.06,
+                                    head_length=0.12, visible=False)
+        self._arc = sc.add_line_segments("/command/rotation", points=np.zeros((ARC_N, 2, 3), np.float32),
+                                         colors=np.tile(np.array(H_RGB, np.uint8), (ARC_N, 2, 1)), thickness=4.0,
+                                         thickness_units="screen", visible=False)
+        self._ball = sc.add_icosphere("/command/orientation", radius=0.05, color=H_RGB, cast_shadow=False,
+                                      receive_shadow=False)
+        self._dyn_handles += [self._trail, self._arrow, self._arc, self._ball]
+        self._dyn_shape = tuple(len(s.angles_rad) for s in snap.scans)
+
+    def set_show_rays(self, show: bool) -> None:
+        self.show_rays = bool(show)
+        for hits, rays in getattr(self, "_scan_nodes", []):
+            hits.visible = rays.visible = self.show_rays
+
     def update(self, snap: Snapshot) -> None:
         if snap.geometry_version != self.geometry_version or snap.scene_version != self.scene_version:
             self.build(snap)
-        sc = self.server.scene
+        if getattr(self, "_dyn_shape", None) != tuple(len(s.angles_rad) for s in snap.scans):
+            self._dynamic_nodes(snap)
         x, y, yaw = snap.pose
         self._robot.position = (x, y, 0.0)
         self._robot.wxyz = yaw_wxyz(yaw)
-        # scans, world frame, from where they were taken
+        # scans, world frame, from where they were taken; a beam that hit nothing collapses to its origin
         sx, sy, syaw = snap.sensed_pose
-        for i, scan in enumerate(snap.scans):
+        for (hits_h, rays_h), scan in zip(self._scan_nodes, snap.scans):
             ang = scan.angles_rad + syaw
-            end = np.column_stack([sx + scan.ranges_m * np.cos(ang), sy + scan.ranges_m * np.sin(ang),
-                                   np.full(len(ang), scan.height_m)])
-            hits = end[scan.hit]
-            rgb = sensor_rgb(i)
-            name = scan.name
-            if len(hits):
-                sc.add_point_cloud(f"/scan/{name}/hits", points=hits.astype(np.float32), colors=rgb,
-                                   point_size=0.05, point_shape="circle", visible=self.show_rays)
-            else:
-                sc.add_point_cloud(f"/scan/{name}/hits", points=np.zeros((1, 3), np.float32), colors=rgb,
-                                   point_size=0.0, visible=False)
-            idx = np.flatnonzero(scan.hit)[::RAY_STRIDE]
+            r = np.where(scan.hit, scan.ranges_m, 0.0)
+            end = np.column_stack([sx + r * np.cos(ang), sy + r * np.sin(ang),
+                                   np.full(len(ang), scan.height_m)]).astype(np.float32)
+            hits_h.points = end
             origin = np.array([sx, sy, scan.height_m], dtype=np.float32)
-            if len(idx):
-                pts = np.stack([np.broadcast_to(origin, (len(idx), 3)), end[idx]], axis=1).astype(np.float32)
-            else:
-                pts = np.zeros((1, 2, 3), np.float32)
-            sc.add_line_segments(f"/scan/{name}/rays", points=pts, colors=_mix(rgb, (255, 255, 255), 0.35),
-                                 thickness=1.0, thickness_units="screen", visible=self.show_rays and len(idx) > 0)
-        # trail
+            sub = end[::RAY_STRIDE]
+            rays_h.points = np.stack([np.broadcast_to(origin, sub.shape), sub], axis=1)
+        # trail: the path so far, resampled to a fixed number of segments
         tr = snap.trail
-        if len(tr) > TRAIL_MAX:
-            tr = tr[np.linspace(0, len(tr) - 1, TRAIL_MAX).astype(int)]
-        if len(tr) >= 2:
-            p = np.column_stack([tr, np.full(len(tr), 0.02)]).astype(np.float32)
-            sc.add_line_segments("/trail", points=np.stack([p[:-1], p[1:]], axis=1), colors=MIX_RGB,
-                                 thickness=3.0, thickness_units="screen")
-        else:
-            sc.add_line_segments("/trail", points=np.zeros((1, 2, 3), np.float32), colors=MIX_RGB, visible=False)
+        idx = np.linspace(0, len(tr) - 1, TRAIL_MAX + 1).round().astype(int)
+        p = np.column_stack([tr[idx], np.full(len(idx), 0.02)]).astype(np.float32)
+        self._trail.points = np.stack([p[:-1], p[1:]], axis=1)
         # commanded velocity (world frame) and rotation: from the control record
         c = snap.control
         heading = syaw + c.phi_out_rad
         length = 2.0 * c.v  # the distance covered in 2 s
-        if length > 1e-3:
-            a = np.array([[[x, y, TOP_Z], [x + length * math.cos(heading), y + length * math.sin(heading), TOP_Z]]],
-                         dtype=np.float32)
-            sc.add_arrows("/command/velocity", points=a, colors=MIX_RGB, shaft_radius=0.025, head_radius=0.06,
-                          head_length=0.12)
-        else:
-            sc.add_arrows("/command/velocity", points=np.zeros((1, 2, 3), np.float32) + [[[x, y, TOP_Z]]],
-                          colors=MIX_RGB, visible=False)
+        self._arrow.points = np.array([[[x, y, TOP_Z], [x + length * math.cos(heading),
+                                                        y + length * math.sin(heading), TOP_Z]]], dtype=np.float32)
+        self._arrow.visible = length > 1e-3
         # rotation: an arc from the present front to the chosen orientation ψ_ori, and a ball at its end
         psi = c.psi_ori_rad
-        n = max(2, int(abs(psi) / math.radians(5)) + 2)
-        th = yaw + np.linspace(0.0, psi, n)
-        r = 0.55
-        arc = np.column_stack([x + r * np.cos(th), y + r * np.sin(th), np.full(n, TOP_Z)]).astype(np.float32)
-        sc.add_line_segments("/command/rotation", points=np.stack([arc[:-1], arc[1:]], axis=1), colors=H_RGB,
-                             thickness=4.0, thickness_units="screen", visible=abs(c.omega) > 1e-6 or abs(psi) > 1e-6)
-        if self._ball is None:
-            self._ball = sc.add_icosphere("/command/orientation", radius=0.05, color=H_RGB, cast_shadow=False,
-                                          receive_shadow=False, position=tuple(arc[-1]))
-        else:
-            self._ball.position = tuple(float(v) for v in arc[-1])
+        th = yaw + np.linspace(0.0, psi, ARC_N + 1)
+        rr = 0.55
+        arc = np.column_stack([x + rr * np.cos(th), y + rr * np.sin(th), np.full(ARC_N + 1, TOP_Z)]).astype(np.float32)
+        self._arc.points = np.stack([arc[:-1], arc[1:]], axis=1)
+        self._arc.visible = abs(psi) > 1e-6
+        self._ball.position = tuple(float(v) for v in arc[-1])

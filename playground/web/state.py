@@ -357,7 +357,7 @@ class Playground:
                     snap = self.snapshot()
             if snap is not None and self.on_snapshot is not None:
                 try:
-                    self.on_snapshot(snap)
+                    done = self.on_snapshot(snap)  # False: the consumer wants this version again next tick
                     self.pushes += 1
                     self.push_times.append(time.perf_counter())
                 except Exception as e:  # noqa: BLE001 - the UI must never kill the simulation
@@ -365,7 +365,9 @@ class Playground:
                     import traceback
 
                     traceback.print_exc()
-                pushed = snap.version
+                    done = True
+                if done is not False:
+                    pushed = snap.version
             next_t += period
             delay = next_t - time.perf_counter()
             if delay < 0:
