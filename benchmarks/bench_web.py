@@ -3,8 +3,11 @@ Chromium tab connected and every panel on.
 
     python benchmarks/bench_web.py [--seconds 30] [--speed 1] [--scene scenes/paper_situation_c.yaml]
 
-Prints: simulated time / wall time over the window (target >= 0.95 at x1), the server's push rate and the
-rate at which the browser's translational uPlot chart actually received new data (target >= 10 Hz).
+Prints: simulated time / wall time over the window (target >= 0.95 at x1), the rates at which the server
+sent panel and 3-D updates, and the rate at which each uPlot chart in the browser actually received new
+data (target >= 10 Hz). The browser renders with software WebGL (SwiftShader): a 3-D frame costs it
+100-250 ms on 2 cores, and viser applies a batch that touches the 3-D scene only with a rendered frame, so
+the browser-side panel rate depends on --scene-hz.
 """
 
 from __future__ import annotations
@@ -44,8 +47,12 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--speed", type=float, default=1.0)
     ap.add_argument("--scene", default=str(SCENES_DIR / "paper_situation_c.yaml"))
+    ap.add_argument("--scene-hz", type=float, default=None,
+                    help="3-D update rate (the page's '3-D updates'; default: the app's default)")
     a = ap.parse_args()
     app = App(a.scene, port=free_port())
+    if a.scene_hz is not None:
+        app.set_scene_hz(a.scene_hz)
     try:
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=ARGS)
@@ -60,7 +67,7 @@ def main() -> int:
             page.evaluate(COUNTER_JS, [uuids])
             app.reset()
             app.set_speed(a.speed)
-            pushes0 = app.pushes
+            pushes0, panel0, scene0 = app.pushes, app.panel_pushes, app.scene_pushes
             sim0 = app.play_sim_s
             t0 = time.perf_counter()
             app.play()
@@ -74,13 +81,15 @@ def main() -> int:
             counts = page.evaluate("() => window.__benchCounts")
             browser.close()
         pushes = app.pushes - pushes0
+        panel_pushes, scene_pushes = app.panel_pushes - panel0, app.scene_pushes - scene0
         per_s = [(s1 - s0) / (w1 - w0) for (w0, s0), (w1, s1) in zip([(0.0, 0.0)] + samples[:-1], samples)]
         print(f"scene: {app.sim.scene.name}, speed x{a.speed:g}, window {wall:.1f} s wall "
               f"(episode {'ended' if app.sim.done else 'still running'}: {app.sim.status})")
         print(f"real-time factor (sim time / wall time / speed): {sim_s / wall / a.speed:.3f}  "
               f"[{sim_s:.2f} s simulated in {wall:.2f} s]; per-second median {statistics.median(per_s) / a.speed:.3f}, "
               f"min {min(per_s) / a.speed:.3f}")
-        print(f"server panel push rate: {pushes / wall:.1f} Hz ({pushes} pushes)")
+        print(f"server: panel updates sent {panel_pushes / wall:.1f} Hz, 3-D scene updates sent "
+              f"{scene_pushes / wall:.1f} Hz (3-D limit {app.scene_hz:g} Hz)")
         names = list(app.controls.plots)
         for name, u in zip(names, uuids):
             print(f"browser chart updates, {name}: {counts.get(u, 0) / wall:.1f} Hz ({counts.get(u, 0)})")

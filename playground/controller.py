@@ -96,7 +96,9 @@ class Controller:
         self._rot_multi = [mode != "circle" and c.is_multi for c in self._rot_circles]
 
     def reset(self) -> None:
-        self._memory = PointMemory(self.p.memory_s)
+        c = self.all_circles
+        reach = float(np.max(np.hypot(c.xy[:, 0], c.xy[:, 1]) + c.r)) if len(c) else 0.0
+        self._memory = PointMemory(self.p.memory_s, self.p.influence + reach)
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
         self._travel_yaw: float | None = None  # world direction of the previous step's travel
         self._turn_side: float | None = None  # +1: front turned left of the goal, -1: right, for this turn
@@ -123,7 +125,8 @@ class Controller:
         mu_o = mu_o_h.min(axis=0)  # eq. (3)
         mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
         mu_mix = np.minimum(mu_g, mu_o)
-        prev = None if self._travel_yaw is None else float(fpm.wrap(self._travel_yaw - yaw_rad))
+        prev = None if (self._travel_yaw is None or p.travel_tie_tolerance <= 0) else float(
+            fpm.wrap(self._travel_yaw - yaw_rad))
         phi_out, v, _ = fpm.defuzzify_translation(mu_mix, phi, phi_g, lim.v_max, lim.v_min, p.travel_tie_tolerance,
                                                   prev)
         self._travel_yaw = yaw_rad + phi_out if v > 0 else None
@@ -222,8 +225,9 @@ class PointMemory:
     remembered point comes from the last scan that saw it. World static, odometry exact: nothing goes stale but
     by age."""
 
-    def __init__(self, memory_s: float):
+    def __init__(self, memory_s: float, keep_radius_m: float):
         self.memory_s = memory_s
+        self.keep_radius_m = keep_radius_m  # beyond this a remembered point cannot touch any PMF: forget it
         self._xy: list[np.ndarray] = []  # world frame, per height
         self._t: list[np.ndarray] = []
 
@@ -240,6 +244,7 @@ class PointMemory:
             pts = scan.points_m
             rel = (self._xy[i] - (x, y)) @ to_robot
             unseen = (((t_s - self._t[i]) <= self.memory_s)
+                      & (rel[:, 0] ** 2 + rel[:, 1] ** 2 <= self.keep_radius_m ** 2)
                       & ((np.abs(np.arctan2(rel[:, 1], rel[:, 0])) > scan.fov_rad / 2)
                          | (rel[:, 0] ** 2 + rel[:, 1] ** 2 >= scan.range_m ** 2)))
             if unseen.any():

@@ -140,7 +140,14 @@ class RobotModel:
         self.parts = parts
         self.circles = circles
         self.top_m = max(p.z_max_m for p in parts)
-        self._coords = [np.asarray(p.shape.exterior.coords) for p in parts]
+        coords = [np.asarray(p.shape.exterior.coords) for p in parts]
+        self._coords = np.vstack(coords)  # every part's outline, stacked: one transform per pose
+        self._ring_index = np.repeat(np.arange(len(parts)), [len(c) for c in coords])
+        slabs: dict[tuple[float, float], list[int]] = {}
+        for i, p in enumerate(parts):
+            slabs.setdefault((p.z_min_m, p.z_max_m), []).append(i)
+        #: parts grouped by z-range, so the ground truth asks each slab of the world once
+        self.parts_by_slab = [(z, np.array(i)) for z, i in slabs.items()]
         union = shapely.union_all([p.shape for p in parts])
         x, y, r = _enclosing_circle(union)
         #: the one circle of mode ``circle`` (situation A): encloses the whole robot, at every height
@@ -155,12 +162,13 @@ class RobotModel:
             circles = derive_circles(parts)
         return cls(parts, circles)
 
-    def posed_parts(self, pose: tuple[float, float, float]) -> list[Polygon]:
-        """The parts' footprints at a world pose (x, y, yaw)."""
+    def posed_parts(self, pose: tuple[float, float, float]) -> np.ndarray:
+        """The parts' footprints at a world pose (x, y, yaw): an array of shapely polygons, in part order."""
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         rot = np.array([[c, s], [-s, c]])
-        return [shapely.polygons(xy @ rot + (x, y)) for xy in self._coords]
+        rings = shapely.linearrings(self._coords @ rot + (x, y), indices=self._ring_index)
+        return shapely.polygons(rings)
 
     def width_m(self, height_m: float) -> float:
         """Left–right extent of the model at a height (what the paper calls L_r facing forward)."""

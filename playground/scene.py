@@ -126,7 +126,7 @@ class ControllerParams:
     turn_horizon_s: float = 0.5
     turn_clearance_m: float | None = None  # None: d_s
     tie_tolerance: float = 0.05  # near-ties of h(ψ), relative
-    travel_tie_tolerance: float = 0.01  # near-ties of tμ_mix, relative
+    travel_tie_tolerance: float = 0.0  # near-ties of tμ_mix, relative (0: SPEC's exact argmax)
     memory_s: float = 2.0  # keep what left the field of view this long (0: the paper's purely reactive FPM)
 
 
@@ -384,7 +384,7 @@ _CONTROLLER = {
     "turn_horizon": F("number", 0.5, non_negative),
     "turn_clearance": F("number", None, non_negative),
     "tie_tolerance": F("number", 0.05, in_range(0.0, 1.0)),
-    "travel_tie_tolerance": F("number", 0.01, in_range(0.0, 1.0)),
+    "travel_tie_tolerance": F("number", 0.0, in_range(0.0, 1.0)),
     "memory": F("number", 2.0, in_range(0.0, 60.0)),
 }
 _SIM = {

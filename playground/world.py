@@ -287,13 +287,18 @@ class World:
         """3-D ground truth: the smallest distance between any robot part and any obstacle whose z-range
         overlaps that part's, with the part and obstacle names (0 or less: a collision)."""
         best, best_part, best_obs = math.inf, None, None
-        for part, geom in zip(robot.parts, robot.posed_parts(pose)):
-            slab = self.slab(part.z_min_m, part.z_max_m)
+        geoms = robot.posed_parts(pose)
+        for (z0, z1), idx in robot.parts_by_slab:
+            slab = self.slab(z0, z1)
             if slab.tree is None:
                 continue
-            idx, dist = slab.tree.query_nearest(geom, return_distance=True, all_matches=False)
-            if len(idx) and dist[0] < best:
-                best, best_part, best_obs = float(dist[0]), part.name, slab.names[int(idx[0])]
+            (which, nearest), dist = slab.tree.query_nearest(geoms[idx], return_distance=True, all_matches=False)
+            if len(dist):
+                k = int(np.argmin(dist))
+                if dist[k] < best:
+                    best = float(dist[k])
+                    best_part = robot.parts[int(idx[int(which[k])])].name
+                    best_obs = slab.names[int(nearest[k])]
         return best, best_part, best_obs
 
     def first_collision(self, robot, pose: tuple[float, float, float]) -> str | None:

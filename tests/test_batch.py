@@ -185,6 +185,7 @@ def test_sweep_errors_name_the_file_and_field(tiny: Path, tmp_path: Path) -> Non
     with pytest.raises(SceneError, match=r"tiny\.yaml.*controller\.model.*expected one of"):
         sweep(make_jobs([tiny], parse_grid(["controller.model=circle,bogus"])), tmp_path / "x.csv",
               workers=1, progress=False)
+    assert not (tmp_path / "x.csv").exists()  # validated before anything ran or was written
     other = tmp_path / "other.csv"
     other.write_text("a,b,c\n1,2,3\n")
     with pytest.raises(SceneError, match="other columns"):

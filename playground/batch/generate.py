@@ -18,6 +18,7 @@ import argparse
 import json
 import os
 import random
+import sys
 import textwrap
 from dataclasses import dataclass
 from pathlib import Path
@@ -670,7 +671,8 @@ def add_parser(sub: Any) -> None:
 
 def cmd_generate(args: argparse.Namespace) -> int:
     if args.count < 1:
-        raise SystemExit("error: --count must be at least 1")
+        print(f"error: --count: expected at least 1, got {args.count}", file=sys.stderr)
+        return 2
     paths = write_scenes(generate(args.seed, args.count, args.family), Path(args.out))
     counts: dict[str, int] = {}
     for p in paths:

@@ -380,6 +380,9 @@ def sweep(jobs: list[Job], out: str | Path, workers: int | None = None, schedule
     ``scheduler`` (an address or a ``distributed.Client``) runs on Dask. Ctrl-C stops the run and keeps the
     finished rows (``interrupted`` is then True); the caller decides the exit code."""
     t0 = time.perf_counter()
+    # validate every (scene, overrides) combination before anything runs or is written: a typo fails at once
+    for j in {(j.path, j.text, j.overrides): j for j in jobs}.values():
+        job_scene(j)
     res = ResultsFile(out)
     all_keys = set()
     todo = []
@@ -393,9 +396,6 @@ def sweep(jobs: list[Job], out: str | Path, workers: int | None = None, schedule
             continue
         seen.add(k)
         todo.append(j)
-    # validate every (scene, overrides) combination before running anything: a typo fails at once
-    for j in {(j.path, j.overrides): j for j in todo}.values():
-        job_scene(j)
     skipped = len(jobs) - len(todo)
     bar = None
     if progress and todo:

@@ -35,6 +35,8 @@ class App(Playground):
         # matters with software WebGL (headless Chromium); the default lights still shade the solids
         self.server.scene.configure_default_lights(enabled=True, cast_shadow=False)
         self.server.scene.configure_environment_map(hdri=None)
+        self.server.scene.add_light_hemisphere("/lights/sky", sky_color=(255, 255, 255),
+                                               ground_color=(150, 150, 140), intensity=1.6)
         self.scene3d = Scene3D(self.server)
         self.controls = Controls(self.server, self)
         self._push_lock = threading.Lock()
@@ -84,6 +86,14 @@ class App(Playground):
                 self._panels_shown = snap.version
                 self.panel_pushes += 1
             return self._scene_shown == snap.version and self._panels_shown == snap.version
+
+    def apply_scene(self, scene: Scene) -> None:
+        """Apply an edited scene (see :meth:`Playground.apply_scene`) and show its values in the GUI; the
+        obstacle folders are rebuilt when obstacles were added, removed or renamed."""
+        old = [o.name for o in self.sim.scene.obstacles]
+        super().apply_scene(scene)
+        if [o.name for o in scene.obstacles] != old:
+            self.controls.sync(scene)
 
     def set_scene_hz(self, hz: float) -> None:
         if not hz > 0:

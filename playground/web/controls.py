@@ -5,6 +5,7 @@ and the live PMF panels (uPlot) in a docked panel. Every callback calls one plai
 from __future__ import annotations
 
 import math
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -54,6 +55,9 @@ def _range(lo: float, hi: float, v: float | None) -> tuple[float, float]:
 
 
 class Controls:
+    #: the text readouts (parsed as markdown by every tab) follow at a lower rate than the plots
+    TEXT_HZ = 5.0
+
     def __init__(self, server: viser.ViserServer, app: "App"):
         self.server = server
         self.app = app
@@ -98,6 +102,8 @@ class Controls:
                                        disabled=v is None)
                     h.on_update(lambda _, name=name, h=h: self._set(name, h.value))
                     self.sliders[name] = h
+        with gui.add_folder("Legend", expand_by_default=False):
+            self.legend = gui.add_markdown(self._legend_text(scene))
         self.obstacles_folder = gui.add_folder("Obstacles", expand_by_default=False)
         self.obstacle_handles: list = []
         self._build_obstacles(scene)
@@ -110,6 +116,17 @@ class Controls:
         self.readout = None
         self.plot_scene_version = -1
         self.updates = 0
+        self._text_t = -1e9
+
+    @staticmethod
+    def _legend_text(scene) -> str:
+        names = ", ".join(f"{P.sensor_colour_name(i)} = {s.name} {s.height_m:.2f} m"
+                          for i, s in enumerate(scene.sensors))
+        return ("LRFs (rays, hit points, sections, panel series): " + names + "  \n"
+                "Obstacles: grey = reaches every LRF height; tinted = reaches only those LRFs; "
+                "red = reaches none (invisible to the controller).  \n"
+                "Red line: trail; red arrow: commanded velocity (2 s); purple arc: turn to ψ_ori; "
+                "translucent discs: the model's circles at each LRF height.")
 
     # ------------------------------------------------------------------ callbacks
     def _guard(self, fn, client=None) -> None:
@@ -157,6 +174,7 @@ class Controls:
                 if v is not None:
                     h.value = v
             self._build_obstacles(scene)
+            self.legend.content = self._legend_text(scene)
         finally:
             self._syncing = False
 
@@ -180,7 +198,8 @@ class Controls:
                                 lambda: self.app.set_obstacle(n, **{k: h.value})))
                     else:
                         h = gui.add_slider("scale", min=0.1, max=max(3.0, o.scale), step=0.05, initial_value=o.scale)
-                        h.on_update(lambda _, n=o.name, h=h: self._guard(lambda: self.app.set_obstacle(n, scale=h.value)))
+                        h.on_update(lambda _, n=o.name, h=h: self._guard(
+                            lambda: self.app.set_obstacle(n, scale=h.value)))
 
     # ------------------------------------------------------------------ live panels
     def _build_plots(self, snap: Snapshot) -> None:
@@ -197,16 +216,17 @@ class Controls:
             self.plots["translational"] = gui.add_uplot(
                 P.translational_data(rec), P.translational_series(labels), title="Translational PMFs (φ_out marked)",
                 scales=P.pmf_scales(), axes=P.pmf_axes("direction φ [deg], robot frame, CCW"),
-                legend={"show": True}, aspect=1.9, order=1.0)
+                legend={"show": True, "live": False}, aspect=1.9, order=1.0)
             self.plots["rotational"] = gui.add_uplot(
                 P.rotational_data(rec, zeta), P.rotational_series(labels), title="Rotational PMFs (ψ_ori marked)",
                 scales=P.pmf_scales(), axes=P.pmf_axes("orientation ψ [deg], relative to the front"),
-                legend={"show": True}, aspect=1.9, order=2.0)
+                legend={"show": True, "live": False}, aspect=1.9, order=2.0)
             self.readout = gui.add_markdown(P.readout_markdown(rec, [s.name for s in snap.scene.sensors]), order=3.0)
             self.plots["yaw"] = gui.add_uplot(
                 P.yaw_data(list(snap.yaw_t), list(snap.yaw), list(snap.bearing)), P.yaw_series(),
                 title="Yaw angle (cf. paper Fig. 7)", scales=P.yaw_scales(), axes=P.yaw_axes(),
-                legend={"show": True}, aspect=2.4, order=4.0)
+                legend={"show": True, "live": False}, aspect=2.4, order=4.0,
+                padding=(12, 16, 0, 0))
         self.plot_scene_version = snap.scene_version
 
     def update(self, snap: Snapshot) -> None:
@@ -216,13 +236,17 @@ class Controls:
         self.plots["translational"].data = P.translational_data(rec)
         self.plots["rotational"].data = P.rotational_data(rec, snap.scene.controller.zeta_rad)
         self.plots["yaw"].data = P.yaw_data(list(snap.yaw_t), list(snap.yaw), list(snap.bearing))
+        now = time.perf_counter()
+        text_due = now - self._text_t >= 1.0 / self.TEXT_HZ or not snap.playing
         text = P.readout_markdown(rec, [s.name for s in snap.scene.sensors])
-        if text != self.readout.content:  # unchanged text: send nothing
+        if text_due and text != self.readout.content:  # unchanged text: send nothing
             self.readout.content = text
         status = P.status_markdown(snap.status, snap.t_s, snap.clearance_m, snap.min_clearance_m,
                                                 snap.nearest_part, snap.nearest_obstacle, snap.playing, snap.speed)
-        if status != self.status.content:
+        if (text_due or snap.status != "running") and status != self.status.content:
             self.status.content = status
+        if text_due:
+            self._text_t = now
         if speed_label(snap.speed) != self.speed.value:
             self._syncing = True
             try:

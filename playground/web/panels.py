@@ -27,6 +27,13 @@ Y_RANGE = (0.0, 1.08)
 DEG_SPLITS = (-180.0, -135.0, -90.0, -45.0, 0.0, 45.0, 90.0, 135.0, 180.0)
 
 
+SENSOR_COLOUR_NAMES = ("orange", "blue", "green", "purple", "magenta", "teal")
+
+
+def sensor_colour_name(i: int) -> str:
+    return SENSOR_COLOUR_NAMES[i % len(SENSOR_COLOUR_NAMES)]
+
+
 def sensor_rgb(i: int) -> tuple[int, int, int]:
     return SENSOR_RGB[i % len(SENSOR_RGB)]
 

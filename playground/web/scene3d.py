@@ -128,7 +128,8 @@ class Scene3D:
             if isinstance(solid, BoxSolid):
                 sx, sy, sz = spec.box
                 add(sc.add_box(name, color=rgb, dimensions=(sx, sy, sz), opacity=op, cast_shadow=False,
-                               receive_shadow=False, position=(spec.x_m, spec.y_m, spec.z_min_m + sz / 2), wxyz=yaw_wxyz(spec.yaw_rad)))
+                               receive_shadow=False, position=(spec.x_m, spec.y_m, spec.z_min_m + sz / 2),
+                               wxyz=yaw_wxyz(spec.yaw_rad)))
             elif isinstance(solid, MeshSolid):
                 add(sc.add_mesh_simple(name, vertices=np.asarray(solid.mesh.vertices, dtype=np.float32),
                                        faces=np.asarray(solid.mesh.faces, dtype=np.uint32), color=rgb, opacity=op,

@@ -53,6 +53,11 @@ def get_param(scene: Scene, name: str) -> float | str | None:
     if obj is None:
         return None
     v = getattr(obj, fld)
+    if v is None and name == "baggage_length":  # the baggage follows the hands: show their distance
+        from ..robot import hand_positions
+
+        hands = hand_positions(scene.robot)
+        return float(hands[0, 1] - hands[1, 1])
     if v is None:
         return None
     return math.degrees(v) if conv is math.radians else float(v)
@@ -280,6 +285,12 @@ class Playground:
     def set_obstacle(self, name: str, **changes) -> None:
         with self.lock:
             self._apply(scene_with_obstacle(self.sim.scene, name, **changes))
+
+    def apply_scene(self, scene: Scene) -> None:
+        """Apply an edited scene (e.g. from the scene editor) at once to the running episode; the robot
+        keeps its pose (``Simulator.set_scene``); ``reset()`` restarts."""
+        with self.lock:
+            self._apply(scene)
 
     def load_scene(self, path: str | Path) -> Scene:
         """Load another scene file and start its episode (paused)."""

@@ -165,3 +165,36 @@ def test_background_thread_runs_episode_to_the_end_and_stops_cleanly():
     finally:
         a.close()
     assert not any(t.name == "playground-stepper" and t.is_alive() for t in threading.enumerate())
+
+
+def test_mesh_scene_builds_and_obstacle_shading_follows_sensor_reach(app):
+    from playground.web.scene3d import obstacle_reach, obstacle_rgb
+
+    app.controls.scene.value = "table_top_collision"
+    assert app.sim.scene.source.name == "table_top_collision.yaml"
+    snap = app.snapshot()
+    app.push(snap)  # mesh obstacles go through add_mesh_simple
+    reach = obstacle_reach(app.sim)
+    assert len(reach) == len(app.sim.scene.obstacles)
+    n = len(app.sim.scene.sensors)
+    for r in reach:
+        rgb = obstacle_rgb(r, n)
+        if not r:
+            assert rgb == (225, 60, 60)  # invisible to every sensor: red
+        elif len(r) == n:
+            assert rgb == (150, 150, 155)
+    assert app.scene3d.geometry_version == snap.geometry_version
+
+
+def test_apply_scene_from_an_editor_keeps_the_pose_and_rebuilds_folders(app):
+    from dataclasses import replace
+
+    app.step_once()
+    pose = app.sim.pose
+    scene = app.sim.scene
+    moved = replace(scene, obstacles=scene.obstacles[:-1])  # an editor deleted the last obstacle
+    app.apply_scene(moved)
+    assert app.sim.pose == pose and len(app.sim.scene.obstacles) == len(scene.obstacles) - 1
+    assert len(app.controls.obstacle_handles) == len(moved.obstacles)
+    app.push(app.snapshot())
+    assert app.scene3d.geometry_version == app.geometry_version

@@ -130,12 +130,22 @@ def test_scene_picker_loads_another_scene(app, page):
     wait_for(lambda: app.controls.model.value == "circle", 5.0, "the model picker to follow")
 
 
-def test_closed_tab_leaves_nothing_running(app, browser):
+def test_two_tabs_see_one_state_and_a_closed_tab_leaves_nothing_running(app, browser, page):
     threads = threading.active_count()
     n = len(app.server.get_clients())
     pg = browser.new_page()
     pg.goto(app.url)
     wait_for(lambda: len(app.server.get_clients()) == n + 1, 20.0, "the second tab to connect")
+    pg.get_by_text("Step", exact=True).first.wait_for(state="visible", timeout=20000)
+    app.reset()
+    for _ in range(3):  # step in the second tab ...
+        pg.get_by_text("Step", exact=True).first.click()
+    wait_for(lambda: app.sim.steps == 3, 10.0, "three steps")
+    text = f"t = {app.sim.t_s:.2f} s"
+    # ... and the first tab shows the same episode state
+    page.get_by_text(text).first.wait_for(state="visible", timeout=10000)
+    pg.get_by_text(text).first.wait_for(state="visible", timeout=10000)
     pg.close()
     wait_for(lambda: len(app.server.get_clients()) == n, 20.0, "the closed tab to disconnect")
     wait_for(lambda: threading.active_count() <= threads, 10.0, "no thread left behind")
+    assert app._thread is not None and app._thread.is_alive()  # the one stepping thread is still there

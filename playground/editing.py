@@ -1,0 +1,456 @@
+"""Scene editing (issue 4): edit a scene file's YAML in place, validate every edit, undo/redo, save atomically.
+
+A :class:`SceneDocument` holds the ruamel round-trip mapping of one scene file (so the user's comments, key
+order and flow style survive), the file it is saved to and the validated :class:`Scene`. Every edit is made
+on a copy of the mapping and validated like a loaded file (``scene_from_mapping`` + ``check_scene``); it is
+committed only if valid, otherwise a :class:`SceneError` says why and nothing changes. No viser in here.
+"""
+
+from __future__ import annotations
+
+import copy
+import io
+import math
+import os
+import tempfile
+import threading
+from collections import deque
+from pathlib import Path
+from typing import Any, Callable
+
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
+
+from .scene import (ASSETS_DIR, SCENES_DIR, Scene, SceneError, apply_overrides, check_scene, parse_yaml,
+                    read_scene_mapping, scene_from_mapping, yaml_rt)
+
+MESH_SUFFIXES = (".glb", ".gltf", ".stl", ".obj", ".ply")
+SCENE_SUFFIXES = (".yaml", ".yml")
+DECIMALS = 4
+_SAVE_LOCK = threading.Lock()  # one save at a time in this process: two saves never interleave
+
+
+def list_assets(assets_dir: Path = ASSETS_DIR) -> list[str]:
+    """The mesh files offered by "add mesh" (file names in ``assets/``)."""
+    if not assets_dir.is_dir():
+        return []
+    return sorted(p.name for p in assets_dir.iterdir() if p.suffix.lower() in MESH_SUFFIXES and p.is_file())
+
+
+def _num(v: Any) -> float:
+    """A number as written to the file: rounded to DECIMALS places (no -0.0)."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise TypeError(f"expected a number, got {v!r}")
+    r = round(float(v), DECIMALS)
+    return 0.0 if r == 0 else r
+
+
+def _flow_seq(values) -> CommentedSeq:
+    s = CommentedSeq(_num(v) for v in values)
+    s.fa.set_flow_style()
+    return s
+
+
+def _flow_map(items: dict) -> CommentedMap:
+    m = CommentedMap(items)
+    m.fa.set_flow_style()
+    return m
+
+
+def _yaml_text(value: Any) -> str:
+    """A Python value as the YAML text ``apply_overrides`` reads back."""
+    if isinstance(value, str):
+        return value
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(_num(value)) if isinstance(value, float) else str(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_yaml_text(v) for v in value) + "]"
+    raise SceneError(None, "", f"cannot write {value!r} as a YAML value")
+
+
+def safe_scene_path(name: str, scenes_dir: Path) -> Path:
+    """``name`` as a file directly in ``scenes_dir``: a plain file name ending in .yaml/.yml (".yaml" is
+    appended when there is no suffix); ``..``, separators, absolute paths and hidden names are refused."""
+    where = "file name"
+    if not isinstance(name, str) or not name.strip():
+        raise SceneError(None, where, "expected a file name such as my_scene.yaml, got nothing")
+    name = name.strip()
+    seps = {"/", "\\", os.sep} | ({os.altsep} if os.altsep else set())
+    if any(s in name for s in seps) or "\x00" in name or Path(name).is_absolute() or Path(name).drive:
+        raise SceneError(None, where, f"expected a plain file name inside scenes/ (no folders), got {name!r}")
+    if name in (".", "..") or name.startswith("."):
+        raise SceneError(None, where, f"expected a file name that does not start with '.', got {name!r}")
+    suffix = Path(name).suffix
+    if not suffix:
+        name += ".yaml"
+    elif suffix.lower() not in SCENE_SUFFIXES:
+        raise SceneError(None, where, f"expected a name ending in .yaml or .yml, got {name!r}")
+    folder = Path(scenes_dir).resolve()
+    path = folder / name
+    if path.parent != folder:  # belt and braces: nothing above can get out, but never write outside
+        raise SceneError(None, where, f"expected a file inside {folder}, got {name!r}")
+    return path
+
+
+def atomic_write(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder (flush, fsync, rename): a
+    crash at any point leaves either the old file or the new one, whole, and no temporary file."""
+    path = Path(path)
+    mode = path.stat().st_mode & 0o777 if path.exists() else 0o644
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, mode)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    try:  # make the rename itself durable (best effort: not every file system allows it)
+        dfd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(dfd)
+        finally:
+            os.close(dfd)
+    except OSError:
+        pass
+
+
+Listener = Callable[["SceneDocument", str], None]
+
+
+class SceneDocument:
+    """One scene being edited. Thread-safe; ``on_change`` listeners get ``(doc, what)`` after every committed
+    change (``what``: the edit's name, ``undo``, ``redo``, ``load``, ``save``) so a web app can update every tab."""
+
+    def __init__(self, mapping: Any, path: str | Path | None = None, scenes_dir: str | Path | None = None,
+                 history: int = 100):
+        self.scenes_dir = Path(scenes_dir) if scenes_dir is not None else SCENES_DIR
+        self.path = Path(path).resolve() if path is not None else None
+        self.lock = threading.RLock()
+        self.scene = self._validate(mapping, self.path)
+        self.text = self._dump(mapping)  # the content; every edit starts from a fresh parse of it
+        self.revision = 0  # bumps on every change of the content
+        self.saved_revision = 0 if self.path is not None and self.path.exists() else -1
+        self.on_change: list[Listener] = []
+        self._undo: deque[tuple[str, Scene]] = deque(maxlen=history)
+        self._redo: deque[tuple[str, Scene]] = deque(maxlen=history)
+
+    @classmethod
+    def open(cls, path: str | Path, scenes_dir: str | Path | None = None, **kw) -> "SceneDocument":
+        """Read a scene file (SceneError if it is not a valid scene)."""
+        path = Path(path)
+        return cls(read_scene_mapping(path), path, scenes_dir if scenes_dir is not None else path.parent, **kw)
+
+    # ------------------------------------------------------------------ views
+    @property
+    def file_label(self) -> str:
+        return str(self.path) if self.path is not None else "<unsaved scene>"
+
+    @property
+    def dirty(self) -> bool:
+        return self.revision != self.saved_revision
+
+    @property
+    def can_undo(self) -> bool:
+        return bool(self._undo)
+
+    @property
+    def can_redo(self) -> bool:
+        return bool(self._redo)
+
+    def obstacle_names(self) -> list[str]:
+        return [o.name for o in self.scene.obstacles]
+
+    def to_yaml(self) -> str:
+        """The scene as YAML text (what ``save`` writes, what a download gets)."""
+        return self.text
+
+    @property
+    def mapping(self) -> Any:
+        """A fresh round-trip mapping of the content (editing it changes nothing here)."""
+        return parse_yaml(self.text, self.file_label)
+
+    @staticmethod
+    def _dump(mapping: Any) -> str:
+        # ruamel's dump is exact only for a freshly parsed (then edited) mapping: a deep copy of one, or a
+        # second dump, can move comments. So the text is the document's state, parsed anew for each edit.
+        buf = io.StringIO()
+        yaml_rt().dump(mapping, buf)
+        return buf.getvalue()
+
+    # ------------------------------------------------------------------ the edit machinery
+    def _validate(self, mapping: Any, path: Path | None) -> Scene:
+        file = path if path is not None else "<scene>"
+        base = path.parent if path is not None else self.scenes_dir
+        scene = scene_from_mapping(mapping, file, base)
+        check_scene(scene)
+        return scene
+
+    def _commit(self, mapping: Any, scene: Scene, what: str, path: Path | None = None) -> None:
+        text = self._dump(mapping)
+        self._undo.append((self.text, self.scene))
+        self._redo.clear()
+        self.text, self.scene = text, scene
+        if path is not None:
+            self.path = path
+        self.revision += 1
+        self._notify(what)
+
+    def _notify(self, what: str) -> None:
+        for fn in list(self.on_change):
+            fn(self, what)
+
+    def _edit(self, what: str, change: Callable[[Any], Any]) -> Any:
+        """Apply ``change`` to a copy of the mapping; commit it if the result is a valid scene."""
+        with self.lock:
+            new = self.mapping
+            result = change(new)
+            scene = self._validate(new, self.path)
+            self._commit(new, scene, what)
+            return result
+
+    def _fail(self, field_path: str, message: str) -> SceneError:
+        return SceneError(self.file_label, field_path, message)
+
+    def _obstacles(self, m: Any) -> CommentedSeq:
+        obs = m.get("obstacles")
+        if obs is None:
+            obs = m["obstacles"] = CommentedSeq()
+        if not isinstance(obs, list):
+            raise self._fail("obstacles", "expected a list of obstacles")
+        return obs
+
+    def _find(self, m: Any, name: str) -> tuple[int, Any]:
+        for i, item in enumerate(self._obstacles(m)):
+            if isinstance(item, dict) and item.get("name") == name:
+                return i, item
+        known = ", ".join(self.obstacle_names()) or "none"
+        raise self._fail(f"obstacles.{name}", f"no obstacle of that name (known: {known})")
+
+    def _unique_name(self, m: Any, base: str) -> str:
+        taken = {str(o.get("name")) for o in self._obstacles(m) if isinstance(o, dict)}
+        if base not in taken:
+            return base
+        stem = base.rstrip("0123456789").rstrip("_") or base
+        i = 2
+        while f"{stem}_{i}" in taken:
+            i += 1
+        return f"{stem}_{i}"
+
+    def _free_spot(self, item: CommentedMap, at: list[tuple[float, float]], what: str) -> str:
+        """Append ``item`` to the obstacles at the first of the positions ``at`` that gives a valid scene."""
+        last: SceneError | None = None
+        with self.lock:
+            for x, y in at:
+                new = self.mapping
+                obs = self._obstacles(new)
+                if not obs:
+                    obs.fa.set_block_style()
+                flow = all(getattr(o, "fa", None) is None or o.fa.flow_style() for o in obs)
+                it = copy.deepcopy(item)
+                it["x"], it["y"] = _num(x), _num(y)
+                if flow:
+                    it.fa.set_flow_style()
+                else:
+                    it.fa.set_block_style()
+                obs.append(it)
+                try:
+                    scene = self._validate(new, self.path)
+                except SceneError as e:
+                    last = e
+                    continue
+                self._commit(new, scene, what)
+                return str(it["name"])
+        assert last is not None
+        raise last
+
+    def _candidates(self, x: float | None, y: float | None) -> list[tuple[float, float]]:
+        if x is not None and y is not None:
+            return [(x, y)]
+        st, (gx, gy) = self.scene.robot.start, self.scene.robot.goal
+        mx, my = (st.x_m + gx) / 2, (st.y_m + gy) / 2
+        # the middle of the way, then beside it: a place that keeps the start and the goal free
+        return [(mx, my)] + [(mx + dx, my + dy) for d in (1.0, 2.0, 3.0) for dx, dy in
+                             ((0, d), (0, -d), (d, 0), (-d, 0))]
+
+    # ------------------------------------------------------------------ edits
+    def move_obstacle(self, name: str, x: float, y: float, yaw_deg: float | None = None) -> None:
+        def change(m):
+            _, item = self._find(m, name)
+            item["x"], item["y"] = _num(x), _num(y)
+            if yaw_deg is not None:
+                item["yaw_deg"] = _num(yaw_deg)
+        self._edit(f"move {name}", change)
+
+    def set_obstacle(self, name: str, /, **fields: Any) -> None:
+        """Change fields of one obstacle: ``box=[sx, sy, sz]``, ``x``, ``y``, ``yaw_deg``, ``z_min``, ``scale``,
+        ``mesh``, ``name`` (a rename). ``None`` removes the field (it takes its default)."""
+        def change(m):
+            _, item = self._find(m, name)
+            for key, value in fields.items():
+                if value is None:
+                    item.pop(key, None)
+                elif key == "box":
+                    vals = list(value)
+                    old = item.get("box")
+                    if isinstance(old, CommentedSeq) and len(old) == len(vals):
+                        for i, v in enumerate(vals):  # in place: keeps the list's flow style
+                            old[i] = _num(v)
+                    else:
+                        item["box"] = _flow_seq(vals)
+                elif key in ("name", "mesh"):
+                    item[key] = str(value)
+                else:
+                    item[key] = _num(value) if isinstance(value, (int, float)) and not isinstance(value, bool) \
+                        else value
+        self._edit(f"edit {name}", change)
+
+    def add_box(self, x: float | None = None, y: float | None = None, size: tuple[float, float, float] =
+                (0.5, 0.5, 0.8), yaw_deg: float = 0.0, z_min: float | None = None, name: str = "box") -> str:
+        """A new box obstacle; without x, y it goes to a free spot near the middle of the way. Its name."""
+        item = CommentedMap([("name", self._unique_name(self.mapping, name)), ("box", _flow_seq(size)),
+                             ("x", 0.0), ("y", 0.0)])
+        if yaw_deg:
+            item["yaw_deg"] = _num(yaw_deg)
+        if z_min is not None:
+            item["z_min"] = _num(z_min)
+        return self._free_spot(item, self._candidates(x, y), f"add {item['name']}")
+
+    def add_mesh(self, asset_name: str, x: float | None = None, y: float | None = None, yaw_deg: float = 0.0,
+                 scale: float | None = None) -> str:
+        """A new mesh obstacle from ``assets/`` (see :func:`list_assets`). Its name."""
+        assets = list_assets()
+        if asset_name not in assets:
+            raise self._fail("obstacles.mesh", f"expected one of the meshes in assets/ ({', '.join(assets)}), "
+                             f"got {asset_name!r}")
+        base = Path(asset_name).stem
+        item = CommentedMap([("name", self._unique_name(self.mapping, base)), ("mesh", f"assets/{asset_name}"),
+                             ("x", 0.0), ("y", 0.0)])
+        if yaw_deg:
+            item["yaw_deg"] = _num(yaw_deg)
+        if scale is not None:
+            item["scale"] = _num(scale)
+        return self._free_spot(item, self._candidates(x, y), f"add {item['name']}")
+
+    def duplicate(self, name: str) -> str:
+        """A copy of an obstacle beside it (the first of a few offsets that keeps the scene valid). Its name."""
+        with self.lock:
+            m = self.mapping
+            _, item = self._find(m, name)
+            # a fresh mapping with the same fields (the original's comments stay with the original)
+            new = CommentedMap((k, _flow_seq(v) if isinstance(v, list) else v) for k, v in item.items())
+            new["name"] = self._unique_name(m, f"{name}_copy")
+            x, y = float(item["x"]), float(item["y"])
+            offsets = [(0.5, 0.5), (0.5, -0.5), (-0.5, 0.5), (-0.5, -0.5), (1.0, 0.0), (0.0, 1.0)]
+            return self._free_spot(new, [(x + dx, y + dy) for dx, dy in offsets], f"duplicate {name}")
+
+    def delete(self, name: str) -> None:
+        def change(m):
+            i, _ = self._find(m, name)
+            del self._obstacles(m)[i]
+        self._edit(f"delete {name}", change)
+
+    def set_start(self, x: float, y: float, yaw_deg: float | None = None) -> None:
+        def change(m):
+            st = m["robot"]["start"]
+            st["x"], st["y"] = _num(x), _num(y)
+            if yaw_deg is not None:
+                st["yaw_deg"] = _num(yaw_deg)
+        self._edit("move start", change)
+
+    def set_goal(self, x: float, y: float) -> None:
+        def change(m):
+            g = m["robot"]["goal"]
+            g["x"], g["y"] = _num(x), _num(y)
+        self._edit("move goal", change)
+
+    def set_field(self, path: str, value: Any) -> None:
+        """Set any field by its ``--set`` path (``controller.d_s``, ``obstacles.obstacle_1.x``, ``sensors.0.range``);
+        a text value is read as YAML, like ``--set``."""
+        text = _yaml_text(value)
+        self._edit(f"set {path}", lambda m: apply_overrides(m, [f"{path}={text}"], self.file_label))
+
+    # ------------------------------------------------------------------ history
+    def undo(self) -> bool:
+        """Back to the scene before the last change; False if there is none."""
+        return self._step(self._undo, self._redo, "undo")
+
+    def redo(self) -> bool:
+        return self._step(self._redo, self._undo, "redo")
+
+    def _step(self, source: deque, target: deque, what: str) -> bool:
+        with self.lock:
+            if not source:
+                return False
+            text, scene = source.pop()
+            target.append((self.text, self.scene))
+            self.text, self.scene = text, scene
+            self.revision += 1
+            self._notify(what)
+            return True
+
+    # ------------------------------------------------------------------ load and save
+    def from_text(self, text: str, name: str) -> None:
+        """Load an uploaded file's text as this document's content, to be saved as ``name`` in the scenes
+        folder. An invalid upload (or name) raises SceneError and changes nothing (on disk or here)."""
+        with self.lock:
+            path = safe_scene_path(name, self.scenes_dir)
+            mapping = parse_yaml(text, name)
+            scene = self._validate(mapping, path)
+            self._commit(mapping, scene, "load", path)
+
+    def reload(self) -> None:
+        """Read the file again (after another tab or program saved it); an undoable change."""
+        with self.lock:
+            if self.path is None:
+                raise self._fail("", "no file to reload")
+            mapping = read_scene_mapping(self.path)
+            self._commit(mapping, self._validate(mapping, self.path), "load")
+            self.saved_revision = self.revision
+
+    def save(self) -> Path:
+        """Write the scene to its file (atomically); the path written."""
+        with self.lock:
+            if self.path is None:
+                raise self._fail("file name", "this scene has no file yet: use save as with a name")
+            return self._write(self.path)
+
+    def save_as(self, name: str) -> Path:
+        """Write the scene as ``name`` in the scenes folder (atomically) and keep editing that file."""
+        with self.lock:
+            path = safe_scene_path(name, self.scenes_dir)
+            scene = self._validate(self.mapping, path)  # mesh paths resolve from the new folder
+            self._write(path)
+            self.scene = scene
+            return path
+
+    def _write(self, path: Path) -> Path:
+        text = self.to_yaml()
+        try:
+            with _SAVE_LOCK:
+                atomic_write(path, text)
+        except OSError as e:
+            raise SceneError(path, "", f"could not save the file, it is unchanged ({e.strerror or e})") from None
+        self.path = path
+        self.saved_revision = self.revision
+        self._notify("save")
+        return path
+
+
+def describe_obstacle(scene: Scene, name: str) -> dict[str, Any]:
+    """One obstacle in the file's units (degrees) for a GUI: kind, x, y, yaw_deg, z_min, box/scale."""
+    o = next((o for o in scene.obstacles if o.name == name), None)
+    if o is None:
+        raise SceneError(scene.source, f"obstacles.{name}", "no obstacle of that name")
+    return {"kind": "box" if o.box is not None else "mesh", "x": o.x_m, "y": o.y_m,
+            "yaw_deg": math.degrees(o.yaw_rad), "z_min": o.z_min_m, "box": o.box, "scale": o.scale,
+            "mesh": o.mesh}

@@ -1,0 +1,387 @@
+"""The scene editor in the page (issue 4): select, drag and turn obstacles, the start and the goal; edit
+fields; add, duplicate, delete; undo/redo; save, save as, download, upload.
+
+:class:`Editor` puts an "Edit" folder in a viser server's GUI and editing handles in its 3-D scene. It edits a
+:class:`playground.editing.SceneDocument` (the core validates and writes the file) and, after every committed
+change, calls ``on_scene_changed(scene)`` so the app can apply it (``sim.set_scene(scene)``). A refused edit
+leaves everything as it was and shows the reason in the page. Every tab shares the one server-wide GUI and
+scene, so every tab sees each change.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from typing import Callable
+
+import numpy as np
+import viser
+
+from ..editing import SceneDocument, describe_obstacle, list_assets
+from ..scene import Scene, SceneError
+
+SELECT_RGB = (255, 170, 0)
+BOX_RGB = (150, 150, 155)
+START_RGB = (40, 120, 220)
+GOAL_RGB = (40, 170, 70)
+NONE = "(none)"
+
+
+def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
+    return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+
+
+def wxyz_yaw(wxyz) -> float:
+    """The turn about z of a quaternion (the gizmo only turns about z)."""
+    w, x, y, z = (float(v) for v in wxyz)
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def floor_point(event, z: float) -> tuple[float, float]:
+    """Where a node drag's pointer is on the plane at height z: the ray from the camera through the
+    pointer's point on the drag plane, cut with that plane (so a drag follows the floor for any view)."""
+    p = np.asarray(event.end_position, dtype=float)
+    try:
+        cam = np.asarray(event.client.camera.position, dtype=float)
+    except Exception:  # noqa: BLE001 - no camera known: the drag plane's point is the best there is
+        return float(p[0]), float(p[1])
+    d = p - cam
+    if abs(d[2]) < 1e-9:
+        return float(p[0]), float(p[1])
+    q = cam + d * ((z - cam[2]) / d[2])
+    return float(q[0]), float(q[1])
+
+
+class Editor:
+    """The "Edit" folder and the 3-D editing handles for one server and one document.
+
+    ``draw_obstacles``: draw the obstacles as clickable, draggable solids (a standalone editor); an app that
+    draws them itself passes False and calls :meth:`bind_obstacle` for each of its obstacle nodes."""
+
+    def __init__(self, server: viser.ViserServer, document: SceneDocument,
+                 on_scene_changed: Callable[[Scene], None] | None = None,
+                 notify: Callable[[str, bool], None] | None = None, *, draw_obstacles: bool = True):
+        self.server = server
+        self.doc = document
+        self.on_scene_changed = on_scene_changed
+        self.notify = notify
+        self.draw_obstacles = draw_obstacles
+        self.selected: str | None = None
+        self.last_message = ""
+        self._lock = threading.RLock()
+        self._syncing = False
+        self._nodes: list = []  # the editor's obstacle solids (draw_obstacles)
+        self._ghost = None
+        self._grab: tuple[float, float, float] | None = None  # a drag: obstacle origin − grab point, grab z
+        self._drag_lock = threading.Lock()
+        self._drawn: Scene | None = None
+        self._ghost_key = None
+        self._tops: dict[tuple, float] = {}  # mesh obstacles' top heights
+        self._build_gui()
+        self._build_handles()
+        document.on_change.append(self._changed)
+        self.refresh()
+
+    # ------------------------------------------------------------------ GUI
+    def _build_gui(self) -> None:
+        gui = self.server.gui
+        with gui.add_folder("Edit"):
+            self.status = gui.add_markdown("")
+            self.message = gui.add_markdown("")
+            self.pick = gui.add_dropdown("Obstacle", options=(NONE,), initial_value=NONE)
+            self.x = gui.add_number("x (m)", 0.0, step=0.05)
+            self.y = gui.add_number("y (m)", 0.0, step=0.05)
+            self.yaw = gui.add_number("yaw (deg)", 0.0, step=1.0)
+            self.size_x = gui.add_number("size x (m)", 0.5, min=0.0, step=0.05)
+            self.size_y = gui.add_number("size y (m)", 0.5, min=0.0, step=0.05)
+            self.height = gui.add_number("height (m)", 0.5, min=0.0, step=0.05)
+            self.z_min = gui.add_number("z_min (m)", 0.0, min=0.0, step=0.05)
+            self.scale = gui.add_number("mesh scale", 1.0, min=0.0, step=0.05)
+            self.add_box_btn = gui.add_button("Add box")
+            assets = tuple(list_assets()) or (NONE,)
+            self.asset = gui.add_dropdown("Mesh", options=assets, initial_value=assets[0])
+            self.add_mesh_btn = gui.add_button("Add mesh")
+            self.duplicate_btn = gui.add_button("Duplicate")
+            self.delete_btn = gui.add_button("Delete")
+            self.undo_btn = gui.add_button("Undo")
+            self.redo_btn = gui.add_button("Redo")
+            self.save_btn = gui.add_button("Save")
+            self.save_name = gui.add_text("Save as", "")
+            self.save_as_btn = gui.add_button("Save as")
+            self.download_btn = gui.add_button("Download YAML")
+            self.upload_btn = gui.add_upload_button("Upload YAML", mime_type="*/*")
+
+        self.pick.on_update(lambda e: self._user(e) and self.select(None if self.pick.value == NONE else
+                                                                     self.pick.value))
+        for h in (self.x, self.y, self.yaw, self.size_x, self.size_y, self.height, self.z_min, self.scale):
+            h.on_update(lambda e: self._user(e) and self._apply_fields())
+        self.add_box_btn.on_click(lambda e: self._try(self._add_box))
+        self.add_mesh_btn.on_click(lambda e: self._try(self._add_mesh))
+        self.duplicate_btn.on_click(lambda e: self.selected and self._try(
+            lambda: self.select(self.doc.duplicate(self.selected))))
+        self.delete_btn.on_click(lambda e: self.selected and self._try(self._delete))
+        self.undo_btn.on_click(lambda e: self._try(self.doc.undo))
+        self.redo_btn.on_click(lambda e: self._try(self.doc.redo))
+        self.save_btn.on_click(lambda e: self._try(lambda: self._saved(self.doc.save())))
+        self.save_as_btn.on_click(lambda e: self._try(lambda: self._saved(self.doc.save_as(self.save_name.value))))
+        self.download_btn.on_click(self._download)
+        self.upload_btn.on_upload(self._upload)
+
+    def _user(self, event) -> bool:
+        """A GUI change made by a person (not the editor showing the document's values)."""
+        return not self._syncing and event.client is not None
+
+    # ------------------------------------------------------------------ 3-D handles
+    def _build_handles(self) -> None:
+        sc = self.server.scene
+        self.gizmo = sc.add_transform_controls("/editor/gizmo", scale=0.8, active_axes=(True, True, False),
+                                               disable_sliders=False, depth_test=False, visible=False)
+        self.start = sc.add_transform_controls("/editor/start", scale=0.6, active_axes=(True, True, False))
+        sc.add_icosphere("/editor/start/marker", radius=0.08, color=START_RGB, position=(0.0, 0.0, 0.05))
+        sc.add_box("/editor/start/nose", dimensions=(0.3, 0.04, 0.04), color=START_RGB, position=(0.15, 0, 0.05))
+        self.goal = sc.add_transform_controls("/editor/goal", scale=0.6, active_axes=(True, True, False),
+                                              disable_rotations=True)
+        sc.add_cylinder("/editor/goal/marker", radius=0.1, height=0.04, color=GOAL_RGB, position=(0, 0, 0.02))
+
+        @self.gizmo.on_update
+        def _(event) -> None:
+            if event.phase == "end" and self.selected:
+                p = self.gizmo.position
+                self._try(lambda: self.doc.move_obstacle(self.selected, p[0], p[1],
+                                                         math.degrees(wxyz_yaw(self.gizmo.wxyz))))
+
+        @self.start.on_update
+        def _(event) -> None:
+            if event.phase == "end":
+                p = self.start.position
+                self._try(lambda: self.doc.set_start(p[0], p[1], math.degrees(wxyz_yaw(self.start.wxyz))))
+
+        @self.goal.on_update
+        def _(event) -> None:
+            if event.phase == "end":
+                p = self.goal.position
+                self._try(lambda: self.doc.set_goal(p[0], p[1]))
+
+    def bind_obstacle(self, handle, name: str) -> None:
+        """Make a scene node of obstacle ``name`` clickable (select) and draggable (move on the floor)."""
+        handle.on_click(lambda e: self.select(name))
+
+        @handle.on_drag
+        def _(event) -> None:
+            self._drag(name, event)
+
+    def _drag(self, name: str, event) -> None:
+        """A node drag: the ghost follows the pointer on the floor, the release commits the move."""
+        with self._drag_lock:
+            if self._grab is None:  # the first event of this drag (its "start", or an update that overtook it)
+                if event.phase == "end":
+                    return
+                o = describe_obstacle(self.doc.scene, name)
+                sx, sy, sz = event.start_position  # the grabbed point on the solid, before anything moved
+                self._grab = (o["x"] - sx, o["y"] - sy, sz)
+                if self.selected != name:
+                    self.select(name)
+                if event.phase == "start":
+                    return
+            dx, dy, z = self._grab
+            gx, gy = floor_point(event, z)
+            x, y = gx + dx, gy + dy
+            if event.phase != "end":
+                self.gizmo.position = (x, y, self.gizmo.position[2])  # the ghost rides on the gizmo
+                return
+            self._grab = None
+        if not self._try(lambda: self.doc.move_obstacle(name, x, y)):
+            self.refresh()  # refused: back to where it was
+
+    # ------------------------------------------------------------------ actions
+    def _try(self, action: Callable[[], object]) -> bool:
+        """Run an edit; a SceneError is shown in the page and changes nothing."""
+        try:
+            with self._lock:
+                action()
+        except SceneError as e:
+            self.show(f"Refused: {e}", error=True)
+            self.refresh()
+            return False
+        return True
+
+    def _add_box(self) -> None:
+        self.select(self.doc.add_box())
+
+    def _add_mesh(self) -> None:
+        self.select(self.doc.add_mesh(self.asset.value))
+
+    def _delete(self) -> None:
+        name = self.selected
+        self.selected = None
+        self.doc.delete(name)
+
+    def _saved(self, path) -> None:
+        self.show(f"Saved {path.name}")
+
+    def _apply_fields(self) -> None:
+        name = self.selected
+        if name is None:
+            return
+        o = describe_obstacle(self.doc.scene, name)
+        fields = {"x": self.x.value, "y": self.y.value, "yaw_deg": self.yaw.value}
+        if o["kind"] == "box":
+            fields["box"] = [self.size_x.value, self.size_y.value, self.height.value]
+        else:
+            fields["scale"] = self.scale.value
+        if self.z_min.value or o["z_min"]:
+            fields["z_min"] = self.z_min.value
+        self._try(lambda: self.doc.set_obstacle(name, **fields))
+
+    def _download(self, event) -> None:
+        name = self.doc.path.name if self.doc.path is not None else "scene.yaml"
+        data = self.doc.to_yaml().encode("utf-8")
+        if event.client is not None:
+            event.client.send_file_download(name, data, save_immediately=True)
+        else:
+            self.server.send_file_download(name, data, save_immediately=True)
+
+    def _upload(self, event) -> None:
+        f = self.upload_btn.value
+        try:
+            text = f.content.decode("utf-8")
+        except UnicodeDecodeError:
+            self.show(f"Refused: {f.name}: expected a UTF-8 text (YAML) file", error=True)
+            return
+        if self._try(lambda: self.doc.from_text(text, f.name)):
+            self.select(None)
+            self.show(f"Loaded {f.name} (not saved yet: Save writes it to scenes/)")
+
+    def select(self, name: str | None) -> None:
+        with self._lock:
+            self.selected = name if name in self.doc.obstacle_names() else None
+            self.refresh()
+
+    def show(self, text: str, error: bool = False) -> None:
+        """A message in the page (the Edit folder, and a notification in every tab for errors)."""
+        self.last_message = text
+        self.message.content = f"**{text}**" if error else text
+        if error:
+            for client in self.server.get_clients().values():
+                client.add_notification("Edit refused", text, color="red", auto_close_seconds=8.0)
+        if self.notify is not None:
+            self.notify(text, error)
+
+    # ------------------------------------------------------------------ showing the document
+    def _changed(self, doc: SceneDocument, what: str) -> None:
+        if what != "save" and self.on_scene_changed is not None:
+            self.on_scene_changed(doc.scene)
+        if what not in ("save",):
+            self.message.content = ""
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Show the document: status, fields, handles and (draw_obstacles) the solids."""
+        with self._lock, self.server.atomic():
+            doc, scene = self.doc, self.doc.scene
+            names = doc.obstacle_names()
+            if self.selected not in names:
+                self.selected = None
+            dirty = " (unsaved changes)" if doc.dirty else ""
+            self.status.content = f"Editing **{doc.path.name if doc.path else 'a new scene'}**{dirty}"
+            self._syncing = True
+            try:
+                self.pick.options = (NONE, *names)
+                self.pick.value = self.selected or NONE
+                for h in (self.x, self.y, self.yaw, self.size_x, self.size_y, self.height, self.z_min, self.scale,
+                          self.duplicate_btn, self.delete_btn):
+                    h.disabled = self.selected is None
+                self.undo_btn.disabled, self.redo_btn.disabled = not doc.can_undo, not doc.can_redo
+                if self.selected is not None:
+                    o = describe_obstacle(scene, self.selected)
+                    self.x.value, self.y.value, self.yaw.value = o["x"], o["y"], round(o["yaw_deg"], 4)
+                    self.z_min.value = o["z_min"]
+                    if o["box"] is not None:
+                        self.size_x.value, self.size_y.value, self.height.value = o["box"]
+                    else:
+                        self.scale.value = o["scale"]
+                    self.size_x.disabled = self.size_y.disabled = self.height.disabled = o["box"] is None
+                    self.scale.disabled = o["box"] is not None
+            finally:
+                self._syncing = False
+            st = scene.robot.start
+            self.start.position, self.start.wxyz = (st.x_m, st.y_m, 0.0), yaw_wxyz(st.yaw_rad)
+            self.goal.position = (*scene.robot.goal, 0.0)
+            if self.draw_obstacles and self._drawn is not scene:  # never redraw a solid being dragged
+                self._draw(scene)
+            self._show_selection(scene)
+
+    def _draw(self, scene: Scene) -> None:
+        for h in self._nodes:
+            h.remove()
+        self._nodes = []
+        self._drawn = scene
+        for o in scene.obstacles:
+            h = self._solid(f"/editor/obstacles/{o.name}", o, BOX_RGB, 1.0)
+            self._nodes.append(h)
+            self.bind_obstacle(h, o.name)
+
+    def _solid(self, name: str, o, rgb, opacity: float, local: bool = False, dz: float = 0.0):
+        """An obstacle as a box or a mesh; ``local``: in the obstacle's frame shifted by ``dz`` (the ghost)."""
+        sc = self.server.scene
+        pose = {"position": (0.0, 0.0, dz)} if local else {"position": (o.x_m, o.y_m, 0.0),
+                                                           "wxyz": yaw_wxyz(o.yaw_rad)}
+        if o.box is not None:
+            g = 1.02 if local else 1.0  # the ghost is a little larger: it is what a click on the selection hits
+            sx, sy, sz = (v * g for v in o.box)
+            pos = pose.pop("position")
+            return sc.add_box(name, dimensions=(sx, sy, sz), color=rgb, opacity=opacity,
+                              position=(pos[0], pos[1], pos[2] + o.z_min_m + o.box[2] / 2), **pose)
+        from ..world import load_mesh
+
+        mesh = load_mesh(o.mesh, o.scale)
+        v = np.asarray(mesh.vertices, dtype=np.float32) + np.float32([0, 0, o.z_min_m])
+        return sc.add_mesh_simple(name, vertices=v, faces=np.asarray(mesh.faces, dtype=np.uint32), color=rgb,
+                                  opacity=opacity, flat_shading=True, **pose)
+
+    def _top(self, o) -> float:
+        if o.box is not None:
+            return o.z_min_m + o.box[2]
+        key = (o.mesh, o.scale, o.z_min_m)
+        if key not in self._tops:
+            from ..world import load_mesh
+
+            self._tops[key] = float(np.asarray(load_mesh(o.mesh, o.scale).vertices)[:, 2].max()) + o.z_min_m
+        return self._tops[key]
+
+    def _show_selection(self, scene: Scene) -> None:
+        o = next((o for o in scene.obstacles if o.name == self.selected), None)
+        self.gizmo.visible = o is not None
+        top = self._top(o) if o is not None else 0.0
+        if o is not None:  # on top of the solid, so its handles are in front of it (and of the ghost)
+            self.gizmo.position, self.gizmo.wxyz = (o.x_m, o.y_m, top), yaw_wxyz(o.yaw_rad)
+            reach = 0.6 * max(o.box[:2]) if o.box is not None else 1.0
+            self.gizmo.scale = min(2.0, max(0.8, reach))  # the handles reach past the solid's edges
+        key = None if o is None else (o.name, o.box, o.mesh, o.scale, o.z_min_m)
+        if key == self._ghost_key:
+            return
+        if self._ghost is not None:
+            self._ghost.remove()
+            self._ghost = None
+        self._ghost_key = key
+        if o is not None:
+            # the selected obstacle's highlighted copy rides on the gizmo, so a drag shows where it goes
+            self._ghost = self._solid("/editor/gizmo/ghost", o, SELECT_RGB, 0.6, local=True, dz=-top)
+            self.bind_obstacle(self._ghost, o.name)
+
+
+def demo(scene_path, port: int = 8080, host: str = "127.0.0.1") -> tuple[viser.ViserServer, Editor]:
+    """A server with only the editor, on a scene file (``python -m playground.web.editor SCENE``)."""
+    server = viser.ViserServer(host=host, port=port, label="FPM scene editor", verbose=False)
+    doc = SceneDocument.open(scene_path)
+    return server, Editor(server, doc)
+
+
+if __name__ == "__main__":
+    import sys
+    import time
+
+    srv, _ = demo(sys.argv[1] if len(sys.argv) > 1 else "scenes/paper_situation_c.yaml")
+    print(f"editor on http://127.0.0.1:{srv.get_port()}", flush=True)
+    while True:
+        time.sleep(1)

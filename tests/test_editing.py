@@ -1,0 +1,283 @@
+"""Scene editing (issue 4): round trip, comments, atomic and confined saves, refused edits, undo/redo."""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import threading
+from pathlib import Path
+
+import pytest
+
+from playground import editing
+from playground.editing import SceneDocument, safe_scene_path
+from playground.scene import SCENES_DIR, SceneError, load_scene
+
+COMMENTED = """\
+# top comment: keep me
+name: Edit me   # the name
+robot:
+  start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
+  goal: {x: 6.0, y: 0.0}
+obstacles:
+  # a comment above the first obstacle
+  - {name: b1, box: [0.5, 0.6, 0.8], x: 3.0, y: -0.6}   # beside b1
+  # above b2
+  - name: b2
+    box: [0.4, 0.4, 0.4]
+    y: 1.0        # y before x: the order is the user's
+    x: 4.0
+sim: {dt: 0.05, max_time: 30.0}
+"""
+
+
+@pytest.fixture
+def folder(tmp_path: Path) -> Path:
+    (tmp_path / "s.yaml").write_text(COMMENTED, encoding="utf-8")
+    return tmp_path
+
+
+@pytest.fixture
+def doc(folder: Path) -> SceneDocument:
+    return SceneDocument.open(folder / "s.yaml")
+
+
+def files(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in folder.iterdir()}
+
+
+def test_load_save_load_gives_an_equal_scene(tmp_path):
+    for name in ("paper_situation_c.yaml", "paper_situation_d.yaml"):
+        doc = SceneDocument.open(SCENES_DIR / name, scenes_dir=tmp_path)
+        out = doc.save_as(name)
+        assert out == (tmp_path / name).resolve()
+        assert load_scene(out) == load_scene(SCENES_DIR / name)
+        again = SceneDocument.open(out)
+        assert again.to_yaml() == doc.to_yaml()  # a second round trip changes nothing
+
+
+def test_mesh_scene_round_trip(tmp_path):
+    doc = SceneDocument.open(SCENES_DIR / "paper_situation_c.yaml", scenes_dir=tmp_path)
+    name = doc.add_mesh("table.glb", 8.0, 0.0, 90.0)
+    doc.save_as("with_table")
+    scene = load_scene(tmp_path / "with_table.yaml")
+    table = next(o for o in scene.obstacles if o.name == name)
+    assert table.mesh is not None and table.mesh.name == "table.glb"
+    assert math.degrees(table.yaw_rad) == pytest.approx(90.0)
+    assert scene == doc.scene
+
+
+def test_comments_and_key_order_survive_an_edit(doc, folder):
+    doc.move_obstacle("b2", 4.5, 1.25, yaw_deg=30)
+    doc.set_obstacle("b1", box=[0.7, 0.6, 0.9])
+    doc.add_box(1.0, 1.5)
+    doc.undo()
+    doc.redo()
+    doc.save()
+    text = (folder / "s.yaml").read_text()
+    assert "obstacles:\n  # a comment above the first obstacle\n  - {name: b1," in text  # still in its place
+    assert text.endswith("  - name: box\n    box: [0.5, 0.5, 0.8]\n    x: 1.0\n    y: 1.5\nsim: {dt: 0.05, max_time: 30.0}\n")
+    for comment in ("# top comment: keep me", "# the name", "# a comment above the first obstacle",
+                    "# beside b1", "# above b2", "# y before x: the order is the user's"):
+        assert comment in text, comment
+    assert "  - {name: b1, box: [0.7, 0.6, 0.9], x: 3.0, y: -0.6}" in text  # flow style kept, edited in place
+    b2 = text[text.index("name: b2"):]
+    assert b2.index("y: 1.25") < b2.index("x: 4.5") < b2.index("yaw_deg: 30.0")
+    keys = [line.split(":")[0] for line in text.splitlines() if line and line[0].isalpha()]
+    assert keys == ["name", "robot", "obstacles", "sim"]
+    s = load_scene(folder / "s.yaml")
+    b = {o.name: o for o in s.obstacles}
+    assert (b["b2"].x_m, b["b2"].y_m, math.degrees(b["b2"].yaw_rad)) == pytest.approx((4.5, 1.25, 30.0))
+    assert b["b1"].box == (0.7, 0.6, 0.9)
+
+
+def test_values_are_rounded(doc):
+    doc.move_obstacle("b1", 3.123456789, -0.600004)
+    assert "x: 3.1235, y: -0.6}" in doc.to_yaml()
+
+
+def test_interrupted_save_leaves_the_old_file_whole(doc, folder, monkeypatch):
+    before = files(folder)
+    doc.move_obstacle("b1", 2.0, -0.6)
+    written = []
+
+    def crash(src, dst):
+        written.append(Path(src).read_text())  # the temporary file is complete when the rename fails
+        raise OSError(5, "simulated crash")
+
+    monkeypatch.setattr(editing.os, "replace", crash)
+    with pytest.raises(SceneError, match="could not save the file, it is unchanged"):
+        doc.save()
+    assert written and "x: 2.0" in written[0]
+    assert files(folder) == before  # old file intact, no temporary file left behind
+    assert doc.dirty
+    monkeypatch.undo()
+    doc.save()
+    assert "x: 2.0" in (folder / "s.yaml").read_text() and not doc.dirty
+    assert sorted(files(folder)) == ["s.yaml"]
+
+
+@pytest.mark.parametrize("name", ["../x", "../x.yaml", "/tmp/x.yaml", "sub/x.yaml", "..\\x.yaml", "..", ".",
+                                  "", "   ", ".hidden.yaml", "x.txt", "x.yaml.sh", "a\x00.yaml"])
+def test_traversal_and_bad_names_are_refused(doc, folder, name):
+    before = files(folder)
+    with pytest.raises(SceneError, match="file name"):
+        doc.save_as(name)
+    assert files(folder) == before
+    assert not (folder.parent / "x.yaml").exists()
+
+
+def test_plain_names_get_a_yaml_suffix(folder):
+    assert safe_scene_path("mine", folder) == folder.resolve() / "mine.yaml"
+    assert safe_scene_path(" mine.yml ", folder) == folder.resolve() / "mine.yml"
+
+
+def test_invalid_upload_changes_nothing(doc, folder):
+    before, text, rev = files(folder), doc.to_yaml(), doc.revision
+    bad = [
+        ("broken.yaml", "name: [unclosed\n"),  # not YAML
+        ("typo.yaml", COMMENTED.replace("goal:", "gaol:")),  # unknown field
+        ("neg.yaml", COMMENTED.replace("[0.5, 0.6, 0.8]", "[-0.5, 0.6, 0.8]")),  # negative size
+        ("inside.yaml", COMMENTED.replace("start: {x: 0.0, y: 0.0", "start: {x: 3.0, y: -0.6")),  # start in b1
+        ("../evil.yaml", COMMENTED),  # a good scene under a bad name
+    ]
+    for name, content in bad:
+        with pytest.raises(SceneError):
+            doc.from_text(content, name)
+    assert files(folder) == before and doc.to_yaml() == text and doc.revision == rev
+    assert not (folder.parent / "evil.yaml").exists()
+
+
+def test_valid_upload_loads_and_saves_under_its_name(doc, folder):
+    doc.from_text(COMMENTED.replace("Edit me", "Uploaded"), "up.yaml")
+    assert doc.scene.name == "Uploaded" and doc.path == (folder / "up.yaml").resolve()
+    assert not (folder / "up.yaml").exists()  # nothing written until saved
+    doc.save()
+    assert load_scene(folder / "up.yaml").name == "Uploaded"
+    assert "# top comment: keep me" in (folder / "up.yaml").read_text()
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda d: d.set_obstacle("b1", box=[-0.5, 0.6, 0.8]), "obstacles[0].box[0]"),
+    (lambda d: d.set_obstacle("b1", box=[0.5, 0.6, 0.0]), "obstacles[0].box[2]"),
+    (lambda d: d.set_start(3.0, -0.6), "robot.start"),  # inside b1
+    (lambda d: d.move_obstacle("b1", 0.2, 0.0), "robot.start"),  # onto the robot
+    (lambda d: d.set_goal(4.0, 1.0), "robot.goal"),  # inside b2
+    (lambda d: d.move_obstacle("nope", 1.0, 1.0), "obstacles.nope"),
+    (lambda d: d.delete("nope"), "obstacles.nope"),
+    (lambda d: d.set_obstacle("b1", name="b2"), "obstacles[1].name"),  # the second b2
+    (lambda d: d.set_obstacle("b1", scale=2.0), "obstacles[0].scale"),  # scale is for meshes
+    (lambda d: d.set_obstacle("b1", z_min=-1.0), "obstacles[0].z_min"),
+    (lambda d: d.set_field("controller.d_s", -1), "controller.d_s"),
+    (lambda d: d.add_mesh("nope.glb", 1, 1, 0), "obstacles.mesh"),
+    (lambda d: d.move_obstacle("b1", float("nan"), 0.0), "obstacles[0].x"),
+])
+def test_invalid_edits_are_refused_and_change_nothing(doc, folder, edit, field):
+    before, text, scene, rev = files(folder), doc.to_yaml(), doc.scene, doc.revision
+    with pytest.raises(SceneError) as e:
+        edit(doc)
+    assert e.value.field_path == field
+    assert doc.to_yaml() == text and doc.scene == scene and doc.revision == rev and not doc.can_undo
+    assert files(folder) == before
+
+
+def test_undo_redo_restore_exact_scenes_and_text(doc):
+    states = [(doc.to_yaml(), doc.scene)]
+    doc.move_obstacle("b1", 2.5, -0.7, 10)
+    states.append((doc.to_yaml(), doc.scene))
+    name = doc.add_box(1.5, 1.5, size=(0.3, 0.3, 0.3))
+    states.append((doc.to_yaml(), doc.scene))
+    copy_name = doc.duplicate("b2")
+    states.append((doc.to_yaml(), doc.scene))
+    doc.delete("b1")
+    states.append((doc.to_yaml(), doc.scene))
+    doc.set_start(0.5, 0.2, 45)
+    states.append((doc.to_yaml(), doc.scene))
+    assert name == "box" and copy_name == "b2_copy"
+    assert [o.name for o in doc.scene.obstacles] == ["b2", "box", "b2_copy"]
+    for text, scene in reversed(states[:-1]):
+        assert doc.undo()
+        assert doc.to_yaml() == text and doc.scene == scene
+    assert not doc.undo()
+    for text, scene in states[1:]:
+        assert doc.redo()
+        assert doc.to_yaml() == text and doc.scene == scene
+    assert not doc.redo()
+    doc.undo()
+    doc.set_goal(5.0, 0.5)  # a new edit drops the redo history
+    assert not doc.can_redo
+
+
+def test_history_is_bounded(folder):
+    doc = SceneDocument.open(folder / "s.yaml", history=3)
+    for i in range(6):
+        doc.move_obstacle("b1", 2.0 + i / 10, -0.6)
+    assert sum(doc.undo() for _ in range(10)) == 3
+
+
+def test_on_change_and_revision(doc):
+    seen = []
+    doc.on_change.append(lambda d, what: seen.append((what, d.revision)))
+    doc.set_goal(5.5, 0.0)
+    doc.undo()
+    doc.redo()
+    doc.save()
+    assert seen == [("move goal", 1), ("undo", 2), ("redo", 3), ("save", 3)]
+
+
+def test_add_box_without_position_finds_a_valid_spot(doc):
+    n1, n2 = doc.add_box(), doc.add_box()
+    assert (n1, n2) == ("box", "box_2")
+    assert n2 in doc.obstacle_names()
+
+
+def test_set_field_uses_override_paths(doc):
+    doc.set_field("obstacles.b2.z_min", 0.25)
+    doc.set_field("controller.d_s", "0.3")
+    assert doc.scene.obstacles[1].z_min_m == 0.25 and doc.scene.controller.d_s == 0.3
+
+
+def test_concurrent_saves_leave_one_whole_file(folder):
+    a = SceneDocument.open(folder / "s.yaml")
+    b = SceneDocument.open(folder / "s.yaml")
+    a.set_field("name", "From A")
+    b.set_field("name", "From B")
+    b.add_box(1.0, 1.5)
+    texts = {a.to_yaml(), b.to_yaml()}
+    errors = []
+
+    def hammer(doc):
+        try:
+            for _ in range(40):
+                doc.save()
+        except Exception as e:  # noqa: BLE001 - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=hammer, args=(d,)) for d in (a, b)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors
+    assert (folder / "s.yaml").read_text() in texts  # one save, whole, never a mix
+    assert sorted(os.listdir(folder)) == ["s.yaml"]
+    b.save()  # the later save wins whole, and the other document can read it back
+    a.reload()
+    assert a.scene == b.scene and a.to_yaml() == b.to_yaml()
+
+
+def test_save_keeps_the_file_mode(doc, folder):
+    os.chmod(folder / "s.yaml", 0o640)
+    doc.save()
+    assert (folder / "s.yaml").stat().st_mode & 0o777 == 0o640
+
+
+def test_project_scenes_untouched(tmp_path):
+    """Editing a copy of a project scene writes only where it is told."""
+    shutil.copy(SCENES_DIR / "paper_situation_b.yaml", tmp_path / "b.yaml")
+    before = (SCENES_DIR / "paper_situation_b.yaml").read_bytes()
+    doc = SceneDocument.open(tmp_path / "b.yaml")
+    doc.move_obstacle("obstacle_1", 3.2, -0.6)
+    doc.save()
+    assert (SCENES_DIR / "paper_situation_b.yaml").read_bytes() == before
