@@ -79,7 +79,7 @@ class Editor:
         self._tops: dict[tuple, float] = {}  # mesh obstacles' top heights
         self._build_gui()
         self._build_handles()
-        document.on_change.append(self._changed)
+        document.on_change.append(self.on_document_changed)
         self.refresh()
 
     # ------------------------------------------------------------------ GUI
@@ -161,6 +161,28 @@ class Editor:
             if event.phase == "end":
                 p = self.goal.position
                 self._try(lambda: self.doc.set_goal(p[0], p[1]))
+
+    def set_document(self, document: SceneDocument) -> None:
+        """Edit another document (the app loaded another scene); the old one is left as it is."""
+        with self._lock:
+            if self.on_document_changed in self.doc.on_change:
+                self.doc.on_change.remove(self.on_document_changed)
+            self.doc, self.selected, self._drawn, self._grab = document, None, None, None
+            document.on_change.append(self.on_document_changed)
+            self.message.content = ""
+            self.refresh()
+
+    def bind_obstacles(self, handles, prefix: str = "/world/obstacles/") -> int:
+        """Bind every node named ``prefix + obstacle name`` among ``handles`` (an app's own obstacle nodes,
+        e.g. after each rebuild of its 3-D scene); the number bound."""
+        names = set(self.doc.obstacle_names())
+        n = 0
+        for h in handles:
+            name = getattr(h, "name", "")
+            if name.startswith(prefix) and name[len(prefix):] in names:
+                self.bind_obstacle(h, name[len(prefix):])
+                n += 1
+        return n
 
     def bind_obstacle(self, handle, name: str) -> None:
         """Make a scene node of obstacle ``name`` clickable (select) and draggable (move on the floor)."""
@@ -268,7 +290,7 @@ class Editor:
             self.notify(text, error)
 
     # ------------------------------------------------------------------ showing the document
-    def _changed(self, doc: SceneDocument, what: str) -> None:
+    def on_document_changed(self, doc: SceneDocument, what: str) -> None:
         if what != "save" and self.on_scene_changed is not None:
             self.on_scene_changed(doc.scene)
         if what not in ("save",):
@@ -355,7 +377,7 @@ class Editor:
         top = self._top(o) if o is not None else 0.0
         if o is not None:  # on top of the solid, so its handles are in front of it (and of the ghost)
             self.gizmo.position, self.gizmo.wxyz = (o.x_m, o.y_m, top), yaw_wxyz(o.yaw_rad)
-            reach = 0.6 * max(o.box[:2]) if o.box is not None else 1.0
+            reach = 0.9 * max(o.box[:2]) if o.box is not None else 1.0
             self.gizmo.scale = min(2.0, max(0.8, reach))  # the handles reach past the solid's edges
         key = None if o is None else (o.name, o.box, o.mesh, o.scale, o.z_min_m)
         if key == self._ghost_key:

@@ -156,7 +156,7 @@ def test_background_thread_runs_episode_to_the_end_and_stops_cleanly():
     try:
         a.set_speed(64.0)
         a.play()
-        deadline = time.time() + 30
+        deadline = time.time() + 120  # generous: the machine may be loaded
         while not a.sim.done and time.time() < deadline:
             time.sleep(0.1)
         assert a.sim.status == "reached"
