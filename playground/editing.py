@@ -209,11 +209,16 @@ class SceneDocument:
         for fn in list(self.on_change):
             fn(self, what)
 
-    def _edit(self, what: str, change: Callable[[Any], Any]) -> Any:
+    def _edit(self, what: str, change: Callable[[Any], Any], field: str = "") -> Any:
         """Apply ``change`` to a copy of the mapping; commit it if the result is a valid scene."""
         with self.lock:
             new = self.mapping
-            result = change(new)
+            try:
+                result = change(new)
+            except SceneError:
+                raise
+            except (TypeError, ValueError) as e:  # e.g. a text where a number belongs
+                raise self._fail(field or what, str(e)) from None
             scene = self._validate(new, self.path)
             self._commit(new, scene, what)
             return result
@@ -289,7 +294,7 @@ class SceneDocument:
             item["x"], item["y"] = _num(x), _num(y)
             if yaw_deg is not None:
                 item["yaw_deg"] = _num(yaw_deg)
-        self._edit(f"move {name}", change)
+        self._edit(f"move {name}", change, f"obstacles.{name}")
 
     def set_obstacle(self, name: str, /, **fields: Any) -> None:
         """Change fields of one obstacle: ``box=[sx, sy, sz]``, ``x``, ``y``, ``yaw_deg``, ``z_min``, ``scale``,
@@ -312,7 +317,7 @@ class SceneDocument:
                 else:
                     item[key] = _num(value) if isinstance(value, (int, float)) and not isinstance(value, bool) \
                         else value
-        self._edit(f"edit {name}", change)
+        self._edit(f"edit {name}", change, f"obstacles.{name}")
 
     def add_box(self, x: float | None = None, y: float | None = None, size: tuple[float, float, float] =
                 (0.5, 0.5, 0.8), yaw_deg: float = 0.0, z_min: float | None = None, name: str = "box") -> str:
@@ -365,13 +370,13 @@ class SceneDocument:
             st["x"], st["y"] = _num(x), _num(y)
             if yaw_deg is not None:
                 st["yaw_deg"] = _num(yaw_deg)
-        self._edit("move start", change)
+        self._edit("move start", change, "robot.start")
 
     def set_goal(self, x: float, y: float) -> None:
         def change(m):
             g = m["robot"]["goal"]
             g["x"], g["y"] = _num(x), _num(y)
-        self._edit("move goal", change)
+        self._edit("move goal", change, "robot.goal")
 
     def set_field(self, path: str, value: Any) -> None:
         """Set any field by its ``--set`` path (``controller.d_s``, ``obstacles.obstacle_1.x``, ``sensors.0.range``);

@@ -77,7 +77,8 @@ def test_comments_and_key_order_survive_an_edit(doc, folder):
     doc.save()
     text = (folder / "s.yaml").read_text()
     assert "obstacles:\n  # a comment above the first obstacle\n  - {name: b1," in text  # still in its place
-    assert text.endswith("  - name: box\n    box: [0.5, 0.5, 0.8]\n    x: 1.0\n    y: 1.5\nsim: {dt: 0.05, max_time: 30.0}\n")
+    assert text.endswith("  - name: box\n    box: [0.5, 0.5, 0.8]\n    x: 1.0\n    y: 1.5\n"
+                         "sim: {dt: 0.05, max_time: 30.0}\n")  # block style, like the obstacle before it
     for comment in ("# top comment: keep me", "# the name", "# a comment above the first obstacle",
                     "# beside b1", "# above b2", "# y before x: the order is the user's"):
         assert comment in text, comment
@@ -172,6 +173,8 @@ def test_valid_upload_loads_and_saves_under_its_name(doc, folder):
     (lambda d: d.set_field("controller.d_s", -1), "controller.d_s"),
     (lambda d: d.add_mesh("nope.glb", 1, 1, 0), "obstacles.mesh"),
     (lambda d: d.move_obstacle("b1", float("nan"), 0.0), "obstacles[0].x"),
+    (lambda d: d.move_obstacle("b1", "left", 0.0), "obstacles.b1"),
+    (lambda d: d.set_start(None, 0.0), "robot.start"),
 ])
 def test_invalid_edits_are_refused_and_change_nothing(doc, folder, edit, field):
     before, text, scene, rev = files(folder), doc.to_yaml(), doc.scene, doc.revision

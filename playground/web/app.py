@@ -14,10 +14,21 @@ from pathlib import Path
 
 import viser
 
+from ..editing import SceneDocument
 from ..scene import Scene
 from .controls import Controls
+from .editor import Editor
 from .scene3d import Scene3D
 from .state import Playground, Snapshot
+
+#: GUI parameters (state.PARAMS) as scene-file paths: a slider edits the document like any other edit, so
+#: what is saved is what the page shows
+PARAM_PATHS = {
+    "model": "controller.model", "d_s": "controller.d_s", "d_r": "controller.d_r",
+    "zeta_deg": "controller.zeta_deg", "eta": "controller.eta", "epsilon": "controller.epsilon",
+    "influence": "controller.influence", "v_max": "robot.limits.v_max", "omega_max": "robot.limits.omega_max",
+    "arm_angle_deg": "robot.arms.angle_deg", "baggage_length": "robot.baggage.length",
+}
 
 
 class App(Playground):
@@ -39,6 +50,11 @@ class App(Playground):
                                                ground_color=(150, 150, 140), intensity=1.6)
         self.scene3d = Scene3D(self.server)
         self.controls = Controls(self.server, self)
+        # the scene editor (issue 4): one document, the single source of the scene; every committed edit
+        # (drag, field, slider, undo, upload) comes back through apply_scene
+        self.document = self._open_document(self.scene_path)
+        self.editor = Editor(self.server, self.document, on_scene_changed=self.apply_scene, draw_obstacles=False)
+        self.document.on_change.append(self._document_event)
         self._push_lock = threading.Lock()
         self.scene_pushes = 0  # batches sent, for the benchmark
         self.panel_pushes = 0
@@ -77,6 +93,8 @@ class App(Playground):
             if snap.version != self._scene_shown and (rebuild or idle or scene_due):
                 with self.server.atomic():
                     self.scene3d.update(snap)
+                if rebuild and getattr(self, "editor", None) is not None:
+                    self.editor.bind_obstacles(self.scene3d._static)  # click to select, drag to move
                 self._scene_shown, self._scene_t = snap.version, now
                 self.scene_pushes += 1
                 sent_scene = True
@@ -94,6 +112,41 @@ class App(Playground):
         super().apply_scene(scene)
         if [o.name for o in scene.obstacles] != old:
             self.controls.sync(scene)
+
+    # ------------------------------------------------------------------ the document
+    def _open_document(self, path: Path | None) -> SceneDocument:
+        path = path or self.sim.scene.source
+        if path is None or not Path(path).is_file():
+            raise ValueError("the playground edits scene files: start it on a scene file")
+        return SceneDocument.open(path)
+
+    def _document_event(self, doc: SceneDocument, what: str) -> None:
+        if what == "load":  # an uploaded scene: start its episode from its own start pose
+            self.reset()
+
+    def set_param(self, name: str, value) -> None:
+        """A slider: the document takes the edit (validated, undoable, saved with the scene)."""
+        if name not in PARAM_PATHS:
+            return super().set_param(name, value)
+        self.document.set_field(PARAM_PATHS[name], value)
+
+    def set_obstacle(self, name: str, **changes) -> None:
+        from .state import scene_with_obstacle
+
+        o = scene_with_obstacle(self.sim.scene, name, **changes)  # validates the values, names the field
+        spec = next(ob for ob in o.obstacles if ob.name == name)
+        if spec.box is not None:
+            self.document.set_obstacle(name, box=[round(v, 4) for v in spec.box])
+        else:
+            self.document.set_obstacle(name, scale=round(spec.scale, 4))
+
+    def load_scene(self, path: str | Path) -> Scene:
+        scene = super().load_scene(path)
+        if getattr(self, "editor", None) is not None:
+            self.document = SceneDocument.open(path)
+            self.document.on_change.append(self._document_event)
+            self.editor.set_document(self.document)
+        return scene
 
     def set_scene_hz(self, hz: float) -> None:
         if not hz > 0:

@@ -1,0 +1,56 @@
+"""Take the README's screenshot of the playground: `python docs/make_screenshot.py [OUT.png]`.
+
+Starts the playground in-process on a free port (paper situation C), runs it to t = 9 s (the robot turned to
+pass obstacle 1), and photographs the page in Debian's headless Chromium, without the notice viser shows when
+WebGL renders in software.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from playwright.sync_api import sync_playwright  # noqa: E402
+
+from playground.web.app import App, free_port  # noqa: E402
+
+ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+        "--disable-sync", "--no-first-run", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+
+
+def main() -> int:
+    out = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "docs" / "playground.png"
+    app = App(ROOT / "scenes" / "paper_situation_c.yaml", port=free_port(), start=False)
+    try:
+        while app.sim.t_s < 9.0:
+            app.step_once()
+        app.push(app.snapshot())
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=ARGS)
+            page = browser.new_page(viewport={"width": 1600, "height": 1000})
+            page.goto(app.url)
+            page.wait_for_timeout(6000)
+            page.evaluate("""() => {
+                const all = [...document.querySelectorAll('div')].filter(
+                    el => el.textContent.trim().startsWith('Software WebGL rendering detected'));
+                const deepest = all.filter(el => !all.some(o => o !== el && el.contains(o)));
+                for (let el of deepest) {
+                    const card = el.closest('[role="alert"]') || el.parentElement.parentElement;
+                    card.style.visibility = 'hidden';
+                }
+            }""")
+            page.wait_for_timeout(1000)
+            page.screenshot(path=str(out))
+            browser.close()
+    finally:
+        app.close()
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
