@@ -1,4 +1,5 @@
-"""Take the README's screenshot of the playground: `python docs/make_screenshot.py [OUT.png]`.
+"""Take the README's screenshots of the playground: `python docs/make_screenshot.py [OUT.png]`
+(and editing.png beside it).
 
 Starts the playground in-process on a free port (paper situation C), runs it to t = 9 s (the robot turned to
 pass obstacle 1), and photographs the page in Debian's headless Chromium, without the notice viser shows when
@@ -45,10 +46,18 @@ def main() -> int:
             }""")
             page.wait_for_timeout(1000)
             page.screenshot(path=str(out))
+            # the editing workflow: obstacle 1 selected (gizmo on it), the Edit folder in view
+            app.editor.select("obstacle_1")
+            client = next(iter(app.server.get_clients().values()))
+            client.camera.position = (4.6, -3.0, 2.6)
+            client.camera.look_at = (3.0, -0.6, 0.3)
+            page.get_by_role("button", name="Save as", exact=True).scroll_into_view_if_needed()
+            page.wait_for_timeout(4000)
+            page.screenshot(path=str(out.with_name("editing.png")))
             browser.close()
     finally:
         app.close()
-    print(f"wrote {out}")
+    print(f"wrote {out} and {out.with_name('editing.png')}")
     return 0
 
 
