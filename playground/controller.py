@@ -91,14 +91,19 @@ class Controller:
         self._xy_h, self._r_h, self._valid_h = fpm.pad_circles([c.xy for c in per_height], [c.r for c in per_height])
         self._outside_fov: np.ndarray | None = None
         self.all_circles = robot.enclosing if mode == "circle" else robot.circles
+        c = self.all_circles
+        self._model_reach = float(np.max(np.hypot(c.xy[:, 0], c.xy[:, 1]) + c.r))  # the farthest model edge
         #: rotation is evaluated per height (by_height, circle) or once for all scans together (footprint)
         self._rot_circles = [self.all_circles] if mode == "footprint" else per_height
         self._rot_multi = [mode != "circle" and c.is_multi for c in self._rot_circles]
+        # L_r facing the goal is the model's own left-right width: n·R(φ_g)o = o_y (scene-only, cached)
+        self._width_facing = [float(np.max(c.xy[:, 1] + c.r) - np.min(c.xy[:, 1] - c.r)) if len(c) else 0.0
+                              for c in self._rot_circles]
+        # a single centred circle sweeps nothing when it turns: no turning limit to check there
+        self._turn_matters = [c.is_multi for c in self._rot_circles]
 
     def reset(self) -> None:
-        c = self.all_circles
-        reach = float(np.max(np.hypot(c.xy[:, 0], c.xy[:, 1]) + c.r)) if len(c) else 0.0
-        self._memory = PointMemory(self.p.memory_s, self.p.influence + reach)
+        self._memory = PointMemory(self.p.memory_s, self.p.influence + self._model_reach)
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
         self._travel_yaw: float | None = None  # world direction of the previous step's travel
         self._turn_side: float | None = None  # +1: front turned left of the goal, -1: right, for this turn
@@ -119,7 +124,7 @@ class Controller:
         # --- translation: tμ_o^{hi} per height, eq. (3), tμ_g, tμ_mix, eq. (4)
         if self._outside_fov is None:
             self._outside_fov = np.array([fpm.fov_mask(phi, s.fov_rad) for s in scans])
-        mu_o_h = fpm.mu_obstacle_heights(fpm.pad_points(points_h), self._xy_h, self._r_h,
+        mu_o_h = fpm.mu_obstacle_heights(fpm.pad_points(points_h, p.influence + self._model_reach), self._xy_h, self._r_h,
                                          self._valid_h, phi,
                                          self._outside_fov, p.d_s, p.influence)
         mu_o = mu_o_h.min(axis=0)  # eq. (3)
@@ -142,7 +147,7 @@ class Controller:
         for i, (pts, alpha) in enumerate(groups):
             circ = self._rot_circles[i]
             la, left, right = fpm.movable_width(pts, phi_g, p.lookahead, alpha)
-            lr_goal = float(fpm.robot_width(circ.xy, circ.r, phi_g, phi_g)[0]) if len(circ) else 0.0
+            lr_goal = self._width_facing[i]  # = fpm.robot_width(circ.xy, circ.r, phi_g, phi_g)
             la_g[i], lr_g[i], sides[i] = la, lr_goal, (left, right)
             if self._rot_multi[i] and fpm.needs_rotation(la, lr_goal, p.d_s, p.d_r):
                 need_g[i] = True
@@ -172,9 +177,11 @@ class Controller:
         if omega0 != 0.0 and p.turn_horizon_s > 0:
             sweep = omega0 * p.turn_horizon_s
             keep = p.d_s if p.turn_clearance_m is None else p.turn_clearance_m
-            for (pts, _), circ in zip(groups, self._rot_circles):
+            for (pts, _), circ, matters in zip(groups, self._rot_circles, self._turn_matters):
                 if factor == 0.0:
                     break
+                if not matters:
+                    continue
                 factor = min(factor, fpm.turn_limit_factor(circ.xy, circ.r, pts, sweep, keep))
         omega = omega0 * factor
         return ControlRecord(

@@ -101,8 +101,13 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
     return table[:, 0].reshape(n_rows, 3, k).max(axis=1)
 
 
-def pad_points(points: list[np.ndarray]) -> np.ndarray:
-    """Stack per-height point sets into (H, P_max, 2), padding with points far beyond any influence."""
+def pad_points(points: list[np.ndarray], within_m: float = math.inf) -> np.ndarray:
+    """Stack per-height point sets into (H, P_max, 2), padding with points far beyond any influence.
+    Points at ``within_m`` or farther from the robot centre are left out (pass d_inf + the model's reach:
+    such a point's clearance e is at least d_inf, so its notch has depth 0)."""
+    if math.isfinite(within_m):
+        lim = within_m * within_m
+        points = [p[p[:, 0] ** 2 + p[:, 1] ** 2 < lim] for p in points]
     n = max(1, max(len(p) for p in points))
     out = np.full((len(points), n, 2), 1e9)
     for i, p in enumerate(points):

@@ -208,3 +208,11 @@ def test_turn_limit_stops_a_swing_into_a_point():
     assert 0.0 < f < 0.55  # it may turn part of the way, not into the point
     assert fpm.turn_limit_factor(xy, r, pts, -math.radians(50), 0.0) == 1.0  # turning away is free
     assert fpm.turn_limit_factor(xy, r, np.empty((0, 2)), math.radians(50), 0.2) == 1.0
+
+
+def test_robot_width_facing_the_goal_is_the_models_own_width():
+    rng = np.random.default_rng(2)
+    xy, r = rng.uniform(-0.5, 0.5, (5, 2)), rng.uniform(0.05, 0.3, 5)
+    own = np.max(xy[:, 1] + r) - np.min(xy[:, 1] - r)
+    for phi_g in rng.uniform(-math.pi, math.pi, 10):
+        assert fpm.robot_width(xy, r, phi_g, phi_g)[0] == pytest.approx(own)
