@@ -23,9 +23,9 @@ from playground.clutter import clutter_scene  # noqa: E402
 VARIANTS = {
     "default": {},
     "memory = 0 (no memory of what left the view)": {"memory_s": 0.0},
-    "travel_tie_tolerance = 0 (exact argmax)": {"travel_tie_tolerance": 0.0},
+    "travel_tie_tolerance = 0.01 (travel hysteresis on)": {"travel_tie_tolerance": 0.01},
     "turn_clearance = 0.02 m (positive only)": {"turn_clearance_m": 0.02},
-    "all three off": {"memory_s": 0.0, "travel_tie_tolerance": 0.0, "turn_clearance_m": 0.02},
+    "memory = 0 and turn_clearance = 0.02 m (closest to the paper)": {"memory_s": 0.0, "turn_clearance_m": 0.02},
 }
 DENSITIES = {"8 boxes, 6 m": dict(n_boxes=8, width_m=6.0), "12 boxes, 5 m": dict(n_boxes=12, width_m=5.0)}
 

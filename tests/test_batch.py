@@ -226,3 +226,8 @@ def test_heatmap_of_a_sweep(tiny: Path, tmp_path: Path) -> None:
     data = png.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
     assert not list((tmp_path / "fig").glob("*.tmp*"))
+    r = subprocess.run([sys.executable, "-m", "playground", "report", "--no-paper", "--scene", str(tiny), "--set",
+                        "controller.model=footprint", "--out", str(tmp_path / "fig")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    top = tmp_path / "fig" / "topview_tiny.png"
+    assert top.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and f"wrote {top}" in r.stdout

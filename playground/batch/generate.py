@@ -598,7 +598,7 @@ def suite_drafts() -> list[tuple[str, SceneDraft]]:
         ("narrow_150.yaml", narrow(2.6, 1.50, 2.0, name="narrow 1.50 m (sideways)")),
         ("narrow_200.yaml", narrow(2.6, 2.00, 2.0, name="narrow 2.00 m (no turn)")),
         ("narrow_110.yaml", narrow(2.6, 1.10, 2.0, name="narrow 1.10 m (too narrow)")),
-        ("narrow_110_short.yaml", narrow(2.6, 1.40, 2.0, robot="short", name="narrow 1.40 m, short baggage")),
+        ("narrow_140_short.yaml", narrow(2.6, 1.40, 2.0, robot="short", name="narrow 1.40 m, short baggage")),
         ("door_150_offset.yaml", door(2.6, 1.50, 0.3, name="door 1.50 m off-centre (turn)")),
         ("door_210.yaml", door(2.6, 2.10, 0.0, name="door 2.10 m (no turn)")),
         ("door_100.yaml", door(2.6, 1.00, 0.0, name="door 1.00 m (too narrow)")),

@@ -399,8 +399,11 @@ def sweep(jobs: list[Job], out: str | Path, workers: int | None = None, schedule
     skipped = len(jobs) - len(todo)
     bar = None
     if progress and todo:
-        from tqdm import tqdm
-
+        try:
+            from tqdm import tqdm
+        except ImportError:  # an optional extra: run without a bar
+            tqdm = None
+    if progress and todo and tqdm is not None:
         bar = tqdm(total=len(todo), unit="ep", desc="sweep", dynamic_ncols=True, smoothing=0.05,
                    file=sys.stderr)
     n = 0
@@ -482,8 +485,16 @@ def _num_or_text(v: str) -> tuple:
 
 
 def print_summary(summary: list[dict[str, Any]], by: list[str], file: Any = None) -> None:
-    from rich.console import Console
-    from rich.table import Table
+    try:
+        from rich.console import Console
+        from rich.table import Table
+    except ImportError:  # an optional extra: plain lines
+        for s in sorted(summary, key=lambda s: tuple(_num_or_text(s[f]) for f in by)):
+            print(" ".join(f"{f}={s[f]}" for f in by), f"episodes={s['episodes']}",
+                  f"success={100 * s['success_rate']:.0f}%", f"collisions={s['collisions']}",
+                  f"mean_time_s={s['mean_time_s']:.1f}", f"mean_rotation_deg={s['mean_rotation_deg']:.0f}",
+                  f"min_clearance_m={s['min_clearance_m']:.3f}", file=file or sys.stdout)
+        return
 
     t = Table(title="sweep summary", title_justify="left")
     for f in by:
