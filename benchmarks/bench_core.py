@@ -24,7 +24,7 @@ from playground.clutter import clutter_scene  # noqa: E402
 
 def measure(scene, repeats: int, max_steps: int) -> dict:
     sim = Simulator(scene)
-    ctrl_ms, sps, sense_ms, truth_ms = [], [], [], []
+    ctrl_ms, sps = [], []
     for _ in range(repeats):
         sim.reset()
         ctrl = []

@@ -117,8 +117,7 @@ class MeshSolid(Solid):
         self.z_max_m = float(verts[:, 2].max())
         self._levels = np.unique(np.round(verts[:, 2], 9))
         #: connected part of every face (the boxes of a concatenated mesh)
-        self._part = trimesh.graph.connected_component_labels(self.mesh.face_adjacency,
-                                                             node_count=len(self.mesh.faces))
+        self._part = connected_components(self.mesh.face_adjacency, len(self.mesh.faces))
 
     def _at_level(self, height_m: float) -> bool:
         return bool(len(self._levels)) and float(np.min(np.abs(self._levels - height_m))) <= _LEVEL_TOL
@@ -194,6 +193,23 @@ def _even_odd_faces(seg: np.ndarray) -> list[BaseGeometry]:
         if depth % 2 == 0:
             out.append(f)
     return out
+
+
+def connected_components(edges: np.ndarray, n: int) -> np.ndarray:
+    """Component label (0, 1, …) of each of ``n`` nodes joined by ``edges`` (E, 2): label propagation with
+    pointer jumping, vectorised (trimesh's own needs scipy, which the project does not depend on)."""
+    label = np.arange(n)
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    while len(edges):
+        low = np.minimum(label[edges[:, 0]], label[edges[:, 1]])
+        new = label.copy()
+        np.minimum.at(new, edges[:, 0], low)
+        np.minimum.at(new, edges[:, 1], low)
+        new = new[new]  # pointer jumping: follow labels to their roots
+        if np.array_equal(new, label):
+            break
+        label = new
+    return np.unique(label, return_inverse=True)[1]
 
 
 def make_solid(spec: ObstacleSpec) -> Solid:

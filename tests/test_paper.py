@@ -1,6 +1,5 @@
 """The paper's situations A–D (SPEC §9) and their mirror images: outcomes, yaw histories, safety."""
 
-import math
 from functools import lru_cache
 from pathlib import Path
 

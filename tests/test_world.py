@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -332,3 +331,12 @@ def test_table_top_above_every_sensor_is_invisible_and_the_simulator_reports_the
     # it drove straight at the table and stopped when its body met the top's edge (x = 1.5 - 0.3)
     final = episode.trajectory[-1]
     assert 1.15 < final[1] <= 1.25 and abs(final[2]) < 0.05
+
+
+def test_connected_components_label_the_parts_of_a_graph():
+    from playground.world import connected_components
+
+    labels = connected_components(np.array([[0, 1], [2, 3], [1, 4], [5, 5]]), 7)
+    assert labels[0] == labels[1] == labels[4]
+    assert labels[2] == labels[3] != labels[0]
+    assert len({labels[5], labels[6], labels[0], labels[2]}) == 4

@@ -14,7 +14,8 @@ from playwright.sync_api import sync_playwright
 from playground.scene import load_scene
 from playground.web.app import App, free_port
 
-from .test_editor_browser import ARGS, CHROMIUM, mouse_drag, screen_point, wait_for
+from .browser import ARGS, CHROMIUM, wait_for
+from .test_editor_browser import mouse_drag, screen_point
 
 pytestmark = pytest.mark.browser
 SCENES = Path(__file__).resolve().parents[2] / "scenes"

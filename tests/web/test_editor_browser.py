@@ -5,7 +5,6 @@ writes nothing. No skip: without Chromium or Playwright these tests fail."""
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -17,11 +16,9 @@ from playground.scene import load_scene
 from playground.web.app import free_port
 from playground.web.editor import Editor
 
-pytestmark = pytest.mark.browser
+from .browser import ARGS, CHROMIUM, wait_for
 
-CHROMIUM = "/usr/bin/chromium"
-ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
-        "--disable-sync", "--no-first-run", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+pytestmark = pytest.mark.browser
 
 SCENE = """\
 # a crate to drag about
@@ -32,15 +29,6 @@ robot:
 obstacles:
   - {name: crate, box: [1.2, 1.2, 0.6], x: 3.0, y: 1.5}   # keep this comment
 """
-
-
-def wait_for(cond, timeout=15.0, what="condition"):
-    end = time.time() + timeout
-    while time.time() < end:
-        if cond():
-            return
-        time.sleep(0.05)
-    raise AssertionError(f"timed out after {timeout:g} s waiting for {what}")
 
 
 @pytest.fixture(scope="module")
