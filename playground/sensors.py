@@ -113,22 +113,20 @@ class LrfArray:
         span = (tb - ta + math.pi) % TWO_PI - math.pi
         lo = np.where(span < 0, ta + span, ta) - first
         width = np.abs(span)
-        segs, beams = [], []
-        for shift in (0.0, -TWO_PI, TWO_PI):
-            i0 = np.maximum(np.floor((lo + shift) / res).astype(np.int64), 0)
-            i1 = np.minimum(np.ceil((lo + shift + width) / res).astype(np.int64), n - 1)
-            cnt = np.maximum(i1 - i0 + 1, 0)
-            total = int(cnt.sum())
-            if total == 0:
-                continue
-            s_idx = np.repeat(np.arange(len(seg)), cnt)
-            start = np.repeat(i0 - (np.cumsum(cnt) - cnt), cnt)
-            segs.append(s_idx)
-            beams.append(start + np.arange(total))
-        if not segs:
+        # an interval that runs past ±π also covers beams on the other side: add it shifted by ∓2π (rare)
+        fwd = np.flatnonzero(lo + first + width > math.pi)
+        back = np.flatnonzero(lo + first < -math.pi)
+        seg_of = np.concatenate([np.arange(len(seg)), fwd, back])
+        lo_all = np.concatenate([lo, lo[fwd] - TWO_PI, lo[back] + TWO_PI])
+        res_all, n_all = res[seg_of], n[seg_of]
+        i0 = np.maximum(np.floor(lo_all / res_all).astype(np.int64), 0)
+        i1 = np.minimum(np.ceil((lo_all + width[seg_of]) / res_all).astype(np.int64), n_all - 1)
+        cnt = np.maximum(i1 - i0 + 1, 0)
+        total = int(cnt.sum())
+        if total == 0:
             return
-        s_idx = np.concatenate(segs) if len(segs) > 1 else segs[0]
-        b_idx = (np.concatenate(beams) if len(beams) > 1 else beams[0]) + self.seg_off[near][s_idx]
+        s_idx = np.repeat(seg_of, cnt)
+        b_idx = np.repeat(i0 - (np.cumsum(cnt) - cnt), cnt) + np.arange(total) + self.seg_off[near][s_idx]
         c, s = math.cos(yaw), math.sin(yaw)
         bc, bs = self.cos[b_idx], self.sin[b_idx]
         dx = c * bc - s * bs
