@@ -127,7 +127,7 @@ class Controller:
         mu_o_h = fpm.mu_obstacle_heights(fpm.pad_points(points_h, p.influence + self._model_reach), self._xy_h, self._r_h,
                                          self._valid_h, phi,
                                          self._outside_fov, p.d_s, p.influence)
-        mu_o = mu_o_h.min(axis=0)  # eq. (3)
+        mu_o = fpm.integrate(mu_o_h)  # eq. (3)
         mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
         mu_mix = np.minimum(mu_g, mu_o)
         prev = None if (self._travel_yaw is None or p.travel_tie_tolerance <= 0) else float(
@@ -157,7 +157,7 @@ class Controller:
         else:  # footprint: every height reports the one evaluation of all scans together
             la_h, lr_h = np.repeat(la_g, n_h), np.repeat(lr_g, n_h)
             need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
-        rmu_o = rmu_o_g.min(axis=0)
+        rmu_o = fpm.integrate(rmu_o_g)  # rμ_o, the same logical product
         peak = phi_out if p.rot_goal == "travel" else phi_g
         rmu_g = fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
         rmu_mix = np.minimum(rmu_g, rmu_o)

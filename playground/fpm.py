@@ -164,9 +164,9 @@ def mu_obstacle(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray
     return mu_obstacle_heights(pts, xy, r, valid, phi_rad, fov_mask(phi_rad, fov_rad)[None], d_s, influence_m)[0]
 
 
-def integrate(pmfs: list[np.ndarray]) -> np.ndarray:
-    """Eq. (3): logical product (pointwise minimum) of the PMFs of all heights."""
-    return np.minimum.reduce(pmfs) if len(pmfs) > 1 else pmfs[0].copy()
+def integrate(pmfs) -> np.ndarray:
+    """Eq. (3): logical product (pointwise minimum) of the PMFs of all heights (a list, or rows of an array)."""
+    return np.min(np.asarray(pmfs), axis=0)
 
 
 def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad: float, v_max: float,
