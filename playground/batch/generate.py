@@ -169,6 +169,23 @@ TURN_BELOW = 1.80  # a gap narrower than this needs a turn
 FITS_TURNED = 1.30  # a gap wider than this is passable turned sideways (0.85 + 2 d_s, with a margin)
 
 
+def long_robot_fit(width_m: float) -> str:
+    """How the long-baggage robot gets through a gap: "facing" the goal, "turned" sideways, or "not" at all."""
+    if width_m >= TURN_BELOW + 0.05:
+        return "facing"
+    return "turned" if width_m >= FITS_TURNED + 0.05 else "not"
+
+
+def passage_expect(width_m: float, robot: str, what: str) -> tuple[str, str]:
+    """Expected outcome and its reason for a passage ``width_m`` wide (``what``: "the doorway", ...)."""
+    if robot == "long":
+        return {"facing": ("reached", "no turn needed"),
+                "turned": ("reached", f"it passes {what} turned sideways"),
+                "not": ("not_reached", "too narrow even turned sideways")}[long_robot_fit(width_m)]
+    expect = "reached" if width_m >= 0.8 + 0.5 else "not_reached"
+    return expect, "the short baggage fits" if expect == "reached" else "too narrow"
+
+
 def gap(width: float, gap_w: float, side: str = "right", height: float = 0.8, robot: str = "long",
         length: float = 6.0, at: float = 2.5, name: str | None = None) -> SceneDraft:
     """A corridor with one block on a wall leaving a gap of ``gap_w`` beside it."""
@@ -179,12 +196,10 @@ def gap(width: float, gap_w: float, side: str = "right", height: float = 0.8, ro
     obstacles = corridor_walls(width, -1.5, length + 1.5) + [box("block", 0.5, across, height, at, y)]
     low = height < 0.6 - 1e-9
     if robot == "long" and not low:
-        if gap_w >= TURN_BELOW + 0.05:
-            expect, how = "reached", "wide enough to pass facing the goal"
-        elif gap_w >= FITS_TURNED + 0.05:
-            expect, how = "reached", "it must turn sideways to pass"
-        else:
-            expect, how = "not_reached", "too narrow even turned sideways: it must stop without collision"
+        expect, how = {"facing": ("reached", "wide enough to pass facing the goal"),
+                       "turned": ("reached", "it must turn sideways to pass"),
+                       "not": ("not_reached", "too narrow even turned sideways: it must stop without collision"),
+                       }[long_robot_fit(gap_w)]
     elif low:
         # the block is below the arms: the body (0.6 m) must keep d_s from the block and, at the same time, the
         # baggage (half width 0.6 m) must keep d_s from the opposite wall: gap >= 0.5 + 0.8 = 1.3 m
@@ -214,16 +229,7 @@ def narrow(width: float, narrow_w: float, section: float = 2.0, robot: str = "lo
     y = width / 2 - step / 2
     obstacles = corridor_walls(width, -1.5, length + 1.5) + [
         box("narrow_left", section, step, WALL_H, at, y), box("narrow_right", section, step, WALL_H, at, -y)]
-    if robot == "long":
-        if narrow_w >= TURN_BELOW + 0.05:
-            expect, how = "reached", "no turn needed"
-        elif narrow_w >= FITS_TURNED + 0.05:
-            expect, how = "reached", "it passes the narrow part turned sideways"
-        else:
-            expect, how = "not_reached", "too narrow even turned sideways"
-    else:
-        expect = "reached" if narrow_w >= 0.8 + 0.5 else "not_reached"
-        how = "the short baggage fits" if expect == "reached" else "too narrow"
+    expect, how = passage_expect(narrow_w, robot, "the narrow part")
     nm = name or f"narrow {narrow_w:.2f} m"
     desc = f"{width:.2f} m corridor narrowing to {narrow_w:.2f} m over {section:.1f} m; {how}"
     return SceneDraft("narrow", base_scene(nm, desc, expect, robot, length, obstacles),
@@ -241,16 +247,7 @@ def door(width: float, door_w: float, offset: float = 0.0, robot: str = "long", 
         obstacles.append(box("door_left", t, left_len, WALL_H, at, hi + left_len / 2))
     if right_len > 1e-6:
         obstacles.append(box("door_right", t, right_len, WALL_H, at, lo - right_len / 2))
-    if robot == "long":
-        if door_w >= TURN_BELOW + 0.05:
-            expect, how = "reached", "no turn needed"
-        elif door_w >= FITS_TURNED + 0.05:
-            expect, how = "reached", "it passes the doorway turned sideways"
-        else:
-            expect, how = "not_reached", "too narrow even turned sideways"
-    else:
-        expect = "reached" if door_w >= 0.8 + 0.5 else "not_reached"
-        how = "the short baggage fits" if expect == "reached" else "too narrow"
+    expect, how = passage_expect(door_w, robot, "the doorway")
     nm = name or f"door {door_w:.2f} m"
     desc = f"{width:.2f} m corridor, a doorway {door_w:.2f} m wide at y = {offset:+.2f} m; {how}"
     return SceneDraft("door", base_scene(nm, desc, expect, robot, length, obstacles),
@@ -310,12 +307,10 @@ def shelf(width: float, reach: float, side: str = "left", z_min: float = 0.45, b
     seen = z_min <= 0.6 <= z_min + board
     if not seen:
         expect, how = "collided", "the board is between the sensor heights: invisible, the body hits it"
-    elif g >= TURN_BELOW + 0.05:
-        expect, how = "reached", "wide enough facing the goal"
-    elif g >= FITS_TURNED + 0.05:
-        expect, how = "reached", "the arms' LRF sees the board and the robot turns sideways to pass it"
     else:
-        expect, how = "not_reached", "too narrow at the arms' height"
+        expect, how = {"facing": ("reached", "wide enough facing the goal"),
+                       "turned": ("reached", "the arms' LRF sees the board and the robot turns sideways to pass it"),
+                       "not": ("not_reached", "too narrow at the arms' height")}[long_robot_fit(g)]
     nm = name or f"shelf {reach:.2f} m {side}"
     desc = (f"{width:.2f} m corridor, a shelf board at {z_min:.2f}-{z_min + board:.2f} m reaches {reach:.2f} m out "
             f"of the {side} wall (free floor below); {how}")
