@@ -70,9 +70,7 @@ class LrfArray:
             sensor.append(np.full(len(sec.segments), i, dtype=np.int64))
         self.segments = np.vstack(segs) if segs else np.empty((0, 4))
         self.sensor = np.concatenate(sensor) if sensor else np.empty(0, dtype=np.int64)
-        s = self.segments
-        self.bounds = np.column_stack([np.minimum(s[:, 0], s[:, 2]), np.minimum(s[:, 1], s[:, 3]),
-                                       np.maximum(s[:, 0], s[:, 2]), np.maximum(s[:, 1], s[:, 3])])
+        self.bounds = np.vstack([sec.bounds for sec in sections]) if sections else np.empty((0, 4))
         specs = [lrf.spec for lrf in lrfs]
         self.seg_lo = np.array([-sp.fov_rad / 2 for sp in specs])[self.sensor]  # first beam angle
         self.seg_res = np.array([sp.resolution_rad for sp in specs])[self.sensor]
