@@ -17,6 +17,8 @@ from .robot import Circles, RobotModel
 from .scene import ControllerParams, Limits
 from .sensors import Scan
 
+TWO_PI = 2.0 * math.pi
+
 
 @dataclass(frozen=True)
 class Command:
@@ -88,7 +90,7 @@ class Controller:
         else:
             per_height = [robot.circles.at_height(h) for h in self.heights_m]
         self.circles_h: list[Circles] = per_height
-        self._xy_h, self._r_h, self._valid_h = fpm.pad_circles([c.xy for c in per_height], [c.r for c in per_height])
+        self._circle_rows = fpm.CircleRows([c.xy for c in per_height], [c.r for c in per_height])
         self._outside_fov: np.ndarray | None = None
         self.all_circles = robot.enclosing if mode == "circle" else robot.circles
         c = self.all_circles
@@ -101,6 +103,9 @@ class Controller:
                               for c in self._rot_circles]
         # a single centred circle sweeps nothing when it turns: no turning limit to check there
         self._turn_matters = [c.is_multi for c in self._rot_circles]
+        self._width_facing_arr = np.array(self._width_facing)
+        self._rot_multi_arr = np.array(self._rot_multi, dtype=bool)
+        self._cs_phi = (np.cos(self.phi), np.sin(self.phi))
 
     def reset(self) -> None:
         self._memory = PointMemory(self.p.memory_s, self.p.influence + self._model_reach)
@@ -124,10 +129,11 @@ class Controller:
         # --- translation: tμ_o^{hi} per height, eq. (3), tμ_g, tμ_mix, eq. (4)
         if self._outside_fov is None:
             self._outside_fov = np.array([fpm.fov_mask(phi, s.fov_rad) for s in scans])
-        mu_o_h = fpm.mu_obstacle_heights(fpm.pad_points(points_h, p.influence + self._model_reach), self._xy_h, self._r_h,
-                                         self._valid_h, phi,
-                                         self._outside_fov, p.d_s, p.influence)
-        mu_o = fpm.integrate(mu_o_h)  # eq. (3)
+            self._range_h = np.array([s.range_m for s in scans])
+        stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
+        mu_o_h = fpm.mu_obstacle_heights(fpm.near_points(stacked, p.influence + self._model_reach),
+                                         self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
+        mu_o = mu_o_h.min(axis=0)  # eq. (3), fpm.integrate
         mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
         mu_mix = np.minimum(mu_g, mu_o)
         prev = None if (self._travel_yaw is None or p.travel_tie_tolerance <= 0) else float(
@@ -138,35 +144,35 @@ class Controller:
 
         # --- rotation: L_a, L_r, eq. (5), eq. (6) per height (footprint: one group for all scans)
         if p.model == "footprint":
-            groups = [(np.vstack(points_h), max(s.range_m for s in scans))]
+            groups = stacked.reshape(1, -1, 2)
+            alpha = self._range_h.max(initial=0.0)
         else:
-            groups = [(pts, s.range_m) for pts, s in zip(points_h, scans)]
-        n_g = len(groups)
-        la_g, lr_g, need_g, sides = np.empty(n_g), np.empty(n_g), np.zeros(n_g, dtype=bool), np.empty((n_g, 2))
+            groups, alpha = stacked, self._range_h
+        la_g, left_g, right_g = fpm.movable_widths(groups, phi_g, p.lookahead, alpha)
+        lr_g = self._width_facing_arr
+        need_g = self._rot_multi_arr & (la_g < lr_g + 2.0 * p.d_s + p.d_r)  # eq. (5), fpm.needs_rotation
+        sides = np.column_stack([left_g, right_g])
+        n_g = len(la_g)
         rmu_o_g = np.ones((n_g, len(phi)))
-        for i, (pts, alpha) in enumerate(groups):
+        for i in need_g.nonzero()[0]:
             circ = self._rot_circles[i]
-            la, left, right = fpm.movable_width(pts, phi_g, p.lookahead, alpha)
-            lr_goal = self._width_facing[i]  # = fpm.robot_width(circ.xy, circ.r, phi_g, phi_g)
-            la_g[i], lr_g[i], sides[i] = la, lr_goal, (left, right)
-            if self._rot_multi[i] and fpm.needs_rotation(la, lr_goal, p.d_s, p.d_r):
-                need_g[i] = True
-                rmu_o_g[i] = fpm.mu_obstacle_rot(la, fpm.robot_width(circ.xy, circ.r, phi, phi_g), p.d_s, p.d_r)
+            rmu_o_g[i] = fpm.mu_obstacle_rot(float(la_g[i]), fpm.robot_width(circ.xy, circ.r, phi, phi_g, self._cs_phi),
+                                             p.d_s, p.d_r)
         if n_g == n_h:
             la_h, lr_h, need_h, rmu_o_h = la_g, lr_g, need_g, rmu_o_g
         else:  # footprint: every height reports the one evaluation of all scans together
             la_h, lr_h = np.repeat(la_g, n_h), np.repeat(lr_g, n_h)
             need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
-        rmu_o = fpm.integrate(rmu_o_g)  # rμ_o, the same logical product
+        rmu_o = rmu_o_g.min(axis=0)  # rμ_o, the same logical product (fpm.integrate)
         peak = phi_out if p.rot_goal == "travel" else phi_g
-        rmu_g = fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
+        rmu_g = mu_g if peak == phi_g else fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
         rmu_mix = np.minimum(rmu_g, rmu_o)
         h = fpm.orientation_score(rmu_mix, p.zeta_rad)
         if need_g.any() and not rmu_o.any():
             # no orientation keeps d_s (an obstacle right on the path): rotation cannot help, hold the
             # orientation and let the translational PMF find the way round
             self._target_yaw = None
-            k = int(np.argmin(np.abs(phi)))
+            k = int(np.abs(phi).argmin())
         else:
             k = self._choose_orientation(h, phi_g, need_g, la_g, lr_g, sides, yaw_rad)
         psi_ori = float(phi[k])
@@ -177,7 +183,7 @@ class Controller:
         if omega0 != 0.0 and p.turn_horizon_s > 0:
             sweep = omega0 * p.turn_horizon_s
             keep = p.d_s if p.turn_clearance_m is None else p.turn_clearance_m
-            for (pts, _), circ, matters in zip(groups, self._rot_circles, self._turn_matters):
+            for pts, circ, matters in zip(groups, self._rot_circles, self._turn_matters):
                 if factor == 0.0:
                     break
                 if not matters:
@@ -235,32 +241,48 @@ class PointMemory:
     def __init__(self, memory_s: float, keep_radius_m: float):
         self.memory_s = memory_s
         self.keep_radius_m = keep_radius_m  # beyond this a remembered point cannot touch any PMF: forget it
-        self._xy: list[np.ndarray] = []  # world frame, per height
+        self._pts: list[np.ndarray] = []  # per height, robot frame at ``_pose`` (the previous step's)
         self._t: list[np.ndarray] = []
+        self._pose: tuple[float, float, float] | None = None
 
     def update(self, scans: list[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
         """The points to use now, robot frame, per height: the scan plus what is remembered out of view."""
-        x, y, yaw = pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        to_robot = np.array([[c, -s], [s, c]])  # row vectors: (p - xy) @ to_robot = R(-yaw)(p - xy)
-        if not self._xy:
-            self._xy = [np.empty((0, 2)) for _ in scans]
+        if self._pose is None:
+            self._pts = [np.empty((0, 2)) for _ in scans]
             self._t = [np.empty(0) for _ in scans]
+            self._pose = pose
+        # the previous robot frame in the present one: p_now = R(yaw0 - yaw) p + R(-yaw)(xy0 - xy)
+        x0, y0, yaw0 = self._pose
+        x, y, yaw = pose
+        c, s = math.cos(yaw0 - yaw), math.sin(yaw0 - yaw)
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        tx, ty = cy * (x0 - x) + sy * (y0 - y), cy * (y0 - y) - sy * (x0 - x)
+        keep2 = self.keep_radius_m ** 2
         used = []
         for i, scan in enumerate(scans):
             pts = scan.points_m
-            rel = (self._xy[i] - (x, y)) @ to_robot
-            unseen = (((t_s - self._t[i]) <= self.memory_s)
-                      & (rel[:, 0] ** 2 + rel[:, 1] ** 2 <= self.keep_radius_m ** 2)
-                      & ((np.abs(np.arctan2(rel[:, 1], rel[:, 0])) > scan.fov_rad / 2)
-                         | (rel[:, 0] ** 2 + rel[:, 1] ** 2 >= scan.range_m ** 2)))
-            if unseen.any():
-                kept = rel[unseen]
-                cand = np.vstack([pts, kept])
-                self._t[i] = np.concatenate([np.full(len(pts), t_s), self._t[i][unseen]])
+            stored = self._pts[i]
+            px, py = stored[:, 0], stored[:, 1]
+            rx, ry = c * px - s * py + tx, s * px + c * py + ty
+            r2 = rx * rx + ry * ry
+            # out of view: beyond the range, or |bearing| > fov/2, i.e. x < |p| cos(fov/2)
+            out = r2 >= scan.range_m ** 2
+            if scan.fov_rad < TWO_PI:
+                out |= rx < np.sqrt(r2) * math.cos(scan.fov_rad / 2)
+            unseen = (out & (r2 <= keep2) & ((t_s - self._t[i]) <= self.memory_s)).nonzero()[0]
+            if len(unseen):
+                cand = np.empty((len(pts) + len(unseen), 2))
+                cand[: len(pts)] = pts
+                cand[len(pts):, 0] = rx.take(unseen)
+                cand[len(pts):, 1] = ry.take(unseen)
+                t = np.empty(len(cand))
+                t[: len(pts)] = t_s
+                t[len(pts):] = self._t[i].take(unseen)
+                self._t[i] = t
             else:
                 cand = pts
                 self._t[i] = np.full(len(pts), t_s)
             used.append(cand)
-            self._xy[i] = cand @ to_robot.T + (x, y)
+            self._pts[i] = cand
+        self._pose = pose
         return tuple(used)

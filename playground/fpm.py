@@ -43,33 +43,78 @@ def mu_goal(phi_rad: np.ndarray, phi_goal_rad: float, distance_m: float, epsilon
 
 def obstacle_depth(clearance_m: np.ndarray, d_s: float, influence_m: float) -> np.ndarray:
     """Depth of a point's notch, a(p) = clip((d_inf − e)/(d_inf − d_s), 0, 1) (SPEC §5)."""
-    return np.clip((influence_m - clearance_m) / (influence_m - d_s), 0.0, 1.0)
+    a = (influence_m - np.asarray(clearance_m, dtype=float)) / (influence_m - d_s)
+    np.minimum(a, 1.0, out=a)
+    return np.maximum(a, 0.0, out=a)
 
 
-def notch_intervals(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray, d_s: float,
-                    influence_m: float, valid: np.ndarray | None = None
+class CircleRows:
+    """The circles of a batch of heights, one row each, grouped by height (scene-only: built once per model).
+
+    ``xy`` (R, 2) centres and ``r`` (R,) radii, robot frame; ``height`` (R,) the height index of each row,
+    non-decreasing; ``n_heights`` H. A height may have no circles (nothing of the robot there to block)."""
+
+    def __init__(self, centres: list[np.ndarray], radii: list[np.ndarray]):
+        self.n_heights = len(radii)
+        counts = [len(r) for r in radii]
+        self.xy = np.vstack([np.asarray(c, dtype=float).reshape(-1, 2) for c in centres]) if sum(counts) else np.empty((0, 2))
+        self.r = np.concatenate([np.asarray(r, dtype=float).reshape(-1) for r in radii]) if sum(counts) else np.empty(0)
+        self.height = np.repeat(np.arange(self.n_heights), counts)
+        #: the heights that have circles, and where each one's rows start (for the min over a height's circles)
+        self.heights_present = np.flatnonzero(np.array(counts) > 0)
+        self.starts = np.concatenate([[0], np.cumsum(counts)[:-1]])[self.heights_present]
+        #: (start, end) rows of each height present
+        self.blocks = [(int(s), int(s) + counts[h]) for s, h in zip(self.starts, self.heights_present)]
+        #: for each row, its height's position among ``heights_present``
+        self.group = np.searchsorted(self.heights_present, self.height)
+        self.all_present = len(self.heights_present) == self.n_heights
+
+    def __len__(self) -> int:
+        return len(self.r)
+
+
+def notch_intervals(points_m: np.ndarray, circles: CircleRows, d_s: float, influence_m: float
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """For every (point, circle) pair that matters, on a batch of heights: the blocked directions' centre β
     and half-width w, the point's depth a(p), and the height index. A circle moving along φ comes within
     d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (SPEC §5).
 
-    ``points_m`` (H, P, 2), ``centres_m`` (H, C, 2), ``radii_m`` (H, C); pad unused points far away
-    (they get depth 0) and unused circles with a copy of a real one, marked False in ``valid`` (H, C)."""
-    # layout (H, C, P): the long axis last, so the reduction over circles runs on contiguous rows
-    dx = points_m[..., 0][:, None, :] - centres_m[..., 0][:, :, None]
-    dy = points_m[..., 1][:, None, :] - centres_m[..., 1][:, :, None]
+    ``points_m`` (H, P, 2): each height's points, padded far away (padding gets depth 0); ``circles`` each
+    height's circles (:class:`CircleRows`): a point is paired only with the circles of its own height."""
+    n_p = points_m.shape[1]
+    if len(circles) == 0:
+        empty = np.empty(0)
+        return empty, empty, empty, np.empty(0, dtype=np.int64)
+    pts = points_m[circles.height]  # (R, P, 2): each circle row with its height's points
+    dx = pts[..., 0] - circles.xy[:, 0:1]
+    dy = pts[..., 1] - circles.xy[:, 1:2]
     rho = np.sqrt(dx * dx + dy * dy)
-    clearance = np.min(rho - radii_m[:, :, None], axis=1)  # e(p): the model's clearance to p, (H, P)
+    # e(p): the clearance of the height's model to p, the min over that height's circles, (G, P)
+    gap = rho - circles.r[:, None]
+    if len(circles.blocks) == len(circles):  # one circle per height
+        clearance = gap
+    else:
+        clearance = np.empty((len(circles.blocks), n_p))
+        for g, (s, e) in enumerate(circles.blocks):
+            np.min(gap[s:e], axis=0, out=clearance[g])
     depth = obstacle_depth(clearance, d_s, influence_m)
-    mask = (depth > 0)[:, None, :]
-    mask = mask & valid[:, :, None] if valid is not None else mask & np.ones(radii_m.shape, bool)[:, :, None]
-    hh, cc, pp = np.nonzero(mask)
-    dx, dy, rho = dx[hh, cc, pp], dy[hh, cc, pp], rho[hh, cc, pp]
-    beta = np.arctan2(dy, dx)
-    w = np.arcsin(np.minimum(1.0, (radii_m[hh, cc] + d_s) / rho))
-    a = depth[hh, pp]
-    row = hh
-    return beta, w, a, row
+    if len(circles.blocks) != len(circles):
+        depth = depth.take(circles.group, axis=0)  # (R, P)
+    pair = (depth > 0).ravel().nonzero()[0]  # flat (row, point) indices of the pairs that matter
+    rho_p = rho.take(pair)
+    beta = np.arctan2(dy.take(pair), dx.take(pair))
+    r_row = pair // n_p
+    w = np.arcsin(np.minimum(1.0, (circles.r.take(r_row) + d_s) / rho_p))
+    return beta, w, depth.take(pair), circles.height.take(r_row)
+
+
+def _floor_log2_table(k: int) -> np.ndarray:
+    t = np.zeros(k + 1, dtype=np.int64)
+    t[1:] = np.frexp(np.arange(1, k + 1))[1] - 1
+    return t
+
+
+_LOG2: dict[int, np.ndarray] = {}
 
 
 def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np.ndarray | None = None,
@@ -77,74 +122,85 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
     """(n_rows, k): per row, the max of ``value`` over all intervals [lo, hi] of bins covering each bin, on a
     circle of k bins.
 
-    ``lo``/``hi`` are unwrapped bin indices in [-k, 2k) with hi - lo < k. A sparse table makes this exact
-    in O(intervals + k log k): each interval is the union of two blocks of length 2^j, marked on level j,
-    then every level is pushed down onto the one below.
+    ``lo``/``hi`` are unwrapped bin indices in [-k, 2k) with 0 <= hi - lo < k. A sparse table makes this
+    exact in O(intervals + k log k): each interval is the union of two blocks of length 2^j, marked on level
+    j, then every level is pushed down onto the one below. Each level holds the rows side by side, each row
+    3k bins (bin -k … 2k-1) plus a zero margin, so a level is pushed down in two contiguous operations.
     """
-    out_len = 3 * k
     if len(lo) == 0:
         return np.zeros((n_rows, k))
-    row = np.zeros(len(lo), dtype=np.int64) if row is None else row
+    log2 = _LOG2.get(k)
+    if log2 is None:
+        log2 = _LOG2[k] = _floor_log2_table(k)
     length = hi - lo + 1
-    level = np.frexp(length)[1] - 1  # floor(log2(length))
+    level = log2.take(length)  # floor(log2(length))
     n_lev = int(level.max()) + 1
-    table = np.zeros((n_rows, n_lev, out_len))
+    width = 3 * k + (1 << max(n_lev - 2, 0))  # the margin takes the shift of the row before: it stays 0
+    table = np.zeros((n_lev, n_rows * width))
+    base = level * (n_rows * width) + (lo + k)
+    if row is not None and n_rows > 1:
+        base += row * width
     flat = table.reshape(-1)
-    base = (row * n_lev + level) * out_len + k
-    np.maximum.at(flat, base + lo, value)
-    np.maximum.at(flat, base + hi - (1 << level) + 1, value)
+    np.maximum.at(flat, np.concatenate([base, base + (length - (1 << level))]), np.concatenate([value, value]))
     for lev in range(n_lev - 1, 0, -1):
         half = 1 << (lev - 1)
-        below, this = table[:, lev - 1], table[:, lev]
+        below, this = table[lev - 1], table[lev]
         np.maximum(below, this, out=below)
-        np.maximum(below[:, half:], this[:, :-half], out=below[:, half:])
-    return table[:, 0].reshape(n_rows, 3, k).max(axis=1)
+        np.maximum(below[half:], this[:-half], out=below[half:])
+    bins = table[0].reshape(n_rows, width)
+    return np.maximum(np.maximum(bins[:, :k], bins[:, k:2 * k]), bins[:, 2 * k:3 * k])
 
 
-def pad_points(points: list[np.ndarray], within_m: float = math.inf) -> np.ndarray:
-    """Stack per-height point sets into (H, P_max, 2), padding with points far beyond any influence.
-    Points at ``within_m`` or farther from the robot centre are left out (pass d_inf + the model's reach:
-    such a point's clearance e is at least d_inf, so its notch has depth 0)."""
-    if math.isfinite(within_m):
-        lim = within_m * within_m
-        points = [p[p[:, 0] ** 2 + p[:, 1] ** 2 < lim] for p in points]
+#: where padding puts the points it adds: beyond any influence distance and any look-ahead
+FAR_M = 1e9
+
+
+def stack_points(points: list[np.ndarray] | tuple[np.ndarray, ...]) -> np.ndarray:
+    """Stack per-height point sets into (H, P_max, 2), padding with points at :data:`FAR_M` (depth 0 in
+    every PMF, never ahead for L_a, never near for the turning limit)."""
     n = max(1, max(len(p) for p in points))
-    out = np.full((len(points), n, 2), 1e9)
+    out = np.full((len(points), n, 2), FAR_M)
     for i, p in enumerate(points):
         out[i, : len(p)] = p
     return out
 
 
-def pad_circles(centres: list[np.ndarray], radii: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Stack per-height circle sets into (H, C_max, 2) and (H, C_max), padding with copies of the first
-    (which change no clearance), and the mask of real circles (H, C_max)."""
-    n = max(1, max(len(r) for r in radii))
-    xy = np.empty((len(radii), n, 2))
-    r = np.empty((len(radii), n))
-    valid = np.zeros((len(radii), n), dtype=bool)
-    for i, (c, rr) in enumerate(zip(centres, radii)):
-        valid[i, : len(rr)] = True
-        if len(rr) == 0:  # no model at this height: nothing there to block
-            c, rr = np.zeros((1, 2)), np.array([-1e12])
-            valid[i] = False
-        xy[i], r[i] = c[np.arange(n) % len(rr)], rr[np.arange(n) % len(rr)]
-    return xy, r, valid
+def near_points(stacked: np.ndarray, within_m: float) -> np.ndarray:
+    """The stacked points without the ones at ``within_m`` or farther from the robot centre, if that saves
+    work (pass d_inf + the model's reach: such a point's clearance is at least d_inf, its notch depth 0, so
+    leaving it out changes no PMF)."""
+    x, y = stacked[..., 0], stacked[..., 1]
+    near = x * x + y * y < within_m * within_m
+    counts = near.sum(axis=1)
+    n = int(counts.max()) if len(counts) else 0
+    if n > 0.75 * stacked.shape[1]:
+        return stacked  # little to gain: the far ones cost less than taking them out
+    order = np.argsort(~near, axis=1, kind="stable")[:, : max(n, 1)]  # each height's near points first
+    out = np.take_along_axis(stacked, order[..., None], axis=1)
+    out[~np.take_along_axis(near, order, axis=1)] = FAR_M
+    return out
 
 
-def mu_obstacle_heights(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray, valid: np.ndarray,
-                        phi_rad: np.ndarray, outside_fov: np.ndarray, d_s: float, influence_m: float) -> np.ndarray:
+def pad_points(points: list[np.ndarray], within_m: float = math.inf) -> np.ndarray:
+    """Stack per-height point sets into (H, P, 2) (:func:`stack_points`), leaving out, where that saves work,
+    points at ``within_m`` or farther (:func:`near_points`)."""
+    stacked = stack_points(points)
+    return near_points(stacked, within_m) if math.isfinite(within_m) else stacked
+
+
+def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.ndarray, outside_fov: np.ndarray,
+                        d_s: float, influence_m: float) -> np.ndarray:
     """Obstacle PMFs tμ_o^{hi} of a batch of heights (H, K): min over points of 1 − a(p)·Blocked(p, φ)
     (SPEC §5); 0 where ``outside_fov`` (H, K) (what the robot cannot see is not free)."""
     k = len(phi_rad)
-    n_h = points_m.shape[0]
-    step = TWO_PI / k
-    beta, w, a, row = notch_intervals(points_m, centres_m, radii_m, d_s, influence_m, valid)
-    centre = (beta + math.pi) * (1.0 / step)
-    half = w * (1.0 / step)
+    inv_step = k / TWO_PI
+    beta, w, a, row = notch_intervals(points_m, circles, d_s, influence_m)
+    centre = (beta + math.pi) * inv_step
+    half = w * inv_step  # w <= π/2: an interval is at most k/2 + 1 bins, as paint_max needs
     lo = np.ceil(centre - half - 1e-9).astype(np.int64)
     hi = np.floor(centre + half + 1e-9).astype(np.int64)
-    ok = hi >= lo
-    mu = 1.0 - paint_max(lo[ok], np.minimum(hi[ok], lo[ok] + k - 1), a[ok], k, row[ok], n_h)
+    # a notch narrower than a bin may fall between two bins (hi < lo): it blocks no direction, paint 0
+    mu = 1.0 - paint_max(lo, np.maximum(hi, lo), np.where(hi >= lo, a, 0.0), k, row, circles.n_heights)
     mu[outside_fov] = 0.0
     return mu
 
@@ -160,8 +216,8 @@ def mu_obstacle(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray
                 fov_rad: float, d_s: float, influence_m: float) -> np.ndarray:
     """Obstacle PMF tμ_o^{hi} at one height (K,), see :func:`mu_obstacle_heights`."""
     pts = pad_points([np.asarray(points_m, dtype=float).reshape(-1, 2)])
-    xy, r, valid = pad_circles([np.asarray(centres_m, dtype=float).reshape(-1, 2)], [np.asarray(radii_m, dtype=float)])
-    return mu_obstacle_heights(pts, xy, r, valid, phi_rad, fov_mask(phi_rad, fov_rad)[None], d_s, influence_m)[0]
+    circles = CircleRows([np.asarray(centres_m, dtype=float).reshape(-1, 2)], [np.asarray(radii_m, dtype=float)])
+    return mu_obstacle_heights(pts, circles, phi_rad, fov_mask(phi_rad, fov_rad)[None], d_s, influence_m)[0]
 
 
 def integrate(pmfs) -> np.ndarray:
@@ -188,34 +244,45 @@ def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad:
 # Rotational motion (paper §3.2)
 
 
-def movable_width(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float,
-                  range_m: float) -> tuple[float, float, float]:
-    """L_a^{hi}: the width of the gap around the path ahead (SPEC §6). Returns (L_a, left, right): the nearest
-    lateral distance of hit points with along-track s in (0, lookahead] on each side (α where none)."""
-    if len(points_m):
-        c, s = math.cos(phi_goal_rad), math.sin(phi_goal_rad)
-        along = points_m[:, 0] * c + points_m[:, 1] * s
-        lateral = -points_m[:, 0] * s + points_m[:, 1] * c
-        ahead = (along > 0) & (along <= lookahead_m)
-        lat = lateral[ahead]
-        pos, neg = lat[lat > 0], -lat[lat < 0]
-        left = float(pos.min()) if len(pos) else range_m
-        right = float(neg.min()) if len(neg) else range_m
-    else:
-        left = right = range_m
+def movable_widths(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float,
+                   range_m: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """L_a^{hi} of a batch of point sets (G, P, 2), padded far away (:func:`stack_points`): the width of the gap
+    around the path ahead (SPEC §6). Returns (L_a, left, right), each (G,): the nearest lateral distance of
+    points with along-track s in (0, lookahead] on each side (α, the sensor's range, where none)."""
+    c, s = math.cos(phi_goal_rad), math.sin(phi_goal_rad)
+    x, y = points_m[..., 0], points_m[..., 1]
+    along = x * c + y * s
+    lateral = y * c - x * s
+    ahead = (along > 0) & (along <= lookahead_m)
+    left = np.where(ahead & (lateral > 0), lateral, np.inf).min(axis=-1, initial=np.inf)
+    right = np.where(ahead & (lateral < 0), -lateral, np.inf).min(axis=-1, initial=np.inf)
+    alpha = np.broadcast_to(np.asarray(range_m, dtype=float), left.shape)
+    left = np.where(np.isinf(left), alpha, left)
+    right = np.where(np.isinf(right), alpha, right)
     return left + right, left, right
 
 
-def robot_width(centres_m: np.ndarray, radii_m: np.ndarray, psi_rad: np.ndarray, phi_goal_rad: float) -> np.ndarray:
+def movable_width(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float,
+                  range_m: float) -> tuple[float, float, float]:
+    """L_a^{hi} of one point set (N, 2), see :func:`movable_widths`. Returns (L_a, left, right)."""
+    la, left, right = movable_widths(np.asarray(points_m, dtype=float).reshape(1, -1, 2), phi_goal_rad,
+                                     lookahead_m, range_m)
+    return float(la[0]), float(left[0]), float(right[0])
+
+
+def robot_width(centres_m: np.ndarray, radii_m: np.ndarray, psi_rad: np.ndarray, phi_goal_rad: float,
+                cos_sin_psi: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """L_r^{hi}(ψ): the model's extent across the goal direction when its front is turned to ψ (SPEC §6),
-    max_c(n·R(ψ)o_c + r_c) − min_c(n·R(ψ)o_c − r_c), n the unit normal of φ_g."""
+    max_c(n·R(ψ)o_c + r_c) − min_c(n·R(ψ)o_c − r_c), n the unit normal of φ_g. ``cos_sin_psi``: cos ψ and
+    sin ψ, when the caller has them (a fixed grid)."""
     psi = np.atleast_1d(psi_rad)
+    cos_psi, sin_psi = cos_sin_psi if cos_sin_psi is not None else (np.cos(psi), np.sin(psi))
     nx, ny = -math.sin(phi_goal_rad), math.cos(phi_goal_rad)
     a = nx * centres_m[:, 0] + ny * centres_m[:, 1]  # n·o
     b = ny * centres_m[:, 0] - nx * centres_m[:, 1]  # n·(R(90°)o)
-    proj = a[:, None] * np.cos(psi) + b[:, None] * np.sin(psi)  # (C, K): n·R(ψ)o_c
+    proj = a[:, None] * cos_psi + b[:, None] * sin_psi  # (C, K): n·R(ψ)o_c
     r = radii_m[:, None]
-    return np.max(proj + r, axis=0) - np.min(proj - r, axis=0)
+    return (proj + r).max(axis=0) - (proj - r).min(axis=0)
 
 
 def needs_rotation(movable_width_m: float, robot_width_goal_m: float, d_s: float, d_r: float) -> bool:

@@ -166,9 +166,11 @@ class RobotModel:
         """The parts' footprints at a world pose (x, y, yaw): an array of shapely polygons, in part order."""
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
-        rot = np.array([[c, s], [-s, c]])
-        rings = shapely.linearrings(self._coords @ rot + (x, y), indices=self._ring_index)
-        return shapely.polygons(rings)
+        px, py = self._coords[:, 0], self._coords[:, 1]
+        xy = np.empty_like(self._coords)
+        xy[:, 0] = c * px - s * py + x
+        xy[:, 1] = s * px + c * py + y
+        return shapely.polygons(shapely.linearrings(xy, indices=self._ring_index))
 
     def width_m(self, height_m: float) -> float:
         """Left–right extent of the model at a height (what the paper calls L_r facing forward)."""

@@ -17,6 +17,8 @@ from .scene import SensorSpec
 from .world import Section
 
 TWO_PI = 2.0 * math.pi
+_SWAP = np.array([1, 0, 3, 2])  # (ax, ay, bx, by) -> (ay, ax, by, bx)
+_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
 
 
 @dataclass(frozen=True)
@@ -77,63 +79,83 @@ class LrfArray:
         self.seg_n = np.array(counts, dtype=np.int64)[self.sensor]
         self.seg_off = self.offsets[:-1][self.sensor]
         self.seg_range = np.array([sp.range_m for sp in specs])[self.sensor]
+        #: per segment: its sensor's first beam angle, resolution, number of beams, offset of its first beam
+        self.seg_params = np.column_stack([self.seg_lo, self.seg_res, self.seg_n, self.seg_off]).astype(float)
+        #: per beam: its sensor's range
+        self.beam_range = np.repeat([sp.range_m for sp in specs], counts).astype(float)
+        self.noisy = any(sp.noise_std_m > 0 for sp in specs)
 
     def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None) -> tuple[Scan, ...]:
         x, y, yaw = pose
         ranges = np.full(self.n_total, np.inf)
         if len(self.segments):
             b, alpha = self.bounds, self.seg_range
-            near = np.flatnonzero((b[:, 0] <= x + alpha) & (b[:, 2] >= x - alpha)
-                                  & (b[:, 1] <= y + alpha) & (b[:, 3] >= y - alpha))
+            near = ((b[:, 0] <= x + alpha) & (b[:, 2] >= x - alpha)
+                    & (b[:, 1] <= y + alpha) & (b[:, 3] >= y - alpha)).nonzero()[0]
             if len(near):
                 self._cast(near, x, y, yaw, ranges)
+        if rng is not None and self.noisy:
+            for i, lrf in enumerate(self.lrfs):
+                if lrf.spec.noise_std_m > 0:
+                    r = ranges[self.offsets[i]: self.offsets[i + 1]]
+                    noise = rng.normal(0.0, lrf.spec.noise_std_m, len(r))  # every beam: same stream whatever is hit
+                    r[:] = np.where(np.isfinite(r), np.maximum(r + noise, 0.0), r)
+        hit = ranges < self.beam_range
+        ranges = np.where(hit, ranges, self.beam_range)
+        px, py = ranges * self.cos, ranges * self.sin
         out = []
         for i, lrf in enumerate(self.lrfs):
             spec = lrf.spec
-            r = ranges[self.offsets[i]: self.offsets[i + 1]]
-            if rng is not None and spec.noise_std_m > 0:
-                noise = rng.normal(0.0, spec.noise_std_m, len(r))  # every beam: same stream whatever is hit
-                r = np.where(np.isfinite(r), np.maximum(r + noise, 0.0), r)
-            hit = r < spec.range_m
-            r = np.where(hit, r, spec.range_m)
-            pts = np.column_stack([r[hit] * lrf.cos[hit], r[hit] * lrf.sin[hit]])
-            out.append(Scan(spec.name, spec.height_m, spec.range_m, spec.fov_rad, lrf.angles_rad, r, hit, pts))
+            a, e = self.offsets[i], self.offsets[i + 1]
+            h = hit[a:e]
+            pts = np.column_stack([px[a:e][h], py[a:e][h]])
+            out.append(Scan(spec.name, spec.height_m, spec.range_m, spec.fov_rad, lrf.angles_rad, ranges[a:e], h, pts))
         return tuple(out)
 
     def _cast(self, near: np.ndarray, x: float, y: float, yaw: float, ranges: np.ndarray) -> None:
-        seg = self.segments[near]
-        res, first, n = self.seg_res[near], self.seg_lo[near], self.seg_n[near]
-        ax, ay = seg[:, 0] - x, seg[:, 1] - y
-        ex, ey = seg[:, 2] - seg[:, 0], seg[:, 3] - seg[:, 1]
+        c, s = math.cos(yaw), math.sin(yaw)
+        # the segments in the robot frame: a' = R(-yaw)(a - p), b' likewise, as rows (a'x, a'y, b'x, b'y)
+        rel = self.segments.take(near, axis=0) - np.array([x, y, x, y])
+        seg = c * rel + (s * rel.take(_SWAP, axis=1)) * _SIGN
+        ax, ay, bx, by = seg.T
+        ex, ey = bx - ax, by - ay
         # the angular interval each segment spans, relative to the sensor's front
-        ta = (np.arctan2(ay, ax) - yaw + math.pi) % TWO_PI - math.pi
-        tb = np.arctan2(ay + ey, ax + ex) - yaw
-        span = (tb - ta + math.pi) % TWO_PI - math.pi
+        ang = np.arctan2(seg[:, 1::2], seg[:, 0::2])  # (n, 2): the bearings of a' and b'
+        n_seg = len(near)
+        ta = ang[:, 0]
+        span = (ang[:, 1] - ta + math.pi) % TWO_PI - math.pi
+        params = self.seg_params.take(near, axis=0)  # first beam angle, resolution, beams, offset
+        first, res, n_beams = params[:, 0], params[:, 1], params[:, 2]
         lo = np.where(span < 0, ta + span, ta) - first
         width = np.abs(span)
         # an interval that runs past ±π also covers beams on the other side: add it shifted by ∓2π (rare)
-        fwd = np.flatnonzero(lo + first + width > math.pi)
-        back = np.flatnonzero(lo + first < -math.pi)
-        seg_of = np.concatenate([np.arange(len(seg)), fwd, back])
-        lo_all = np.concatenate([lo, lo[fwd] - TWO_PI, lo[back] + TWO_PI])
-        res_all, n_all = res[seg_of], n[seg_of]
-        i0 = np.maximum(np.floor(lo_all / res_all).astype(np.int64), 0)
-        i1 = np.minimum(np.ceil((lo_all + width[seg_of]) / res_all).astype(np.int64), n_all - 1)
-        cnt = np.maximum(i1 - i0 + 1, 0)
+        fwd = (lo + first + width > math.pi).nonzero()[0]
+        back = (lo + first < -math.pi).nonzero()[0]
+        if len(fwd) or len(back):
+            seg_of = np.concatenate([np.arange(n_seg), fwd, back])
+            lo = np.concatenate([lo, lo[fwd] - TWO_PI, lo[back] + TWO_PI])
+            res, n_beams, width = res[seg_of], n_beams[seg_of], width[seg_of]
+        else:
+            seg_of = None
+        i0 = np.maximum(np.floor(lo / res), 0.0)
+        i1 = np.minimum(np.ceil((lo + width) / res), n_beams - 1)
+        cnt = np.maximum(i1 - i0 + 1, 0).astype(np.int64)
         total = int(cnt.sum())
         if total == 0:
             return
-        s_idx = np.repeat(seg_of, cnt)
-        b_idx = np.repeat(i0 - (np.cumsum(cnt) - cnt), cnt) + np.arange(total) + self.seg_off[near][s_idx]
-        c, s = math.cos(yaw), math.sin(yaw)
-        bc, bs = self.cos[b_idx], self.sin[b_idx]
-        dx = c * bc - s * bs
-        dy = s * bc + c * bs
-        sax, say, sex, sey = ax[s_idx], ay[s_idx], ex[s_idx], ey[s_idx]
-        denom = dx * sey - dy * sex
+        # per segment: a'x, a'y, e'x, e'y and a' × e'; repeated once per beam it is tested with
+        per_seg = np.column_stack([ax, ay, ex, ey, ax * ey - ay * ex])
+        if seg_of is not None:
+            per_seg = per_seg.take(seg_of, axis=0)
+        first_beam = (i0.astype(np.int64) + params[:, 3].astype(np.int64).take(seg_of) if seg_of is not None
+                      else i0.astype(np.int64) + params[:, 3].astype(np.int64))
+        b_idx = np.repeat(first_beam - (np.cumsum(cnt) - cnt), cnt) + np.arange(total)
+        sp = np.repeat(per_seg, cnt, axis=0)
+        bc, bs = self.cos.take(b_idx), self.sin.take(b_idx)
+        denom = bc * sp[:, 3] - bs * sp[:, 2]  # d × e'
         with np.errstate(divide="ignore", invalid="ignore"):
             inv = 1.0 / denom
-            t = (sax * sey - say * sex) * inv
-            u = (sax * dy - say * dx) * inv
+            t = sp[:, 4] * inv  # (a' × e') / (d × e'): the distance along the beam
+            u = (sp[:, 0] * bs - sp[:, 1] * bc) * inv  # (a' × d) / (d × e'): where on the segment
         ok = (np.abs(denom) > 1e-12) & (t > 0) & (u >= -1e-12) & (u <= 1 + 1e-12)
-        np.minimum.at(ranges, b_idx[ok], t[ok])
+        np.minimum.at(ranges, b_idx, np.where(ok, t, np.inf))
