@@ -151,7 +151,7 @@ class Controller:
         la_g, left_g, right_g = fpm.movable_widths(groups, phi_g, p.lookahead, alpha)
         lr_g = self._width_facing_arr
         need_g = self._rot_multi_arr & (la_g < lr_g + 2.0 * p.d_s + p.d_r)  # eq. (5), fpm.needs_rotation
-        sides = np.column_stack([left_g, right_g])
+        sides = (left_g, right_g)
         n_g = len(la_g)
         rmu_o_g = np.ones((n_g, len(phi)))
         for i in need_g.nonzero()[0]:
@@ -199,31 +199,31 @@ class Controller:
         )
 
     def _choose_orientation(self, h: np.ndarray, phi_g: float, need_h: np.ndarray, la_h: np.ndarray,
-                            lr_h: np.ndarray, sides: np.ndarray, yaw_rad: float) -> int:
+                            lr_h: np.ndarray, sides: tuple[np.ndarray, np.ndarray], yaw_rad: float) -> int:
         """ψ_ori = argmax h (eq. 7, grades higher-is-better). Near-ties (within ``tie_tolerance`` of the best)
         go to the orientation closest to the previous step's choice; the side of the goal direction the
         front turns to is fixed when the turn starts: toward the nearer side of the gap (SPEC §6), and kept
         while rotation is needed, so a turn that starts in a wide gap keeps its side as the gap narrows."""
         phi = self.phi
-        best = float(h.max())
+        best = float(np.maximum.reduce(h))
         if not need_h.any():
             self._target_yaw = None
             self._turn_side = None
             cand = np.flatnonzero(h >= best - 1e-12)
-            return int(cand[np.argmin(np.abs(fpm.wrap(phi[cand] - phi_g)))])
+            return int(cand[np.abs(fpm.wrap(phi[cand] - phi_g)).argmin()])
         cand = np.flatnonzero(h >= best * (1.0 - self.p.tie_tolerance) - 1e-12)
         if self._turn_side is None:
             margin = la_h - lr_h
-            i = int(np.argmin(np.where(need_h, margin, np.inf)))
-            left, right = sides[i]
+            i = int(np.where(need_h, margin, np.inf).argmin())
+            left, right = sides[0][i], sides[1][i]
             self._turn_side = -1.0 if right < left else 1.0  # turn the front toward the nearer side
         on_side = cand[np.sign(fpm.wrap(phi[cand] - phi_g)) == self._turn_side]
         pool = on_side if len(on_side) else cand
         if self._target_yaw is not None:
             ref = float(fpm.wrap(self._target_yaw - yaw_rad))
-            k = int(pool[np.argmin(np.abs(fpm.wrap(phi[pool] - ref)))])
+            k = int(pool[np.abs(fpm.wrap(phi[pool] - ref)).argmin()])
         else:
-            k = int(pool[np.argmax(h[pool])])
+            k = int(pool[h[pool].argmax()])
         self._target_yaw = float(fpm.wrap(yaw_rad + phi[k]))
         return k
 

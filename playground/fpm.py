@@ -19,6 +19,12 @@ def wrap(angle_rad):
     return (np.asarray(angle_rad) + math.pi) % TWO_PI - math.pi
 
 
+def angular_distance(a_rad, b_rad):
+    """|wrap(a − b)| for angles in [−π, π]: the unsigned angle between two directions, in [0, π]."""
+    d = np.abs(np.subtract(a_rad, b_rad))
+    return np.minimum(d, TWO_PI - d)
+
+
 def direction_grid(grid_rad: float) -> np.ndarray:
     """φ_k = -π + kΔ, k = 0 … K-1 (SPEC §1)."""
     k = int(round(TWO_PI / grid_rad))
@@ -38,7 +44,7 @@ def goal_heights(distance_m: float, epsilon: float, eta: float) -> tuple[float, 
 def mu_goal(phi_rad: np.ndarray, phi_goal_rad: float, distance_m: float, epsilon: float, eta: float) -> np.ndarray:
     """Goal PMF tμ_g (eqs. 1–2): g_a at φ_g falling linearly to g_b opposite it."""
     g_a, g_b = goal_heights(distance_m, epsilon, eta)
-    return g_a - (g_a - g_b) * np.abs(wrap(phi_rad - phi_goal_rad)) / math.pi
+    return g_a - (g_a - g_b) / math.pi * angular_distance(phi_rad, phi_goal_rad)
 
 
 def obstacle_depth(clearance_m: np.ndarray, d_s: float, influence_m: float) -> np.ndarray:
@@ -96,7 +102,7 @@ def notch_intervals(points_m: np.ndarray, circles: CircleRows, d_s: float, influ
     else:
         clearance = np.empty((len(circles.blocks), n_p))
         for g, (s, e) in enumerate(circles.blocks):
-            np.min(gap[s:e], axis=0, out=clearance[g])
+            np.minimum.reduce(gap[s:e], axis=0, out=clearance[g])
     depth = obstacle_depth(clearance, d_s, influence_m)
     if len(circles.blocks) != len(circles):
         depth = depth.take(circles.group, axis=0)  # (R, P)
@@ -134,7 +140,7 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
         log2 = _LOG2[k] = _floor_log2_table(k)
     length = hi - lo + 1
     level = log2.take(length)  # floor(log2(length))
-    n_lev = int(level.max()) + 1
+    n_lev = int(np.maximum.reduce(level)) + 1
     width = 3 * k + (1 << max(n_lev - 2, 0))  # the margin takes the shift of the row before: it stays 0
     table = np.zeros((n_lev, n_rows * width))
     base = level * (n_rows * width) + (lo + k)
@@ -233,10 +239,10 @@ def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad:
     Ties — grades within ``tie_tolerance`` (relative) of the best — go to the direction closest to the
     previous step's ``phi_prev_rad`` when given (no chatter between two equal ways round an obstacle),
     else to the one closest to φ_g (SPEC §5)."""
-    best = mu_mix.max()
-    cand = np.flatnonzero(mu_mix >= best * (1.0 - tie_tolerance) - 1e-12)
+    best = np.maximum.reduce(mu_mix)
+    cand = (mu_mix >= best * (1.0 - tie_tolerance) - 1e-12).nonzero()[0]
     ref = phi_goal_rad if phi_prev_rad is None else phi_prev_rad
-    k = int(cand[np.argmin(np.abs(wrap(phi_rad[cand] - ref)))])
+    k = int(cand[np.abs(wrap(phi_rad[cand] - ref)).argmin()])
     return float(phi_rad[k]), float(mu_mix[k] * (v_max - v_min) + v_min), k
 
 
@@ -253,12 +259,11 @@ def movable_widths(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float
     x, y = points_m[..., 0], points_m[..., 1]
     along = x * c + y * s
     lateral = y * c - x * s
-    ahead = (along > 0) & (along <= lookahead_m)
-    left = np.where(ahead & (lateral > 0), lateral, np.inf).min(axis=-1, initial=np.inf)
-    right = np.where(ahead & (lateral < 0), -lateral, np.inf).min(axis=-1, initial=np.inf)
-    alpha = np.broadcast_to(np.asarray(range_m, dtype=float), left.shape)
-    left = np.where(np.isinf(left), alpha, left)
-    right = np.where(np.isinf(right), alpha, right)
+    lat = np.where((along > 0) & (along <= lookahead_m), lateral, np.nan)  # nan: not ahead
+    left = np.minimum.reduce(np.where(lat > 0, lat, np.inf), axis=-1, initial=np.inf)  # nan compares False
+    right = np.minimum.reduce(np.where(lat < 0, -lat, np.inf), axis=-1, initial=np.inf)
+    left = np.where(left == np.inf, range_m, left)
+    right = np.where(right == np.inf, range_m, right)
     return left + right, left, right
 
 
@@ -306,7 +311,7 @@ def orientation_score(mu_mix: np.ndarray, zeta_rad: float) -> np.ndarray:
     if n == 0:
         return mu_mix * step
     ext = np.concatenate([mu_mix[-n:], mu_mix, mu_mix[:n]])
-    c = np.concatenate([[0.0], np.cumsum(ext)])
+    c = np.concatenate([[0.0], ext.cumsum()])
     return (c[2 * n + 1:] - c[: k]) * step
 
 

@@ -143,6 +143,7 @@ class RobotModel:
         coords = [np.asarray(p.shape.exterior.coords) for p in parts]
         self._coords = np.vstack(coords)  # every part's outline, stacked: one transform per pose
         self._ring_index = np.repeat(np.arange(len(parts)), [len(c) for c in coords])
+        self._scratch: np.ndarray | None = None  # see posed_parts(reuse=True)
         slabs: dict[tuple[float, float], list[int]] = {}
         for i, p in enumerate(parts):
             slabs.setdefault((p.z_min_m, p.z_max_m), []).append(i)
@@ -162,15 +163,23 @@ class RobotModel:
             circles = derive_circles(parts)
         return cls(parts, circles)
 
-    def posed_parts(self, pose: tuple[float, float, float]) -> np.ndarray:
-        """The parts' footprints at a world pose (x, y, yaw): an array of shapely polygons, in part order."""
+    def posed_parts(self, pose: tuple[float, float, float], reuse: bool = False) -> np.ndarray:
+        """The parts' footprints at a world pose (x, y, yaw): an array of shapely polygons, in part order.
+
+        ``reuse``: move the same polygons (one array per model, its coordinates overwritten in place) instead
+        of making new ones, for the ground truth of each step; don't keep what it returns."""
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         px, py = self._coords[:, 0], self._coords[:, 1]
         xy = np.empty_like(self._coords)
         xy[:, 0] = c * px - s * py + x
         xy[:, 1] = s * px + c * py + y
-        return shapely.polygons(shapely.linearrings(xy, indices=self._ring_index))
+        if reuse and self._scratch is not None:
+            return shapely.set_coordinates(self._scratch, xy)
+        parts = shapely.polygons(shapely.linearrings(xy, indices=self._ring_index))
+        if reuse:
+            self._scratch = parts
+        return parts
 
     def width_m(self, height_m: float) -> float:
         """Left–right extent of the model at a height (what the paper calls L_r facing forward)."""

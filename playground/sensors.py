@@ -108,7 +108,8 @@ class LrfArray:
             spec = lrf.spec
             a, e = self.offsets[i], self.offsets[i + 1]
             h = hit[a:e]
-            pts = np.column_stack([px[a:e][h], py[a:e][h]])
+            pts = np.empty((int(np.count_nonzero(h)), 2))
+            pts[:, 0], pts[:, 1] = px[a:e][h], py[a:e][h]
             out.append(Scan(spec.name, spec.height_m, spec.range_m, spec.fov_rad, lrf.angles_rad, ranges[a:e], h, pts))
         return tuple(out)
 
@@ -140,17 +141,19 @@ class LrfArray:
         i0 = np.maximum(np.floor(lo / res), 0.0)
         i1 = np.minimum(np.ceil((lo + width) / res), n_beams - 1)
         cnt = np.maximum(i1 - i0 + 1, 0).astype(np.int64)
-        total = int(cnt.sum())
+        total = int(np.add.reduce(cnt))
         if total == 0:
             return
         # per segment: a'x, a'y, e'x, e'y and a' × e'; repeated once per beam it is tested with
-        per_seg = np.column_stack([ax, ay, ex, ey, ax * ey - ay * ex])
+        per_seg = np.empty((n_seg, 5))
+        per_seg[:, 0], per_seg[:, 1], per_seg[:, 2], per_seg[:, 3] = ax, ay, ex, ey
+        per_seg[:, 4] = ax * ey - ay * ex
         if seg_of is not None:
             per_seg = per_seg.take(seg_of, axis=0)
         first_beam = (i0.astype(np.int64) + params[:, 3].astype(np.int64).take(seg_of) if seg_of is not None
                       else i0.astype(np.int64) + params[:, 3].astype(np.int64))
-        b_idx = np.repeat(first_beam - (np.cumsum(cnt) - cnt), cnt) + np.arange(total)
-        sp = np.repeat(per_seg, cnt, axis=0)
+        b_idx = (first_beam - (cnt.cumsum() - cnt)).repeat(cnt) + np.arange(total)
+        sp = per_seg.repeat(cnt, axis=0)
         bc, bs = self.cos.take(b_idx), self.sin.take(b_idx)
         denom = bc * sp[:, 3] - bs * sp[:, 2]  # d × e'
         with np.errstate(divide="ignore", invalid="ignore"):

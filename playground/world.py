@@ -303,14 +303,14 @@ class World:
         """3-D ground truth: the smallest distance between any robot part and any obstacle whose z-range
         overlaps that part's, with the part and obstacle names (0 or less: a collision)."""
         best, best_part, best_obs = math.inf, None, None
-        geoms = robot.posed_parts(pose)
+        geoms = robot.posed_parts(pose, reuse=True)
         for (z0, z1), idx in robot.parts_by_slab:
             slab = self.slab(z0, z1)
             if slab.tree is None:
                 continue
             (which, nearest), dist = slab.tree.query_nearest(geoms[idx], return_distance=True, all_matches=False)
             if len(dist):
-                k = int(np.argmin(dist))
+                k = int(dist.argmin())
                 if dist[k] < best:
                     best = float(dist[k])
                     best_part = robot.parts[int(idx[int(which[k])])].name
