@@ -66,11 +66,15 @@ class LrfArray:
         self.n_total = int(self.offsets[-1])
         self.cos = np.concatenate([lrf.cos for lrf in lrfs])
         self.sin = np.concatenate([lrf.sin for lrf in lrfs])
-        segs, sensor = [], []
+        segs, sensor, sides = [], [], []
         for i, sec in enumerate(sections):
             segs.append(sec.segments)
             sensor.append(np.full(len(sec.segments), i, dtype=np.int64))
+            sides.append(sec.side if sec.side is not None else np.zeros(len(sec.segments)))
         self.segments = np.vstack(segs) if segs else np.empty((0, 4))
+        #: which side of each segment its solid is on (Section.side); 0: unknown, always cast
+        self.seg_side = np.concatenate(sides) if sides else np.empty(0)
+        self.seg_any_side = self.seg_side == 0
         self.sensor = np.concatenate(sensor) if sensor else np.empty(0, dtype=np.int64)
         self.bounds = np.vstack([sec.bounds for sec in sections]) if sections else np.empty((0, 4))
         specs = [lrf.spec for lrf in lrfs]
@@ -90,10 +94,14 @@ class LrfArray:
         ranges = np.full(self.n_total, np.inf)
         if len(self.segments):
             b, alpha = self.bounds, self.seg_range
-            near = ((b[:, 0] <= x + alpha) & (b[:, 2] >= x - alpha)
-                    & (b[:, 1] <= y + alpha) & (b[:, 3] >= y - alpha)).nonzero()[0]
+            rel = self.segments - np.array([x, y, x, y])
+            # a ray from outside enters a closed solid through a segment that faces it: skip the others
+            # (a × e > 0 with the solid on the left: the sensor is behind the segment)
+            cross = rel[:, 0] * (rel[:, 3] - rel[:, 1]) - rel[:, 1] * (rel[:, 2] - rel[:, 0])
+            near = ((b[:, 0] <= x + alpha) & (b[:, 2] >= x - alpha) & (b[:, 1] <= y + alpha) & (b[:, 3] >= y - alpha)
+                    & ((cross * self.seg_side < 0) | self.seg_any_side)).nonzero()[0]
             if len(near):
-                self._cast(near, x, y, yaw, ranges)
+                self._cast(near, rel.take(near, axis=0), yaw, ranges)
         if rng is not None and self.noisy:
             for i, lrf in enumerate(self.lrfs):
                 if lrf.spec.noise_std_m > 0:
@@ -113,10 +121,10 @@ class LrfArray:
             out.append(Scan(spec.name, spec.height_m, spec.range_m, spec.fov_rad, lrf.angles_rad, ranges[a:e], h, pts))
         return tuple(out)
 
-    def _cast(self, near: np.ndarray, x: float, y: float, yaw: float, ranges: np.ndarray) -> None:
+    def _cast(self, near: np.ndarray, rel: np.ndarray, yaw: float, ranges: np.ndarray) -> None:
+        """Cast against segments ``near`` (indices), given relative to the sensor (a - p, b - p)."""
         c, s = math.cos(yaw), math.sin(yaw)
         # the segments in the robot frame: a' = R(-yaw)(a - p), b' likewise, as rows (a'x, a'y, b'x, b'y)
-        rel = self.segments.take(near, axis=0) - np.array([x, y, x, y])
         seg = c * rel + (s * rel.take(_SWAP, axis=1)) * _SIGN
         ax, ay, bx, by = seg.T
         ex, ey = bx - ax, by - ay

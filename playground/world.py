@@ -37,6 +37,12 @@ class Solid:
     def segments_at(self, height_m: float) -> np.ndarray:  # (n, 4): x0, y0, x1, y1
         raise NotImplementedError
 
+    def sides_at(self, height_m: float) -> np.ndarray:
+        """For each of :meth:`segments_at`: +1 if the solid is on the segment's left (its outward normal
+        (ey, -ex) on the right), -1 if on its right, 0 if unknown. A ray from outside enters a closed solid
+        through a segment that faces it, so the LRFs may skip the others."""
+        return np.zeros(len(self.segments_at(height_m)))
+
     def footprint_at(self, height_m: float) -> BaseGeometry | None:
         raise NotImplementedError
 
@@ -61,6 +67,9 @@ class BoxSolid(Solid):
         if self.z_min_m <= height_m <= self.z_max_m:
             return self.segments
         return np.empty((0, 4))
+
+    def sides_at(self, height_m: float) -> np.ndarray:
+        return np.ones(len(self.segments_at(height_m)))  # the corners run counter-clockwise
 
     def footprint_at(self, height_m: float) -> BaseGeometry | None:
         return self.polygon if self.z_min_m <= height_m <= self.z_max_m else None
@@ -118,21 +127,34 @@ class MeshSolid(Solid):
         self._levels = np.unique(np.round(verts[:, 2], 9))
         #: connected part of every face (the boxes of a concatenated mesh)
         self._part = connected_components(self.mesh.face_adjacency, len(self.mesh.faces))
+        # which parts are closed with outward normals (positive signed volume, consistent winding): only their
+        # section segments get a side (see Solid.sides_at)
+        tri = verts[np.asarray(mesh.faces)]
+        vol = np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])) / 6.0
+        part_vol = np.bincount(self._part, weights=vol)
+        self._outward = (part_vol > 1e-12) & bool(self.mesh.is_winding_consistent) & bool(self.mesh.is_watertight)
 
     def _at_level(self, height_m: float) -> bool:
         return bool(len(self._levels)) and float(np.min(np.abs(self._levels - height_m))) <= _LEVEL_TOL
 
-    def _raw_section(self, height_m: float) -> tuple[np.ndarray, np.ndarray]:
-        """Segments (n, 4) of the plane z = h through the mesh (h not at a level), and each one's part."""
+    def _raw_section(self, height_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Segments (n, 4) of the plane z = h through the mesh (h not at a level), each one's part, and each
+        one's side (:meth:`Solid.sides_at`, from its face's normal)."""
         if not (self.z_min_m < height_m < self.z_max_m):
-            return np.empty((0, 4)), np.empty(0, dtype=int)
+            return np.empty((0, 4)), np.empty(0, dtype=int), np.empty(0)
         lines, faces = self._trimesh.intersections.mesh_plane(self.mesh, [0.0, 0.0, 1.0], [0.0, 0.0, height_m],
                                                                return_faces=True)
         if len(lines) == 0:
-            return np.empty((0, 4)), np.empty(0, dtype=int)
+            return np.empty((0, 4)), np.empty(0, dtype=int), np.empty(0)
         seg = np.round(np.asarray(lines)[:, :, :2].reshape(-1, 4), _ROUND_XY)
         keep = (seg[:, 0] != seg[:, 2]) | (seg[:, 1] != seg[:, 3])  # a face touching the plane at a point
-        return np.ascontiguousarray(seg[keep]), self._part[np.asarray(faces)[keep]]
+        seg, faces = np.ascontiguousarray(seg[keep]), np.asarray(faces)[keep]
+        part = self._part[faces]
+        n = np.asarray(self.mesh.face_normals)[faces, :2]
+        ex, ey = seg[:, 2] - seg[:, 0], seg[:, 3] - seg[:, 1]
+        dot = (ey * n[:, 0] - ex * n[:, 1]) / np.maximum(np.hypot(ex, ey) * np.hypot(n[:, 0], n[:, 1]), 1e-300)
+        side = np.where(np.abs(dot) > 1e-6, np.sign(dot), 0.0) * self._outward[part]
+        return seg, part, side
 
     def _heights(self, height_m: float) -> list[float]:
         """Where to section for height h: h itself, or just below and just above a vertex level."""
@@ -146,12 +168,17 @@ class MeshSolid(Solid):
         segs = [self._raw_section(h)[0] for h in self._heights(height_m)]
         return np.ascontiguousarray(np.vstack(segs))
 
+    def sides_at(self, height_m: float) -> np.ndarray:
+        if not (self.z_min_m - _LEVEL_TOL <= height_m <= self.z_max_m + _LEVEL_TOL):
+            return np.empty(0)
+        return np.concatenate([self._raw_section(h)[2] for h in self._heights(height_m)])
+
     def footprint_at(self, height_m: float) -> BaseGeometry | None:
         if not (self.z_min_m - _LEVEL_TOL <= height_m <= self.z_max_m + _LEVEL_TOL):
             return None
         polys = []
         for h in self._heights(height_m):
-            seg, part = self._raw_section(h)
+            seg, part, _ = self._raw_section(h)
             for k in np.unique(part):
                 polys += _even_odd_faces(seg[part == k])
         return shapely.union_all(polys) if polys else None
@@ -170,7 +197,7 @@ class MeshSolid(Solid):
             levels += [z - eps, z + eps]
         parts = []
         for z in levels:
-            seg, part = self._raw_section(float(z))
+            seg, part, _ = self._raw_section(float(z))
             for k in np.unique(part):
                 parts += _even_odd_faces(seg[part == k])
         return shapely.union_all(parts) if parts else None
@@ -226,6 +253,7 @@ class Section:
     height_m: float
     segments: np.ndarray  # (M, 4) x0, y0, x1, y1, world frame
     owner: np.ndarray  # (M,) index into World.solids
+    side: np.ndarray | None = None  # (M,) Solid.sides_at: +1 / -1 which side the solid is on, 0 unknown
 
     @cached_property
     def bounds(self) -> np.ndarray:  # (M, 4) xmin, ymin, xmax, ymax
@@ -269,15 +297,17 @@ class World:
         key = round(height_m, 9)
         sec = self._sections.get(key)
         if sec is None:
-            segs, owners = [], []
+            segs, owners, sides = [], [], []
             for i, s in enumerate(self.solids):
                 seg = s.segments_at(height_m)
                 if len(seg):
                     segs.append(seg)
                     owners.append(np.full(len(seg), i))
+                    sides.append(s.sides_at(height_m))
             sec = Section(height_m,
                           np.vstack(segs) if segs else np.empty((0, 4)),
-                          np.concatenate(owners) if owners else np.empty(0, dtype=int))
+                          np.concatenate(owners) if owners else np.empty(0, dtype=int),
+                          np.concatenate(sides) if sides else np.empty(0))
             self._sections[key] = sec
         return sec
 

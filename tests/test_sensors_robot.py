@@ -125,3 +125,26 @@ def test_arm_angle_moves_the_hands_and_the_baggage():
     wide = RobotModel.from_spec(RobotSpec(start=Pose2(0, 0), goal=(5, 0), arms=Arms(math.radians(40)),
                                           baggage=Baggage()))
     assert wide.width_m(0.6) > narrow.width_m(0.6) + 0.3  # baggage length follows the hands
+
+
+@pytest.mark.parametrize("scene_file", ["paper_situation_c.yaml", "suite/mesh_table_across.yaml",
+                                        "suite/clutter_a.yaml"])
+def test_skipping_segments_seen_from_behind_changes_no_range(scene_file):
+    """The LRFs cast only against segments that face the sensor: along the whole episode, the ranges are those
+    of casting against every segment (to rounding at a corner both segments meet)."""
+    import copy
+
+    from playground.scene import SCENES_DIR, load_scene
+    from playground.sim import Simulator
+
+    sim = Simulator(load_scene(SCENES_DIR / scene_file))
+    every = copy.copy(sim.lrf_array)
+    every.seg_any_side = np.ones_like(sim.lrf_array.seg_any_side)
+    poses = []
+    while not sim.done and len(poses) < 400:
+        poses.append(sim.pose)
+        sim.step()
+    for pose in poses[::3]:
+        for a, b in zip(sim.lrf_array.scan(pose, None), every.scan(pose, None)):
+            np.testing.assert_allclose(a.ranges_m, b.ranges_m, rtol=0, atol=1e-12)
+            assert np.array_equal(a.hit, b.hit)

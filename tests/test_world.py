@@ -340,3 +340,27 @@ def test_connected_components_label_the_parts_of_a_graph():
     assert labels[0] == labels[1] == labels[4]
     assert labels[2] == labels[3] != labels[0]
     assert len({labels[5], labels[6], labels[0], labels[2]}) == 4
+
+
+@pytest.mark.parametrize("scene_file", ["paper_situation_c.yaml", "table_top_collision.yaml",
+                                        "suite/mesh_shelf_left_220.yaml", "suite/mesh_table_across.yaml"])
+def test_every_sided_segment_has_its_solid_on_that_side(scene_file):
+    """Section.side says which side of a segment the solid is on (the LRFs skip segments seen from behind):
+    just beside the segment's middle, the footprint is on that side and not on the other."""
+    from playground.scene import SCENES_DIR, load_scene
+
+    sim = Simulator(load_scene(SCENES_DIR / scene_file))
+    checked = 0
+    for sec in sim.sections:
+        footprints = dict(sim.world.footprints_at(sec.height_m))
+        for seg, owner, side in zip(sec.segments, sec.owner, sec.side):
+            if side == 0:
+                continue
+            mid = np.array([(seg[0] + seg[2]) / 2, (seg[1] + seg[3]) / 2])
+            e = np.array([seg[2] - seg[0], seg[3] - seg[1]])
+            towards = side * np.array([-e[1], e[0]]) / np.hypot(*e)  # the left normal, times the side
+            g = footprints[sim.world.solids[owner].name]
+            assert g.contains(Point(*(mid + 1e-4 * towards))), (scene_file, seg, side)
+            assert not g.contains(Point(*(mid - 1e-4 * towards))), (scene_file, seg, side)
+            checked += 1
+    assert checked == len(np.concatenate([s.segments for s in sim.sections]))  # boxes and closed meshes: all sided
