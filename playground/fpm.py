@@ -8,6 +8,7 @@ All functions here are pure and vectorised; :mod:`playground.controller` strings
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 
@@ -121,6 +122,18 @@ def _floor_log2_table(k: int) -> np.ndarray:
 
 
 _LOG2: dict[int, np.ndarray] = {}
+_WORKSPACE = threading.local()
+
+
+def _zeroed_table(n_lev: int, length: int) -> np.ndarray:
+    """A zeroed (n_lev, length) table from a buffer kept per thread: a fresh one each step would be big
+    enough (~150 kB) to be mapped from the OS and page-faulted in every time."""
+    buf = getattr(_WORKSPACE, "table", None)
+    if buf is None or buf.shape[0] < n_lev or buf.shape[1] != length:
+        buf = _WORKSPACE.table = np.empty((max(n_lev, 10), length))
+    table = buf[:n_lev]
+    table.fill(0.0)
+    return table
 
 
 def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np.ndarray | None = None,
@@ -142,7 +155,7 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
     level = log2.take(length)  # floor(log2(length))
     n_lev = int(np.maximum.reduce(level)) + 1
     width = 3 * k + (1 << max(n_lev - 2, 0))  # the margin takes the shift of the row before: it stays 0
-    table = np.zeros((n_lev, n_rows * width))
+    table = _zeroed_table(n_lev, n_rows * width)
     base = level * (n_rows * width) + (lo + k)
     if row is not None and n_rows > 1:
         base += row * width
