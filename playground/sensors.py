@@ -83,6 +83,11 @@ class LrfArray:
         self.seg_n = np.array(counts, dtype=np.int64)[self.sensor]
         self.seg_off = self.offsets[:-1][self.sensor]
         self.seg_range = np.array([sp.range_m for sp in specs])[self.sensor]
+        #: where the sensor must be for a segment to be in range: its bounds grown by the range
+        self.reach_x0, self.reach_y0 = self.bounds[:, 0] - self.seg_range, self.bounds[:, 1] - self.seg_range
+        self.reach_x1, self.reach_y1 = self.bounds[:, 2] + self.seg_range, self.bounds[:, 3] + self.seg_range
+        self.seg_ex = self.segments[:, 2] - self.segments[:, 0]
+        self.seg_ey = self.segments[:, 3] - self.segments[:, 1]
         #: per segment: its sensor's first beam angle, resolution, number of beams, offset of its first beam
         self.seg_params = np.column_stack([self.seg_lo, self.seg_res, self.seg_n, self.seg_off]).astype(float)
         #: per beam: its sensor's range
@@ -93,12 +98,11 @@ class LrfArray:
         x, y, yaw = pose
         ranges = np.full(self.n_total, np.inf)
         if len(self.segments):
-            b, alpha = self.bounds, self.seg_range
             rel = self.segments - np.array([x, y, x, y])
             # a ray from outside enters a closed solid through a segment that faces it: skip the others
             # (a × e > 0 with the solid on the left: the sensor is behind the segment)
-            cross = rel[:, 0] * (rel[:, 3] - rel[:, 1]) - rel[:, 1] * (rel[:, 2] - rel[:, 0])
-            near = ((b[:, 0] <= x + alpha) & (b[:, 2] >= x - alpha) & (b[:, 1] <= y + alpha) & (b[:, 3] >= y - alpha)
+            cross = rel[:, 0] * self.seg_ey - rel[:, 1] * self.seg_ex
+            near = ((self.reach_x0 <= x) & (self.reach_x1 >= x) & (self.reach_y0 <= y) & (self.reach_y1 >= y)
                     & ((cross * self.seg_side < 0) | self.seg_any_side)).nonzero()[0]
             if len(near):
                 self._cast(near, rel.take(near, axis=0), yaw, ranges)
@@ -110,15 +114,17 @@ class LrfArray:
                     r[:] = np.where(np.isfinite(r), np.maximum(r + noise, 0.0), r)
         hit = ranges < self.beam_range
         ranges = np.where(hit, ranges, self.beam_range)
-        px, py = ranges * self.cos, ranges * self.sin
+        beam = hit.nonzero()[0]
+        r = ranges.take(beam)
+        pts = np.empty((len(beam), 2))
+        pts[:, 0], pts[:, 1] = r * self.cos.take(beam), r * self.sin.take(beam)
+        cut = beam.searchsorted(self.offsets)  # each sensor's hits: pts[cut[i]:cut[i + 1]]
         out = []
         for i, lrf in enumerate(self.lrfs):
             spec = lrf.spec
             a, e = self.offsets[i], self.offsets[i + 1]
-            h = hit[a:e]
-            pts = np.empty((int(np.count_nonzero(h)), 2))
-            pts[:, 0], pts[:, 1] = px[a:e][h], py[a:e][h]
-            out.append(Scan(spec.name, spec.height_m, spec.range_m, spec.fov_rad, lrf.angles_rad, ranges[a:e], h, pts))
+            out.append(Scan(spec.name, spec.height_m, spec.range_m, spec.fov_rad, lrf.angles_rad, ranges[a:e],
+                            hit[a:e], pts[cut[i]: cut[i + 1]]))
         return tuple(out)
 
     def _cast(self, near: np.ndarray, rel: np.ndarray, yaw: float, ranges: np.ndarray) -> None:

@@ -364,3 +364,22 @@ def test_every_sided_segment_has_its_solid_on_that_side(scene_file):
             assert not g.contains(Point(*(mid - 1e-4 * towards))), (scene_file, seg, side)
             checked += 1
     assert checked == len(np.concatenate([s.segments for s in sim.sections]))  # boxes and closed meshes: all sided
+
+
+@pytest.mark.parametrize("scene_file", ["paper_situation_c.yaml", "suite/mesh_table_across.yaml"])
+def test_clearance_is_the_brute_force_distance_at_any_pose(scene_file):
+    """The ground truth moves one set of part polygons in place from pose to pose (posed_parts(reuse=True));
+    at random poses anywhere in the world it equals the distance of freshly made polygons to every
+    obstacle of each part's slab."""
+    from playground.scene import SCENES_DIR, load_scene
+
+    sim = Simulator(load_scene(SCENES_DIR / scene_file))
+    rng = np.random.default_rng(3)
+    x0, y0, x1, y1 = sim.world.bounds
+    for _ in range(300):
+        pose = (rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(-math.pi, math.pi))
+        got = sim.world.clearance(sim.robot, pose)[0]
+        fresh = sim.robot.posed_parts(pose)
+        want = min(float(shapely.distance(fresh[idx][:, None], sim.world.slab(z0, z1).geoms[None, :]).min())
+                   for (z0, z1), idx in sim.robot.parts_by_slab if sim.world.slab(z0, z1).tree is not None)
+        assert got == pytest.approx(want, abs=1e-12)
