@@ -105,7 +105,7 @@ class LrfArray:
             near = ((self.reach_x0 <= x) & (self.reach_x1 >= x) & (self.reach_y0 <= y) & (self.reach_y1 >= y)
                     & ((cross * self.seg_side < 0) | self.seg_any_side)).nonzero()[0]
             if len(near):
-                self._cast(near, rel.take(near, axis=0), yaw, ranges)
+                self._cast(near, rel.take(near, axis=0), cross.take(near), yaw, ranges)
         if rng is not None and self.noisy:
             for i, lrf in enumerate(self.lrfs):
                 if lrf.spec.noise_std_m > 0:
@@ -127,29 +127,30 @@ class LrfArray:
                             hit[a:e], pts[cut[i]: cut[i + 1]]))
         return tuple(out)
 
-    def _cast(self, near: np.ndarray, rel: np.ndarray, yaw: float, ranges: np.ndarray) -> None:
-        """Cast against segments ``near`` (indices), given relative to the sensor (a - p, b - p)."""
+    def _cast(self, near: np.ndarray, rel: np.ndarray, cross: np.ndarray, yaw: float, ranges: np.ndarray) -> None:
+        """Cast against segments ``near`` (indices), given relative to the sensor (a - p, b - p), with their
+        cross products (a - p) × e (the same in every frame)."""
         c, s = math.cos(yaw), math.sin(yaw)
         # the segments in the robot frame: a' = R(-yaw)(a - p), b' likewise, as rows (a'x, a'y, b'x, b'y)
         seg = c * rel + (s * rel.take(_SWAP, axis=1)) * _SIGN
-        ax, ay, bx, by = seg.T
-        ex, ey = bx - ax, by - ay
         # the angular interval each segment spans, relative to the sensor's front
         ang = np.arctan2(seg[:, 1::2], seg[:, 0::2])  # (n, 2): the bearings of a' and b'
         n_seg = len(near)
         ta = ang[:, 0]
         span = (ang[:, 1] - ta + math.pi) % TWO_PI - math.pi
-        params = self.seg_params.take(near, axis=0)  # first beam angle, resolution, beams, offset
-        first, res, n_beams = params[:, 0], params[:, 1], params[:, 2]
-        lo = np.where(span < 0, ta + span, ta) - first
+        start = np.where(span < 0, ta + span, ta)
         width = np.abs(span)
+        params = self.seg_params.take(near, axis=0)  # first beam angle, resolution, beams
+        first, res, n_beams = params[:, 0], params[:, 1], params[:, 2]
+        offset = self.seg_off.take(near)
         # an interval that runs past ±π also covers beams on the other side: add it shifted by ∓2π (rare)
-        fwd = (lo + first + width > math.pi).nonzero()[0]
-        back = (lo + first < -math.pi).nonzero()[0]
+        fwd = (start + width > math.pi).nonzero()[0]
+        back = (start < -math.pi).nonzero()[0]
+        lo = start - first
         if len(fwd) or len(back):
             seg_of = np.concatenate([np.arange(n_seg), fwd, back])
             lo = np.concatenate([lo, lo[fwd] - TWO_PI, lo[back] + TWO_PI])
-            res, n_beams, width = res[seg_of], n_beams[seg_of], width[seg_of]
+            res, n_beams, width, offset = res[seg_of], n_beams[seg_of], width[seg_of], offset[seg_of]
         else:
             seg_of = None
         i0 = np.maximum(np.floor(lo / res), 0.0)
@@ -160,13 +161,12 @@ class LrfArray:
             return
         # per segment: a'x, a'y, e'x, e'y and a' × e'; repeated once per beam it is tested with
         per_seg = np.empty((n_seg, 5))
-        per_seg[:, 0], per_seg[:, 1], per_seg[:, 2], per_seg[:, 3] = ax, ay, ex, ey
-        per_seg[:, 4] = ax * ey - ay * ex
+        per_seg[:, 0:2] = seg[:, 0:2]
+        per_seg[:, 2:4] = seg[:, 2:4] - seg[:, 0:2]
+        per_seg[:, 4] = cross
         if seg_of is not None:
             per_seg = per_seg.take(seg_of, axis=0)
-        first_beam = (i0.astype(np.int64) + params[:, 3].astype(np.int64).take(seg_of) if seg_of is not None
-                      else i0.astype(np.int64) + params[:, 3].astype(np.int64))
-        b_idx = (first_beam - (cnt.cumsum() - cnt)).repeat(cnt) + np.arange(total)
+        b_idx = (i0.astype(np.int64) + offset - (cnt.cumsum() - cnt)).repeat(cnt) + np.arange(total)
         sp = per_seg.repeat(cnt, axis=0)
         bc, bs = self.cos.take(b_idx), self.sin.take(b_idx)
         denom = bc * sp[:, 3] - bs * sp[:, 2]  # d × e'
