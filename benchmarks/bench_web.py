@@ -39,7 +39,13 @@ COUNTER_JS = """([uuids]) => {
       if (d !== window.__benchLast[u]) { window.__benchCounts[u] += 1; window.__benchLast[u] = d; }
     }
   }, 5);
+  window.__benchFrame0 = window.__viserTestpoints.rendererInfo.render.frame;
+  window.__benchT0 = performance.now();
 }"""
+
+#: 3-D frames the page rendered since COUNTER_JS ran, and the milliseconds since (three.js counts its renders)
+FRAMES_JS = """() => [window.__viserTestpoints.rendererInfo.render.frame - window.__benchFrame0,
+                     performance.now() - window.__benchT0]"""
 
 
 def main() -> int:
@@ -79,6 +85,7 @@ def main() -> int:
             sim_s = app.play_sim_s - sim0
             app.pause()
             counts = page.evaluate("() => window.__benchCounts")
+            frames, frames_ms = page.evaluate(FRAMES_JS)
             browser.close()
         pushes = app.pushes - pushes0
         panel_pushes, scene_pushes = app.panel_pushes - panel0, app.scene_pushes - scene0
@@ -93,6 +100,7 @@ def main() -> int:
         names = list(app.controls.plots)
         for name, u in zip(names, uuids):
             print(f"browser chart updates, {name}: {counts.get(u, 0) / wall:.1f} Hz ({counts.get(u, 0)})")
+        print(f"browser 3-D frames rendered: {frames / frames_ms * 1000:.1f} per second")
         print(f"errors in the push thread: {app.last_error or 'none'}")
     finally:
         app.close()

@@ -42,6 +42,10 @@ class App(Playground):
         super().__init__(scene_path, scene)
         self.server = server or viser.ViserServer(host=host, port=port, label="FPM Playground", verbose=verbose)
         self.server.gui.configure_theme(control_width="large", dark_mode=False, show_logo=False)
+        # the controls docked on the right (the PMF panels are docked on the left): a floating panel would lie
+        # over the 3-D view, which would still be rendered under it, and with software WebGL every pixel of
+        # the view costs (scene3d)
+        self.server.gui.main_panel.dock_right()
         # no shadow maps and no environment map: each costs a full extra pass per frame in the browser, which
         # matters with software WebGL (headless Chromium); the default lights still shade the solids
         self.server.scene.configure_default_lights(enabled=True, cast_shadow=False)
@@ -72,11 +76,12 @@ class App(Playground):
             host = "127.0.0.1"
         return f"http://{host}:{self.server.get_port()}"
 
-    #: The panels (GUI-only batches) and the 3-D scene never share a tick of the stepping thread: a browser
-    #: applies a batch that touches the 3-D scene with its next rendered frame (and queues what arrives
-    #: after it), but a GUI-only batch at once. The scene goes out at most ``scene_hz`` times a second, the
-    #: panels on the other ticks (up to PUSH_HZ); with a slow renderer (software WebGL) lower ``scene_hz``
-    #: ("3-D updates" in the page) so the panels are not held back.
+    #: Each new state goes to the panels (a GUI-only batch); the 3-D scene follows at most ``scene_hz`` times
+    #: a second, in a batch of its own sent just after the panels' one. A browser applies a batch that
+    #: touches the 3-D scene with its next rendered frame and holds what arrives after it until then, and a
+    #: software renderer (headless Chromium) blocks the page's main thread for the whole of each frame, so
+    #: panel updates reach the page at most once a frame: what sets the panels' rate there is the cost of a
+    #: frame (see scene3d), and the panels go out evenly, one per simulation step at x1 (state._run).
     PUSH_HZ = 30.0
     SCENE_HZ_CHOICES = (15.0, 10.0, 5.0, 2.0)
     scene_hz = 10.0
@@ -89,7 +94,11 @@ class App(Playground):
                        or snap.scene_version != self.scene3d.scene_version)
             idle = not snap.playing
             scene_due = now - self._scene_t >= 1.0 / self.scene_hz - 0.5 / self.PUSH_HZ
-            sent_scene = False
+            if snap.version != self._panels_shown:
+                with self.server.atomic():
+                    self.controls.update(snap)
+                self._panels_shown = snap.version
+                self.panel_pushes += 1
             if snap.version != self._scene_shown and (rebuild or idle or scene_due):
                 with self.server.atomic():
                     self.scene3d.update(snap)
@@ -97,12 +106,6 @@ class App(Playground):
                     self.editor.bind_obstacles(self.scene3d._static)  # click to select, drag to move
                 self._scene_shown, self._scene_t = snap.version, now
                 self.scene_pushes += 1
-                sent_scene = True
-            if snap.version != self._panels_shown and (idle or not sent_scene):
-                with self.server.atomic():
-                    self.controls.update(snap)
-                self._panels_shown = snap.version
-                self.panel_pushes += 1
             return self._scene_shown == snap.version and self._panels_shown == snap.version
 
     def apply_scene(self, scene: Scene) -> None:

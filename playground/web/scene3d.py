@@ -1,6 +1,14 @@
 """The 3-D scene in viser: floor, obstacles shaded by the sensor heights they reach, the robot's parts and
 its multi-circle model, each LRF's scan in its colour at its height, goal, trail, commanded velocity and
 rotation. Static geometry is rebuilt only when the scene's geometry changes; the rest moves per update.
+
+What a frame costs matters: a browser without a GPU (headless Chromium: SwiftShader) renders each frame in
+software, its page's main thread waits for every frame, and so it shows at most one panel update a frame
+(app.py). Measured there (benchmarks/bench_web.py's docstring): a frame costs per pixel it shades (which is why
+the app docks its panels beside the view rather than over it) and per line segment, 15-70 us each whether a
+1-px ray or a 3-px trail piece, so: every RAY_STRIDE-th beam is a ray and every HIT_STRIDE-th a hit point, all
+sensors in one node each; the trail has TRAIL_MAX segments and the rotation arc ARC_N; the floor grid is
+plain lines rather than viser's grid plane, whose per-pixel shader costs more.
 """
 
 from __future__ import annotations
@@ -17,9 +25,10 @@ from .panels import GOAL_RGB, H_RGB, MIX_RGB, sensor_rgb
 from .state import Snapshot
 
 TOP_Z = 1.32  # height of the velocity arrow and the rotation marker (just above the 1.2 m body)
-RAY_STRIDE = 3  # draw every n-th beam as a ray (all hits are drawn as points)
-TRAIL_MAX = 400
-ARC_N = 24
+RAY_STRIDE = 12  # draw every n-th beam as a ray (6 degrees apart at 0.5-degree beams)
+HIT_STRIDE = 2  # and every n-th beam's hit as a point (1 degree apart: the 5 cm points overlap out to 2.5 m)
+TRAIL_MAX = 80  # the trail's segments (the path resampled)
+ARC_N = 12  # the rotation arc's segments
 
 
 def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
@@ -43,6 +52,19 @@ def prism(shape, z0: float, z1: float) -> tuple[np.ndarray, np.ndarray]:
         faces.append((i, j, n + j))
         faces.append((i, n + j, n + i))
     return v.astype(np.float32), np.array(faces, dtype=np.uint32)
+
+
+def floor_grid(cx: float, cy: float, w: float, h: float, cell: float = 0.5, major: float = 1.0
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Points (N, 2, 3) and colours (N, 2, 3) of a w x h floor grid centred on (cx, cy): a line every ``cell``
+    metres, the ones on whole multiples of ``major`` darker."""
+    xs = cx + np.arange(-w / 2, w / 2 + 1e-9, cell)
+    ys = cy + np.arange(-h / 2, h / 2 + 1e-9, cell)
+    segs = [((x, cy - h / 2, 0.0), (x, cy + h / 2, 0.0)) for x in xs] + \
+           [((cx - w / 2, y, 0.0), (cx + w / 2, y, 0.0)) for y in ys]
+    on_major = [abs(v / major - round(v / major)) < 1e-6 for v in np.concatenate([xs, ys])]
+    rgb = np.array([[(150, 150, 150)] * 2 if m else [(210, 210, 210)] * 2 for m in on_major], dtype=np.uint8)
+    return np.array(segs, dtype=np.float32), rgb
 
 
 def _mix(a: tuple[int, int, int], b: tuple[int, int, int], t: float) -> tuple[int, int, int]:
@@ -105,19 +127,21 @@ class Scene3D:
         cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
         w, h = max(xs) - min(xs) + 4, max(ys) - min(ys) + 4
         if self.scene_version != snap.scene_version:
-            # from behind the start, to its right, looking at the middle of the way to the goal
+            # from behind the start, a little to its right, looking at the middle of the way to the goal: the
+            # way runs up the view, which is taller than wide between the docked panels
             d = max(4.0, math.hypot(gx - st.x_m, gy - st.y_m))
             ux, uy = (gx - st.x_m) / d, (gy - st.y_m) / d
-            lx, ly = st.x_m + 0.62 * d * ux, st.y_m + 0.62 * d * uy  # the panels cover the canvas' sides
-            pos = (lx - 0.5 * d * ux + 0.7 * d * uy, ly - 0.5 * d * uy - 0.7 * d * ux, 0.75 * d)
+            lx, ly = st.x_m + 0.5 * d * ux, st.y_m + 0.5 * d * uy
+            pos = (lx - 0.55 * d * ux + 0.25 * d * uy, ly - 0.55 * d * uy - 0.25 * d * ux, 0.5 * d)
             self.server.initial_camera.position = pos
             self.server.initial_camera.look_at = (lx, ly, 0.0)
             for client in self.server.get_clients().values():
                 client.camera.position = self.server.initial_camera.position
                 client.camera.look_at = self.server.initial_camera.look_at
-        add(sc.add_grid("/world/floor", width=math.ceil(w), height=math.ceil(h), position=(cx, cy, 0.0),
-                        cell_size=0.5, section_size=1.0, plane_color=(245, 245, 240), plane_opacity=1.0,
-                        shadow_opacity=0.0))
+        # the floor grid as plain lines (0.5 m cells, darker every 1 m) on the page's white (viser's grid is a
+        # plane with a grid shader run for every pixel of the floor)
+        add(sc.add_line_segments("/world/floor", *floor_grid(cx, cy, math.ceil(w), math.ceil(h)), thickness=1.0,
+                                 thickness_units="screen"))
         n_s = len(scene.sensors)
         reach = obstacle_reach(sim)
         for solid, spec, r in zip(sim.world.solids, scene.obstacles, reach):
@@ -178,7 +202,7 @@ class Scene3D:
             if part.name == "body":
                 r = float(shapely.minimum_bounding_radius(part.shape))
                 add(sc.add_cylinder(name, radius=r, height=part.z_max_m - part.z_min_m, color=rgb,
-                                    position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2), opacity=1.0,
+                                    position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2),
                                     cast_shadow=False, receive_shadow=False))
                 # the front: a small block on top of the body
                 add(sc.add_box("/robot/parts/front", color=(40, 40, 40), dimensions=(0.16, 0.06, 0.04),
@@ -213,20 +237,18 @@ class Scene3D:
             except Exception:  # noqa: BLE001 - already gone
                 pass
         self._dyn_handles = []
-        self._scan_nodes = []
-        for i, scan in enumerate(snap.scans):
-            rgb = sensor_rgb(i)
-            n = len(scan.angles_rad)
-            hits = sc.add_point_cloud(f"/scan/{scan.name}/hits", points=np.zeros((n, 3), np.float32),
-                                      colors=np.tile(np.array(rgb, np.uint8), (n, 1)), point_size=0.05,
-                                      point_shape="circle", visible=self.show_rays)
-            m = len(range(0, n, RAY_STRIDE))
-            rays = sc.add_line_segments(f"/scan/{scan.name}/rays", points=np.zeros((m, 2, 3), np.float32),
-                                        colors=np.tile(np.array(_mix(rgb, (255, 255, 255), 0.35), np.uint8),
-                                                       (m, 2, 1)),
-                                        thickness=1.0, thickness_units="screen", visible=self.show_rays)
-            self._scan_nodes.append((hits, rays))
-            self._dyn_handles += [hits, rays]
+        # every sensor's scan in one point cloud and one line-segments node, coloured per sensor
+        n = [len(range(0, len(scan.angles_rad), HIT_STRIDE)) for scan in snap.scans]
+        m = [len(range(0, len(scan.angles_rad), RAY_STRIDE)) for scan in snap.scans]
+        hit_rgb = np.concatenate([np.tile(np.array(sensor_rgb(i), np.uint8), (k, 1)) for i, k in enumerate(n)])
+        ray_rgb = np.concatenate([np.tile(np.array(_mix(sensor_rgb(i), (255, 255, 255), 0.2), np.uint8), (k, 2, 1))
+                                  for i, k in enumerate(m)])
+        self._hits = sc.add_point_cloud("/scan/hits", points=np.zeros((sum(n), 3), np.float32), colors=hit_rgb,
+                                        point_size=0.05, point_shape="circle", visible=self.show_rays)
+        self._rays = sc.add_line_segments("/scan/rays", points=np.zeros((sum(m), 2, 3), np.float32),
+                                          colors=ray_rgb, thickness=1.0, thickness_units="screen",
+                                          visible=self.show_rays)
+        self._dyn_handles += [self._hits, self._rays]
         self._trail = sc.add_line_segments("/trail", points=np.zeros((TRAIL_MAX, 2, 3), np.float32),
                                            colors=np.tile(np.array(MIX_RGB, np.uint8), (TRAIL_MAX, 2, 1)),
                                            thickness=3.0, thickness_units="screen")
@@ -243,8 +265,9 @@ class Scene3D:
 
     def set_show_rays(self, show: bool) -> None:
         self.show_rays = bool(show)
-        for hits, rays in getattr(self, "_scan_nodes", []):
-            hits.visible = rays.visible = self.show_rays
+        for h in (getattr(self, "_hits", None), getattr(self, "_rays", None)):
+            if h is not None:
+                h.visible = self.show_rays
 
     def update(self, snap: Snapshot) -> None:
         if snap.geometry_version != self.geometry_version or snap.scene_version != self.scene_version:
@@ -256,15 +279,18 @@ class Scene3D:
         self._robot.wxyz = yaw_wxyz(yaw)
         # scans, world frame, from where they were taken; a beam that hit nothing collapses to its origin
         sx, sy, syaw = snap.sensed_pose
-        for (hits_h, rays_h), scan in zip(self._scan_nodes, snap.scans):
+        ends, rays = [], []
+        for scan in snap.scans:
             ang = scan.angles_rad + syaw
             r = np.where(scan.hit, scan.ranges_m, 0.0)
             end = np.column_stack([sx + r * np.cos(ang), sy + r * np.sin(ang),
                                    np.full(len(ang), scan.height_m)]).astype(np.float32)
-            hits_h.points = end
-            origin = np.array([sx, sy, scan.height_m], dtype=np.float32)
+            ends.append(end[::HIT_STRIDE])
             sub = end[::RAY_STRIDE]
-            rays_h.points = np.stack([np.broadcast_to(origin, sub.shape), sub], axis=1)
+            origin = np.array([sx, sy, scan.height_m], dtype=np.float32)
+            rays.append(np.stack([np.broadcast_to(origin, sub.shape), sub], axis=1))
+        self._hits.points = np.concatenate(ends)
+        self._rays.points = np.concatenate(rays)
         # trail: the path so far, resampled to a fixed number of segments
         tr = snap.trail
         idx = np.linspace(0, len(tr) - 1, TRAIL_MAX + 1).round().astype(int)

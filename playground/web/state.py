@@ -356,7 +356,22 @@ class Playground:
             self._thread.join(timeout=5.0)
         self._thread = None
 
+    def until_next_step(self, min_interval: float = 0.0) -> float | None:
+        """Wall seconds until the step that ends the next ``min_interval`` of wall time is due: the next step,
+        or, when steps come faster than that, the k-th next one (None when not playing)."""
+        with self.lock:
+            if not self.playing or self.sim.done:
+                return None
+            interval = self.sim.scene.sim.dt / self.speed  # wall seconds between steps
+            k = max(1, math.ceil(min_interval / interval - 1e-9))
+            last = getattr(self, "_last_tick", None)
+            since = 0.0 if last is None else time.perf_counter() - last
+            return max(0.0, (k * self.sim.scene.sim.dt - self._debt) / self.speed - since)
+
     def _run(self) -> None:
+        # A tick at least every 1/PUSH_HZ s (GUI edits while paused), and one just when each simulation step
+        # is due: at x1 the page then gets one update per step, evenly spaced (ticks at a fixed rate that
+        # step at another would send them unevenly, two in quick succession and then a gap).
         period = 1.0 / self.PUSH_HZ
         pushed = -1
         next_t = time.perf_counter()
@@ -380,8 +395,13 @@ class Playground:
                 if done is not False:
                     pushed = snap.version
             next_t += period
-            delay = next_t - time.perf_counter()
+            now = time.perf_counter()
+            delay = next_t - now
             if delay < 0:
-                next_t = time.perf_counter()
+                next_t = now
                 delay = 0.0
+            step_in = self.until_next_step(period)
+            if step_in is not None and step_in + 5e-4 < delay:
+                delay = step_in + 5e-4
+                next_t = now + delay
             self._stop.wait(delay)
