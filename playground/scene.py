@@ -33,6 +33,9 @@ class SceneError(ValueError):
         where = f"{self.file}:{line}" if line else self.file
         super().__init__(f"{where}: {field_path or '(top level)'}: {message}")
 
+    def __reduce__(self):  # pickles whole, e.g. from a sweep worker process to the parent
+        return (type(self), (self.file, self.field_path, self.message, self.line), self.__dict__)
+
 
 # ----------------------------------------------------------------------------------------------
 # The data

@@ -168,6 +168,37 @@ def test_ctrl_c_on_the_command_line_keeps_rows_and_resumes(tiny: Path, tmp_path:
     assert len(rows) == 16 and len({_key(r) for r in rows}) == 16
 
 
+def test_an_error_in_a_worker_reaches_the_caller_whole_and_keeps_the_rows(tiny: Path, tmp_path: Path,
+                                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The workers are forked, so a patched run_job runs in them: the third job fails there."""
+    import playground.batch.sweep as sw
+    real = sw.run_job
+
+    def third_fails(job):
+        if "0.2," in job.overrides_text or job.overrides_text.endswith("0.2"):
+            raise SceneError("x.yaml", "obstacles[0].mesh", "file not found on this worker")
+        return real(job)
+
+    monkeypatch.setattr(sw, "run_job", third_fails)
+    out = tmp_path / "err.csv"
+    jobs = make_jobs([tiny], parse_grid(["controller.d_s=0.1,0.15,0.2,0.25"]))
+    with pytest.raises(SceneError, match=r"x\.yaml: obstacles\[0\]\.mesh: file not found") as e:
+        sweep(jobs, out, workers=2, progress=False)
+    assert e.value.field_path == "obstacles[0].mesh"
+    assert any("sweep worker" in n for n in getattr(e.value, "__notes__", []))
+    assert 0 < len(read_rows(out)) < 4  # rows finished before the error are kept
+
+
+def test_a_worker_that_dies_is_an_error_not_a_hang(tiny: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
+    import playground.batch.sweep as sw
+    monkeypatch.setattr(sw, "run_job", lambda job: os._exit(3))
+    with pytest.raises(RuntimeError, match=r"worker process died \(exit code 3\)"):
+        sweep(make_jobs([tiny], parse_grid(["controller.d_s=0.1,0.15,0.2"])), tmp_path / "d.csv", workers=2,
+              progress=False)
+
+
 def test_a_line_cut_short_is_dropped_on_resume(tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "res.csv"
     jobs = make_jobs([tiny], parse_grid(["controller.d_s=0.15,0.25"]))

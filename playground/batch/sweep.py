@@ -202,11 +202,6 @@ def run_job(job: Job) -> dict[str, Any]:
     return row
 
 
-def _worker_init() -> None:
-    # Ctrl-C goes to the whole process group: the parent handles it (keeps the rows, stops the pool)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 # ----------------------------------------------------------------------------------------------
 # The CSV
 
@@ -304,40 +299,107 @@ def _run_serial(jobs: list[Job]) -> Iterator[dict[str, Any]]:
         yield run_job(j)
 
 
+def _worker_main(conn: Any) -> None:
+    """A local worker process: run each job it is sent, send back ``(True, row)`` or ``(False, error)``."""
+    # Ctrl-C goes to the whole process group: the parent handles it (keeps the rows, stops the workers)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    while True:
+        try:
+            job = conn.recv()
+        except EOFError:  # the parent is gone
+            return
+        if job is None:
+            return
+        try:
+            reply: tuple[bool, Any] = (True, run_job(job))
+        except Exception as e:  # noqa: BLE001 - handed to the parent, which raises it
+            import traceback
+            e.add_note(f"(in a sweep worker process)\n{traceback.format_exc()}")
+            reply = (False, e)
+        try:
+            conn.send(reply)
+        except Exception as e:  # noqa: BLE001 - an error that does not pickle: send its text
+            conn.send((False, RuntimeError(f"{type(reply[1]).__name__}: {reply[1]} ({e})")))
+
+
 def _run_processes(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
+    """Run ``jobs`` on ``workers`` forked processes, one job in flight per process, rows as they finish.
+
+    A pool of its own (a pipe per worker, no threads, no shared queues): interrupted at any moment it stops
+    its workers and leaves nothing behind that the interpreter waits for at exit. concurrent.futures'
+    ProcessPoolExecutor could hang there, after the summary was printed, when Ctrl-C landed inside one of its
+    lock sections or a worker was stopped while writing to its shared result queue.
+    """
     import multiprocessing as mp
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    import threading
+    from multiprocessing.connection import wait
 
     from .. import sim  # noqa: F401 - imported before the fork, so workers start warm
 
+    # Ctrl-C only sets a flag; the loop turns it into KeyboardInterrupt at a point of its own
+    stop = threading.Event()
+    old_handler = None
+    if threading.current_thread() is threading.main_thread():
+        old_handler = signal.signal(signal.SIGINT, lambda *_: stop.set())
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init)
-    pending: set = set()
-    it = iter(jobs)
+    procs: list[Any] = []
+    busy: dict[Any, Any] = {}  # the parent's end of a worker's pipe -> its process, while it runs a job
+    clean = False
     try:
-        # keep a bounded number in flight: Ctrl-C then has little to cancel, and memory stays flat
-        for j in itertools.islice(it, workers * 4):
-            pending.add(ex.submit(run_job, j))
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in done:
-                yield fut.result()
-                nxt = next(it, None)
-                if nxt is not None:
-                    pending.add(ex.submit(run_job, nxt))
+        it = iter(jobs)
+        for _ in range(workers):
+            job = next(it, None)
+            if job is None:
+                break
+            here, there = ctx.Pipe()
+            p = ctx.Process(target=_worker_main, args=(there,), daemon=True, name=f"sweep-worker-{len(procs)}")
+            p.start()
+            there.close()
+            procs.append(p)
+            here.send(job)
+            busy[here] = p
+        idle = []
+        while busy:
+            if stop.is_set():
+                raise KeyboardInterrupt
+            by_sentinel = {p.sentinel: c for c, p in busy.items()}
+            ready = wait(list(busy) + list(by_sentinel), timeout=0.1)
+            for r in ready:
+                conn = by_sentinel.get(r, r)
+                if conn not in busy:
+                    continue  # its reply and its exit were both ready: handled once
+                try:
+                    ok, value = conn.recv()
+                except EOFError:
+                    p = busy[conn]
+                    p.join(timeout=1)
+                    raise RuntimeError(f"a sweep worker process died (exit code {p.exitcode}) while it ran an "
+                                       "episode; the rows finished so far are kept") from None
+                if not ok:
+                    raise value
+                yield value
+                if stop.is_set():
+                    raise KeyboardInterrupt
+                job = next(it, None)
+                if job is None:
+                    idle.append(conn)
+                    del busy[conn]
+                else:
+                    conn.send(job)
+        for conn in idle:
+            conn.send(None)
+        clean = True
     finally:
-        if pending:  # interrupted or failed: stop at once
-            for fut in pending:
-                fut.cancel()
-            procs = list(getattr(ex, "_processes", {}).values())
-            ex.shutdown(wait=False, cancel_futures=True)
-            for p in procs:
-                if p.is_alive():
-                    p.terminate()
-            for p in procs:
-                p.join(timeout=5)
-        else:
-            ex.shutdown(wait=True)
+        for p in procs:
+            if not clean and p.is_alive():
+                p.terminate()
+        for p in procs:
+            p.join(timeout=5)
+            if p.is_alive():
+                p.kill()
+                p.join()
+        if old_handler is not None:
+            signal.signal(signal.SIGINT, old_handler)
 
 
 def _run_dask(jobs: list[Job], scheduler: Any) -> Iterator[dict[str, Any]]:
