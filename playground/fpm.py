@@ -141,10 +141,11 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
     """(n_rows, k): per row, the max of ``value`` over all intervals [lo, hi] of bins covering each bin, on a
     circle of k bins.
 
-    ``lo``/``hi`` are unwrapped bin indices in [-k, 2k) with 0 <= hi - lo < k. A sparse table makes this
-    exact in O(intervals + k log k): each interval is the union of two blocks of length 2^j, marked on level
-    j, then every level is pushed down onto the one below. Each level holds the rows side by side, each row
-    3k bins (bin -k … 2k-1) plus a zero margin, so a level is pushed down in two contiguous operations.
+    ``lo``/``hi`` are unwrapped bin indices with 0 <= hi - lo < k. A sparse table makes this exact in
+    O(intervals + k log k): each interval is the union of two blocks of length 2^j, marked on level j, then
+    every level is pushed down onto the one below. An interval starts at lo mod k, so it lies in bins
+    0 … 2k-2; each level holds the rows side by side, each row 2k bins plus a zero margin, so a level is
+    pushed down in two contiguous operations, and bin j + k folds onto bin j at the end.
     """
     if len(lo) == 0:
         return np.zeros((n_rows, k))
@@ -154,9 +155,9 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
     length = hi - lo + 1
     level = log2.take(length)  # floor(log2(length))
     n_lev = int(np.maximum.reduce(level)) + 1
-    width = 3 * k + (1 << max(n_lev - 2, 0))  # the margin takes the shift of the row before: it stays 0
+    width = 2 * k + (1 << max(n_lev - 2, 0))  # the margin takes the shift of the row before: it stays 0
     table = _zeroed_table(n_lev, n_rows * width)
-    base = level * (n_rows * width) + (lo + k)
+    base = level * (n_rows * width) + lo % k
     if row is not None and n_rows > 1:
         base += row * width
     flat = table.reshape(-1)
@@ -167,7 +168,7 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
         np.maximum(below, this, out=below)
         np.maximum(below[half:], this[:-half], out=below[half:])
     bins = table[0].reshape(n_rows, width)
-    return np.maximum(np.maximum(bins[:, :k], bins[:, k:2 * k]), bins[:, 2 * k:3 * k])
+    return np.maximum(bins[:, :k], bins[:, k:2 * k])
 
 
 #: where padding puts the points it adds: beyond any influence distance and any look-ahead

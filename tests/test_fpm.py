@@ -107,6 +107,21 @@ def test_paint_max_equals_brute_force():
     assert np.array_equal(got, want)
 
 
+def test_paint_max_by_rows_equals_brute_force():
+    rng = np.random.default_rng(1)
+    k, n_rows, n = 360, 3, 500
+    lo = rng.integers(-360, 720, n)
+    hi = lo + rng.integers(0, 360, n)  # up to a whole turn less one bin
+    val = rng.uniform(0, 1, n)
+    row = rng.integers(0, n_rows, n)
+    got = fpm.paint_max(lo, hi, val, k, row, n_rows)
+    want = np.zeros((n_rows, k))
+    for a, b, v, r in zip(lo, hi, val, row):
+        idx = np.arange(a, b + 1) % k
+        want[r, idx] = np.maximum(want[r, idx], v)
+    assert np.array_equal(got, want)
+
+
 # ---- eq. (3), eq. (4)
 
 
