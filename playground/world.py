@@ -277,6 +277,7 @@ class World:
         self.names = tuple(s.name for s in solids)
         self._sections: dict[float, Section] = {}
         self._slabs: dict[tuple[float, float], Slab] = {}
+        self._query_cache: tuple[list, list[tuple[Slab, np.ndarray]]] | None = None
 
     @classmethod
     def from_scene(cls, scene: Scene) -> "World":
@@ -329,15 +330,29 @@ class World:
             self._slabs[key] = slab
         return slab
 
+    def _queries(self, robot) -> list[tuple[Slab, np.ndarray]]:
+        """The robot's parts grouped by what they are tested against: one (slab, part indices) per distinct
+        set of obstacle footprints. Parts of different z-ranges whose slabs hold the very same footprints
+        (boxes, which are the same at every height they reach) share one query. Cached per robot model."""
+        cached = self._query_cache
+        if cached is not None and cached[0] is robot.parts_by_slab:
+            return cached[1]
+        groups: dict[tuple[int, ...], tuple[Slab, list[np.ndarray]]] = {}
+        for (z0, z1), idx in robot.parts_by_slab:
+            slab = self.slab(z0, z1)
+            if slab.tree is None:
+                continue
+            groups.setdefault(tuple(id(g) for g in slab.geoms), (slab, []))[1].append(idx)
+        queries = [(slab, np.concatenate(idx)) for slab, idx in groups.values()]
+        self._query_cache = (robot.parts_by_slab, queries)  # holds the list: its id cannot be reused
+        return queries
+
     def clearance(self, robot, pose: tuple[float, float, float]) -> tuple[float, str | None, str | None]:
         """3-D ground truth: the smallest distance between any robot part and any obstacle whose z-range
         overlaps that part's, with the part and obstacle names (0 or less: a collision)."""
         best, best_part, best_obs = math.inf, None, None
         geoms = robot.posed_parts(pose, reuse=True)
-        for (z0, z1), idx in robot.parts_by_slab:
-            slab = self.slab(z0, z1)
-            if slab.tree is None:
-                continue
+        for slab, idx in self._queries(robot):
             (which, nearest), dist = slab.tree.query_nearest(geoms[idx], return_distance=True, all_matches=False)
             if len(dist):
                 k = int(dist.argmin())
