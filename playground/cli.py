@@ -9,6 +9,7 @@ import math
 import sys
 from pathlib import Path
 
+from .heap import keep_freed_memory
 from .scene import SCENES_DIR, SceneError, load_scene
 
 DEFAULT_SCENE = SCENES_DIR / "paper_situation_c.yaml"
@@ -80,6 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    keep_freed_memory()  # fewer page faults per step (playground/heap.py); the sweep's workers inherit it
     try:
         return args.func(args)
     except SceneError as e:

@@ -187,8 +187,10 @@ def outcome_of(m: dict) -> str:
 
 def run_job(job: Job) -> dict[str, Any]:
     """Run one episode and return its CSV row (a dict over :data:`COLUMNS`)."""
+    from ..heap import keep_freed_memory
     from ..sim import Simulator
 
+    keep_freed_memory()  # once per process; a Dask worker was not started by our command line
     scene = job_scene(job)
     m = Simulator(scene).run().metrics()
     outcome = outcome_of(m)
