@@ -82,8 +82,8 @@ class CircleRows:
 
 def notch_intervals(points_m: np.ndarray, circles: CircleRows, d_s: float, influence_m: float
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """For every (point, circle) pair that matters, on a batch of heights: the blocked directions' centre β
-    and half-width w, the point's depth a(p), and the height index. A circle moving along φ comes within
+    """For the (point, circle) pairs of a batch of heights (at least every pair that matters, of depth > 0):
+    the blocked directions' centre β and half-width w, the point's depth a(p), and the height index. A circle moving along φ comes within
     d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (SPEC §5).
 
     ``points_m`` (H, P, 2): each height's points, padded far away (padding gets depth 0); ``circles`` each
@@ -107,11 +107,18 @@ def notch_intervals(points_m: np.ndarray, circles: CircleRows, d_s: float, influ
     depth = obstacle_depth(clearance, d_s, influence_m)
     if len(circles.blocks) != len(circles):
         depth = depth.take(circles.group, axis=0)  # (R, P)
+    reach = circles.r[:, None] + d_s
+    if np.count_nonzero(depth) > 0.6 * depth.size:
+        # most pairs matter (the usual case: near_points has left out what is beyond reach): every pair, with
+        # no gathering; a pair of depth 0 paints nothing
+        with np.errstate(divide="ignore"):
+            w = np.arcsin(np.minimum(1.0, reach / rho))
+        return (np.arctan2(dy, dx).reshape(-1), w.reshape(-1), depth.reshape(-1),
+                circles.height.repeat(n_p))
     pair = (depth > 0).ravel().nonzero()[0]  # flat (row, point) indices of the pairs that matter
-    rho_p = rho.take(pair)
-    beta = np.arctan2(dy.take(pair), dx.take(pair))
     r_row = pair // n_p
-    w = np.arcsin(np.minimum(1.0, (circles.r.take(r_row) + d_s) / rho_p))
+    beta = np.arctan2(dy.take(pair), dx.take(pair))
+    w = np.arcsin(np.minimum(1.0, reach.take(r_row) / rho.take(pair)))
     return beta, w, depth.take(pair), circles.height.take(r_row)
 
 
@@ -141,11 +148,11 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
     """(n_rows, k): per row, the max of ``value`` over all intervals [lo, hi] of bins covering each bin, on a
     circle of k bins.
 
-    ``lo``/``hi`` are unwrapped bin indices with 0 <= hi - lo < k. A sparse table makes this exact in
-    O(intervals + k log k): each interval is the union of two blocks of length 2^j, marked on level j, then
-    every level is pushed down onto the one below. An interval starts at lo mod k, so it lies in bins
-    0 … 2k-2; each level holds the rows side by side, each row 2k bins plus a zero margin, so a level is
-    pushed down in two contiguous operations, and bin j + k folds onto bin j at the end.
+    ``lo``/``hi`` are unwrapped bin indices in [-k, 2k) with 0 <= hi - lo < k. A sparse table makes this
+    exact in O(intervals + k log k): each interval is the union of two blocks of length 2^j, marked on level
+    j, then every level is pushed down onto the one below. Each level holds the rows side by side, each row
+    3k bins (bin -k … 2k-1, so no index needs a modulo) plus a zero margin, so a level is pushed down in two
+    contiguous operations; the three thirds of a row fold onto one another at the end.
     """
     if len(lo) == 0:
         return np.zeros((n_rows, k))
@@ -155,20 +162,22 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
     length = hi - lo + 1
     level = log2.take(length)  # floor(log2(length))
     n_lev = int(np.maximum.reduce(level)) + 1
-    width = 2 * k + (1 << max(n_lev - 2, 0))  # the margin takes the shift of the row before: it stays 0
+    width = 3 * k + (1 << max(n_lev - 2, 0))  # the margin takes the shift of the row before: it stays 0
     table = _zeroed_table(n_lev, n_rows * width)
-    base = level * (n_rows * width) + lo % k
+    base = level * (n_rows * width) + (lo + k)
     if row is not None and n_rows > 1:
         base += row * width
     flat = table.reshape(-1)
-    np.maximum.at(flat, np.concatenate([base, base + (length - (1 << level))]), np.concatenate([value, value]))
+    np.maximum.at(flat, base, value)  # each interval's first block …
+    base += length - (1 << level)
+    np.maximum.at(flat, base, value)  # … and its last (the same block when the length is a power of 2)
     for lev in range(n_lev - 1, 0, -1):
         half = 1 << (lev - 1)
         below, this = table[lev - 1], table[lev]
         np.maximum(below, this, out=below)
         np.maximum(below[half:], this[:-half], out=below[half:])
     bins = table[0].reshape(n_rows, width)
-    return np.maximum(bins[:, :k], bins[:, k:2 * k])
+    return np.maximum(np.maximum(bins[:, :k], bins[:, k:2 * k]), bins[:, 2 * k:3 * k])
 
 
 #: where padding puts the points it adds: beyond any influence distance and any look-ahead
@@ -215,12 +224,21 @@ def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.n
     k = len(phi_rad)
     inv_step = k / TWO_PI
     beta, w, a, row = notch_intervals(points_m, circles, d_s, influence_m)
-    centre = (beta + math.pi) * inv_step
+    centre = beta + math.pi
+    centre *= inv_step
     half = w * inv_step  # w <= π/2: an interval is at most k/2 + 1 bins, as paint_max needs
-    lo = np.ceil(centre - half - 1e-9).astype(np.int64)
-    hi = np.floor(centre + half + 1e-9).astype(np.int64)
+    lo = centre - half
+    lo -= 1e-9
+    hi = np.add(centre, half, out=centre)
+    hi += 1e-9
+    np.ceil(lo, out=lo)
+    np.floor(hi, out=hi)
     # a notch narrower than a bin may fall between two bins (hi < lo): it blocks no direction, paint 0
-    mu = 1.0 - paint_max(lo, np.maximum(hi, lo), np.where(hi >= lo, a, 0.0), k, row, circles.n_heights)
+    empty = hi < lo
+    if empty.any():
+        a = np.where(empty, 0.0, a)
+        hi = np.maximum(hi, lo)
+    mu = 1.0 - paint_max(lo.astype(np.int64), hi.astype(np.int64), a, k, row, circles.n_heights)
     mu[outside_fov] = 0.0
     return mu
 

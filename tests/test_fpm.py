@@ -110,8 +110,9 @@ def test_paint_max_equals_brute_force():
 def test_paint_max_by_rows_equals_brute_force():
     rng = np.random.default_rng(1)
     k, n_rows, n = 360, 3, 500
-    lo = rng.integers(-360, 720, n)
-    hi = lo + rng.integers(0, 360, n)  # up to a whole turn less one bin
+    span = rng.integers(0, 360, n)  # up to a whole turn less one bin
+    lo = rng.integers(-360, 720 - span)  # unwrapped, in [-k, 2k) at both ends
+    hi = lo + span
     val = rng.uniform(0, 1, n)
     row = rng.integers(0, n_rows, n)
     got = fpm.paint_max(lo, hi, val, k, row, n_rows)
