@@ -374,7 +374,11 @@ def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.n
     if sweep_rad == 0 or len(points_m) == 0 or len(radii_m) == 0:
         return 1.0
     reach = float(np.max(np.hypot(centres_m[:, 0], centres_m[:, 1]) + radii_m)) + clearance_m
-    near = points_m[np.hypot(points_m[:, 0], points_m[:, 1]) <= reach]
+    # a point farther than ``reach`` from the centre keeps at least clearance_m from the model at every angle
+    # (turning moves no circle farther from the centre), so it can limit nothing: leave it out (whether a
+    # point right at ``reach`` is in or out changes nothing either, so no hypot is needed)
+    x, y = points_m[:, 0], points_m[:, 1]
+    near = points_m[x * x + y * y <= reach * reach]
     if len(near) == 0:
         return 1.0
     n = max(1, int(math.ceil(abs(sweep_rad) / step_rad)))
