@@ -364,7 +364,9 @@ def turn_clearance(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndar
     oy = s * centres_m[:, 0] + c * centres_m[:, 1]
     dx = points_m[None, None, :, 0] - ox[:, :, None]
     dy = points_m[None, None, :, 1] - oy[:, :, None]
-    return np.min(np.hypot(dx, dy) - radii_m[None, :, None], axis=(1, 2))
+    dist = np.sqrt(dx * dx + dy * dy)  # not np.hypot: libm's hypot costs several times more per element
+    dist -= radii_m[None, :, None]
+    return np.minimum.reduce(dist.reshape(len(angles_rad), -1), axis=1)
 
 
 def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndarray, sweep_rad: float,
