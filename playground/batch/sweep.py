@@ -325,7 +325,7 @@ def _worker_main(conn: Any) -> None:
 
 
 def _run_processes(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
-    """Run ``jobs`` on ``workers`` forked processes, one job in flight per process, rows as they finish.
+    """Run ``jobs`` on ``workers`` forked processes, two jobs in flight per process, rows as they finish.
 
     A pool of its own (a pipe per worker, no threads, no shared queues): interrupted at any moment it stops
     its workers and leaves nothing behind that the interpreter waits for at exit. concurrent.futures'
@@ -345,8 +345,23 @@ def _run_processes(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
         old_handler = signal.signal(signal.SIGINT, lambda *_: stop.set())
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
     procs: list[Any] = []
-    busy: dict[Any, Any] = {}  # the parent's end of a worker's pipe -> its process, while it runs a job
+    busy: dict[Any, Any] = {}  # the parent's end of a worker's pipe -> its process, while it has jobs
+    in_flight: dict[Any, int] = {}  # jobs sent to a worker and not answered yet
     clean = False
+
+    def died(conn: Any) -> RuntimeError:
+        p = busy[conn]
+        p.join(timeout=1)
+        return RuntimeError(f"a sweep worker process died (exit code {p.exitcode}) while it ran an episode; the "
+                            "rows finished so far are kept")
+
+    def send(conn: Any, job: Job) -> None:
+        try:
+            conn.send(job)
+        except (BrokenPipeError, ConnectionResetError):
+            raise died(conn) from None
+        in_flight[conn] += 1
+
     try:
         it = iter(jobs)
         for _ in range(workers):
@@ -358,8 +373,14 @@ def _run_processes(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
             p.start()
             there.close()
             procs.append(p)
-            here.send(job)
-            busy[here] = p
+            busy[here], in_flight[here] = p, 0
+            send(here, job)
+        # a second job waits in each worker's pipe, so a worker never idles while the parent writes a row
+        for conn in list(busy):
+            job = next(it, None)
+            if job is None:
+                break
+            send(conn, job)
         idle = []
         while busy:
             if stop.is_set():
@@ -372,24 +393,25 @@ def _run_processes(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
                     continue  # its reply and its exit were both ready: handled once
                 try:
                     ok, value = conn.recv()
-                except EOFError:
-                    p = busy[conn]
-                    p.join(timeout=1)
-                    raise RuntimeError(f"a sweep worker process died (exit code {p.exitcode}) while it ran an "
-                                       "episode; the rows finished so far are kept") from None
+                except (EOFError, ConnectionResetError):
+                    raise died(conn) from None
                 if not ok:
                     raise value
+                in_flight[conn] -= 1
                 yield value
                 if stop.is_set():
                     raise KeyboardInterrupt
                 job = next(it, None)
-                if job is None:
+                if job is not None:
+                    send(conn, job)
+                elif in_flight[conn] == 0:
                     idle.append(conn)
                     del busy[conn]
-                else:
-                    conn.send(job)
         for conn in idle:
-            conn.send(None)
+            try:
+                conn.send(None)  # done: the worker returns
+            except OSError:
+                pass  # already gone; joined below
         clean = True
     finally:
         for p in procs:
