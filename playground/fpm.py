@@ -83,8 +83,8 @@ class CircleRows:
 def notch_intervals(points_m: np.ndarray, circles: CircleRows, d_s: float, influence_m: float
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """For the (point, circle) pairs of a batch of heights (at least every pair that matters, of depth > 0):
-    the blocked directions' centre β and half-width w, the point's depth a(p), and the height index. A circle moving along φ comes within
-    d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (SPEC §5).
+    the blocked directions' centre β and half-width w, the point's depth a(p), and the height index. A circle
+    moving along φ comes within d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (SPEC §5).
 
     ``points_m`` (H, P, 2): each height's points, padded far away (padding gets depth 0); ``circles`` each
     height's circles (:class:`CircleRows`): a point is paired only with the circles of its own height."""

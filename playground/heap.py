@@ -20,7 +20,7 @@ _done = False
 
 
 def keep_freed_memory(trim_threshold_bytes: int = 64 << 20, mmap_threshold_bytes: int = 32 << 20) -> bool:
-    """Let glibc trim its heap only when ``trim_threshold_bytes`` are free at the top (default 128 kB), and
+    """Let glibc trim its heap only when ``trim_threshold_bytes`` are free at the top (glibc's own: 128 kB), and
     take blocks up to ``mmap_threshold_bytes`` from the heap (setting the first fixes glibc's adaptive
     mmap threshold at 128 kB, so every larger array would be a fresh mapping, faulted in anew).
 

@@ -344,18 +344,21 @@ def _run_processes(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
     if threading.current_thread() is threading.main_thread():
         old_handler = signal.signal(signal.SIGINT, lambda *_: stop.set())
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-    procs: list[Any] = []
-    busy: dict[Any, Any] = {}  # the parent's end of a worker's pipe -> its process, while it has jobs
-    in_flight: dict[Any, int] = {}  # jobs sent to a worker and not answered yet
+    procs: dict[Any, Any] = {}  # the parent's end of a worker's pipe -> the worker's process
+    in_flight: dict[Any, int] = {}  # per worker: jobs sent and not answered yet
+    it = iter(jobs)
     clean = False
 
     def died(conn: Any) -> RuntimeError:
-        p = busy[conn]
+        p = procs[conn]
         p.join(timeout=1)
         return RuntimeError(f"a sweep worker process died (exit code {p.exitcode}) while it ran an episode; the "
                             "rows finished so far are kept")
 
-    def send(conn: Any, job: Job) -> None:
+    def send_next(conn: Any) -> None:
+        job = next(it, None)
+        if job is None:
+            return
         try:
             conn.send(job)
         except (BrokenPipeError, ConnectionResetError):
@@ -363,33 +366,27 @@ def _run_processes(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
         in_flight[conn] += 1
 
     try:
-        it = iter(jobs)
-        for _ in range(workers):
-            job = next(it, None)
-            if job is None:
-                break
+        for i in range(workers):  # the caller asks for no more workers than jobs
             here, there = ctx.Pipe()
-            p = ctx.Process(target=_worker_main, args=(there,), daemon=True, name=f"sweep-worker-{len(procs)}")
+            p = ctx.Process(target=_worker_main, args=(there,), daemon=True, name=f"sweep-worker-{i}")
             p.start()
             there.close()
-            procs.append(p)
-            busy[here], in_flight[here] = p, 0
-            send(here, job)
-        # a second job waits in each worker's pipe, so a worker never idles while the parent writes a row
-        for conn in list(busy):
-            job = next(it, None)
-            if job is None:
+            procs[here], in_flight[here] = p, 0
+        # one job each, then a second that waits in each worker's pipe, so a worker never idles while the
+        # parent writes a row
+        for _ in range(2):
+            for conn in procs:
+                send_next(conn)
+        while True:
+            active = [conn for conn, n in in_flight.items() if n]
+            if not active:
                 break
-            send(conn, job)
-        idle = []
-        while busy:
             if stop.is_set():
                 raise KeyboardInterrupt
-            by_sentinel = {p.sentinel: c for c, p in busy.items()}
-            ready = wait(list(busy) + list(by_sentinel), timeout=0.1)
-            for r in ready:
+            by_sentinel = {procs[conn].sentinel: conn for conn in active}
+            for r in wait(active + list(by_sentinel), timeout=0.1):
                 conn = by_sentinel.get(r, r)
-                if conn not in busy:
+                if not in_flight[conn]:
                     continue  # its reply and its exit were both ready: handled once
                 try:
                     ok, value = conn.recv()
@@ -401,23 +398,18 @@ def _run_processes(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
                 yield value
                 if stop.is_set():
                     raise KeyboardInterrupt
-                job = next(it, None)
-                if job is not None:
-                    send(conn, job)
-                elif in_flight[conn] == 0:
-                    idle.append(conn)
-                    del busy[conn]
-        for conn in idle:
+                send_next(conn)
+        for conn in procs:
             try:
                 conn.send(None)  # done: the worker returns
             except OSError:
                 pass  # already gone; joined below
         clean = True
     finally:
-        for p in procs:
+        for p in procs.values():
             if not clean and p.is_alive():
                 p.terminate()
-        for p in procs:
+        for p in procs.values():
             p.join(timeout=5)
             if p.is_alive():
                 p.kill()
