@@ -26,9 +26,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from playground import Simulator, load_scene  # noqa: E402
 from playground.clutter import clutter_scene  # noqa: E402
-from playground.heap import keep_freed_memory  # noqa: E402
+from playground.malloc_tuning import keep_freed_memory  # noqa: E402
 
 
 def run_episode(sim, max_steps: int) -> tuple[int, float, list[float]]:
@@ -62,7 +61,7 @@ def main() -> int:
     ap.add_argument("--max-steps", type=int, default=2000)
     ap.add_argument("--against", metavar="GIT_REF", help="also run this commit's core, interleaved, and print ratios")
     ap.add_argument("--default-malloc", action="store_true",
-                    help="leave glibc's heap trimming as it is (playground/heap.py: what the command line changes)")
+                    help="leave glibc's heap trimming as it is (playground/malloc_tuning.py: what the command line changes)")
     a = ap.parse_args()
     if not a.default_malloc:
         keep_freed_memory()

@@ -147,7 +147,7 @@ def main() -> int:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--steps", type=int, default=600, help="steps per run (an episode restarts when it ends)")
     a = ap.parse_args()
-    from playground.heap import keep_freed_memory
+    from playground.malloc_tuning import keep_freed_memory
 
     keep_freed_memory()  # as the command line does; one process, so both simulators run with it
     print(f"corridor, one LRF: {BEAMS} beams, {FOV_DEG:g} deg, {RANGE_M:g} m; dt {DT} s; {a.steps} steps x "

@@ -56,7 +56,7 @@ def main() -> int:
     ap.add_argument("--scene-hz", type=float, default=None,
                     help="3-D update rate (the page's '3-D updates'; default: the app's default)")
     a = ap.parse_args()
-    from playground.heap import keep_freed_memory
+    from playground.malloc_tuning import keep_freed_memory
 
     keep_freed_memory()  # as `playground serve` does
     app = App(a.scene, port=free_port())

@@ -5,7 +5,7 @@ The core (everything here but :mod:`playground.web`) never imports viser:
     scene YAML → World + RobotModel + Lrf sensors → Simulator.step() → StepRecord
 
 >>> from playground import load_scene, Simulator
->>> sim = Simulator(load_scene("scenes/paper_situation_c.yaml"))
+>>> sim = Simulator(load_scene("paper_situation_c"))   # a bundled scene by name, or a file
 >>> record = sim.step()            # scans per height, every PMF, L_a, L_r, the command
 """
 

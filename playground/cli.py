@@ -1,18 +1,20 @@
-"""Command line: ``playground run SCENE.yaml``, ``playground serve [SCENE.yaml]``."""
+"""Command line: ``playground run SCENE``, ``playground serve [SCENE]``, ``playground scenes``, and the batch
+commands (``generate``, ``sweep``, ``report``). A SCENE is a file or the name of a bundled scene."""
 
 from __future__ import annotations
 
 import argparse
 import csv
+import io
 import json
 import math
 import sys
 from pathlib import Path
 
-from .heap import keep_freed_memory
-from .scene import SCENES_DIR, SceneError, load_scene
-
-DEFAULT_SCENE = SCENES_DIR / "paper_situation_c.yaml"
+from .fileio import atomic_write
+from .malloc_tuning import keep_freed_memory
+from .resources import bundled_scene_names, copy_bundled_scenes, default_scene_path, find_scene
+from .scene import SceneError, load_scene
 
 
 def _summary(m: dict) -> str:
@@ -33,13 +35,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.out:
         out = Path(args.out)
         out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(out.name + ".tmp")
-        with tmp.open("w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(episode.CSV_HEADER)
-            for row in episode.csv_rows():
-                w.writerow([f"{v:.6f}" if isinstance(v, float) else v for v in row])
-        tmp.replace(out)
+        buf = io.StringIO(newline="")
+        w = csv.writer(buf)
+        w.writerow(episode.CSV_HEADER)
+        for row in episode.csv_rows():
+            w.writerow([f"{v:.6f}" if isinstance(v, float) else v for v in row])
+        atomic_write(out, buf.getvalue())
     if args.json:
         print(json.dumps({k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in m.items()}))
     else:
@@ -50,8 +51,19 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_serve(args: argparse.Namespace) -> int:
     from .web.app import serve
 
-    scene = load_scene(args.scene)  # fail early, with the same clear message as `run`
-    serve(Path(args.scene), scene=scene, host=args.host, port=args.port)
+    path = find_scene(args.scene)
+    scene = load_scene(path)  # fail early, with the same clear message as `run`
+    serve(path, scene=scene, host=args.host, port=args.port)
+    return 0
+
+
+def cmd_scenes(args: argparse.Namespace) -> int:
+    if args.copy:
+        written = copy_bundled_scenes(args.copy)
+        print(f"copied {len(written)} scene(s) to {args.copy} (files already there were kept)")
+        return 0
+    for name in bundled_scene_names():
+        print(name)
     return 0
 
 
@@ -59,19 +71,25 @@ def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="playground", description="FPM Playground: reactive obstacle avoidance by heights")
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run one episode headless and print its metrics")
-    run.add_argument("scene", help="scene YAML file")
+    run.add_argument("scene", help="scene YAML file, or a bundled scene's name (see `playground scenes`)")
     run.add_argument("--json", action="store_true", help="print one JSON object with the metrics")
     run.add_argument("--out", help="write the trajectory as CSV")
     run.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                      help="override a scene field by its path, e.g. controller.d_s=0.3 (repeatable)")
     run.set_defaults(func=cmd_run)
     srv = sub.add_parser("serve", help="start the web playground")
-    srv.add_argument("scene", nargs="?", default=str(DEFAULT_SCENE), help="scene YAML (default: paper situation C)")
+    srv.add_argument("scene", nargs="?", default=str(default_scene_path()),
+                     help="scene YAML file or bundled scene name (default: paper situation C)")
     srv.add_argument("--host", default="127.0.0.1")
     srv.add_argument("--port", type=int, default=8080)
     srv.set_defaults(func=cmd_serve)
-    # batch evaluation (issue 5): playground generate | sweep | report
-    from .batch import generate as _generate, report as _report, sweep as _sweep
+    sc = sub.add_parser("scenes", help="list the bundled scenes, or copy them into a folder to edit")
+    sc.add_argument("--copy", metavar="DIR", help="copy every bundled scene into DIR (sub-folders kept)")
+    sc.set_defaults(func=cmd_scenes)
+    # batch evaluation: playground generate | sweep | report
+    from .batch import generate as _generate
+    from .batch import report as _report
+    from .batch import sweep as _sweep
 
     _generate.add_parser(sub)
     _sweep.add_parser(sub)
@@ -81,7 +99,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    keep_freed_memory()  # fewer page faults per step (playground/heap.py); the sweep's workers inherit it
+    keep_freed_memory()  # fewer page faults per step (playground/malloc_tuning.py); sweep workers inherit it
     try:
         return args.func(args)
     except SceneError as e:

@@ -10,7 +10,8 @@ import math
 
 import numpy as np
 
-from .scene import Scene, scene_from_mapping
+from .scene import scene_from_mapping
+from .specs import Scene
 
 PAPER_ROBOT = {
     "body": {"radius": 0.3, "height": 1.2},

@@ -13,11 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import fpm
+from .angles import TWO_PI
 from .robot import Circles, RobotModel
-from .scene import ControllerParams, Limits
 from .sensors import Scan
-
-TWO_PI = 2.0 * math.pi
+from .specs import ControllerParams, Limits
 
 
 @dataclass(frozen=True)
@@ -76,7 +75,7 @@ class Controller:
         self.limits = limits
         self.heights_m = tuple(heights_m)
         self.phi = fpm.direction_grid(params.grid_rad)
-        self.step_rad = fpm.TWO_PI / len(self.phi)
+        self.step_rad = TWO_PI / len(self.phi)
         self.set_model(robot)
         self.reset()
 

@@ -1,4 +1,4 @@
-"""Scene editing (issue 4): edit a scene file's YAML in place, validate every edit, undo/redo, save atomically.
+"""Scene editing: edit a scene file's YAML in place, validate every edit, undo/redo, save atomically.
 
 A :class:`SceneDocument` holds the ruamel round-trip mapping of one scene file (so the user's comments, key
 order and flow style survive), the file it is saved to and the validated :class:`Scene`. Every edit is made
@@ -9,31 +9,22 @@ committed only if valid, otherwise a :class:`SceneError` says why and nothing ch
 from __future__ import annotations
 
 import copy
-import io
 import math
 import os
-import tempfile
 import threading
 from collections import deque
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
-from .scene import (ASSETS_DIR, SCENES_DIR, Scene, SceneError, apply_overrides, check_scene, parse_yaml,
-                    read_scene_mapping, scene_from_mapping, yaml_rt)
+from .fileio import atomic_write, dump_yaml, parse_yaml, read_scene_mapping
+from .resources import SCENE_SUFFIXES, is_bundled, list_assets, save_folder_for, user_scenes_dir
+from .scene import Scene, SceneError, apply_overrides, check_scene, scene_from_mapping
 
-MESH_SUFFIXES = (".glb", ".gltf", ".stl", ".obj", ".ply")
-SCENE_SUFFIXES = (".yaml", ".yml")
 DECIMALS = 4
 _SAVE_LOCK = threading.Lock()  # one save at a time in this process: two saves never interleave
-
-
-def list_assets(assets_dir: Path = ASSETS_DIR) -> list[str]:
-    """The mesh files offered by "add mesh" (file names in ``assets/``)."""
-    if not assets_dir.is_dir():
-        return []
-    return sorted(p.name for p in assets_dir.iterdir() if p.suffix.lower() in MESH_SUFFIXES and p.is_file())
 
 
 def _num(v: Any) -> float:
@@ -95,35 +86,6 @@ def safe_scene_path(name: str, scenes_dir: Path) -> Path:
     return path
 
 
-def atomic_write(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder (flush, fsync, rename): a
-    crash at any point leaves either the old file or the new one, whole, and no temporary file."""
-    path = Path(path)
-    mode = path.stat().st_mode & 0o777 if path.exists() else 0o644
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, mode)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    try:  # make the rename itself durable (best effort: not every file system allows it)
-        dfd = os.open(path.parent, os.O_RDONLY)
-        try:
-            os.fsync(dfd)
-        finally:
-            os.close(dfd)
-    except OSError:
-        pass
-
-
 Listener = Callable[["SceneDocument", str], None]
 
 
@@ -133,7 +95,8 @@ class SceneDocument:
 
     def __init__(self, mapping: Any, path: str | Path | None = None, scenes_dir: str | Path | None = None,
                  history: int = 100):
-        self.scenes_dir = Path(scenes_dir) if scenes_dir is not None else SCENES_DIR
+        #: where ``save as`` and uploads write; never inside the installed package
+        self.scenes_dir = Path(scenes_dir) if scenes_dir is not None else user_scenes_dir()
         self.path = Path(path).resolve() if path is not None else None
         self.lock = threading.RLock()
         self.scene = self._validate(mapping, self.path)
@@ -145,10 +108,12 @@ class SceneDocument:
         self._redo: deque[tuple[str, Scene]] = deque(maxlen=history)
 
     @classmethod
-    def open(cls, path: str | Path, scenes_dir: str | Path | None = None, **kw) -> "SceneDocument":
-        """Read a scene file (SceneError if it is not a valid scene)."""
+    def open(cls, path: str | Path, scenes_dir: str | Path | None = None, **kw) -> SceneDocument:
+        """Read a scene file (SceneError if it is not a valid scene). New files go next to it, or, for a
+        bundled scene, into the same sub-folder of ``./scenes/`` in the working folder."""
         path = Path(path)
-        return cls(read_scene_mapping(path), path, scenes_dir if scenes_dir is not None else path.parent, **kw)
+        return cls(read_scene_mapping(path), path, scenes_dir if scenes_dir is not None else save_folder_for(path),
+                   **kw)
 
     # ------------------------------------------------------------------ views
     @property
@@ -183,9 +148,7 @@ class SceneDocument:
     def _dump(mapping: Any) -> str:
         # ruamel's dump is exact only for a freshly parsed (then edited) mapping: a deep copy of one, or a
         # second dump, can move comments. So the text is the document's state, parsed anew for each edit.
-        buf = io.StringIO()
-        yaml_rt().dump(mapping, buf)
-        return buf.getvalue()
+        return dump_yaml(mapping)
 
     # ------------------------------------------------------------------ the edit machinery
     def _validate(self, mapping: Any, path: Path | None) -> Scene:
@@ -423,10 +386,14 @@ class SceneDocument:
             self.saved_revision = self.revision
 
     def save(self) -> Path:
-        """Write the scene to its file (atomically); the path written."""
+        """Write the scene to its file (atomically); the path written. A bundled scene is never overwritten:
+        it is saved under its own name into the scenes folder (``./scenes/`` of the working folder), and the
+        document goes on with that file."""
         with self.lock:
             if self.path is None:
                 raise self._fail("file name", "this scene has no file yet: use save as with a name")
+            if is_bundled(self.path):
+                return self.save_as(self.path.name)
             return self._write(self.path)
 
     def save_as(self, name: str) -> Path:
@@ -442,6 +409,7 @@ class SceneDocument:
         text = self.to_yaml()
         try:
             with _SAVE_LOCK:
+                path.parent.mkdir(parents=True, exist_ok=True)
                 atomic_write(path, text)
         except OSError as e:
             raise SceneError(path, "", f"could not save the file, it is unchanged ({e.strerror or e})") from None

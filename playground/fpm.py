@@ -12,12 +12,7 @@ import threading
 
 import numpy as np
 
-TWO_PI = 2.0 * math.pi
-
-
-def wrap(angle_rad):
-    """Wrap to [-π, π)."""
-    return (np.asarray(angle_rad) + math.pi) % TWO_PI - math.pi
+from .angles import TWO_PI, wrap  # noqa: F401 - wrap is part of this module's vocabulary
 
 
 def angular_distance(a_rad, b_rad):

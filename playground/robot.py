@@ -16,7 +16,7 @@ import shapely
 from shapely.geometry import LineString, Point, box
 from shapely.geometry.base import BaseGeometry
 
-from .scene import RobotSpec
+from .specs import RobotSpec
 
 _CIRCLE_SEGMENTS = 16  # quarter-circle segments of the body polygon used for ground truth
 
@@ -41,7 +41,7 @@ class Circles:
     def __len__(self) -> int:
         return len(self.r)
 
-    def at_height(self, height_m: float) -> "Circles":
+    def at_height(self, height_m: float) -> Circles:
         """The model at a sensor height: the circles whose z-range contains it (SPEC §3)."""
         m = (self.z_min <= height_m) & (height_m <= self.z_max)
         return Circles(self.xy[m], self.r[m], self.z_min[m], self.z_max[m])
@@ -52,7 +52,7 @@ class Circles:
         return len(self.r) > 1 or (len(self.r) == 1 and bool(np.any(np.abs(self.xy) > 1e-9)))
 
     @classmethod
-    def of(cls, rows: list[tuple[float, float, float, float, float]]) -> "Circles":
+    def of(cls, rows: list[tuple[float, float, float, float, float]]) -> Circles:
         a = np.array(rows, dtype=float).reshape(-1, 5)
         return cls(a[:, :2].copy(), a[:, 2].copy(), a[:, 3].copy(), a[:, 4].copy())
 
@@ -136,7 +136,7 @@ def derive_circles(parts: list[Part]) -> Circles:
 class RobotModel:
     """Parts for ground truth, circles for the controller."""
 
-    def __init__(self, parts: list[Part], circles: Circles):
+    def __init__(self, parts: list[Part], circles: Circles, explicit_circles: bool = False):
         self.parts = parts
         self.circles = circles
         self.top_m = max(p.z_max_m for p in parts)
@@ -149,19 +149,23 @@ class RobotModel:
             slabs.setdefault((p.z_min_m, p.z_max_m), []).append(i)
         #: parts grouped by z-range, so the ground truth asks each slab of the world once
         self.parts_by_slab = [(z, np.array(i)) for z, i in slabs.items()]
-        union = shapely.union_all([p.shape for p in parts])
-        x, y, r = _enclosing_circle(union)
-        #: the one circle of mode ``circle`` (situation A): encloses the whole robot, at every height
+        shapes = [p.shape for p in parts]
+        if explicit_circles:  # a model given in the scene may be wider than the parts: enclose it too
+            shapes += [Point(cx, cy).buffer(cr, 64) for (cx, cy), cr in zip(circles.xy, circles.r)]
+        x, y, r = _enclosing_circle(shapely.union_all(shapes))
+        if explicit_circles:  # exactly, not only the polygons' vertices
+            r = max(r, float(np.max(np.hypot(circles.xy[:, 0] - x, circles.xy[:, 1] - y) + circles.r)))
+        #: the one circle of mode ``circle`` (situation A): encloses the whole robot (and, when the scene gives
+        #: its circles, the whole model), at every height (docs/method.md §3)
         self.enclosing = Circles.of([(x, y, r, 0.0, self.top_m)])
 
     @classmethod
-    def from_spec(cls, spec: RobotSpec) -> "RobotModel":
+    def from_spec(cls, spec: RobotSpec) -> RobotModel:
         parts = robot_parts(spec)
         if spec.circles:
             circles = Circles.of([(c.x_m, c.y_m, c.r_m, c.z_min_m, c.z_max_m) for c in spec.circles])
-        else:
-            circles = derive_circles(parts)
-        return cls(parts, circles)
+            return cls(parts, circles, explicit_circles=True)
+        return cls(parts, derive_circles(parts))
 
     def posed_parts(self, pose: tuple[float, float, float], reuse: bool = False) -> np.ndarray:
         """The parts' footprints at a world pose (x, y, yaw): an array of shapely polygons, in part order.

@@ -10,13 +10,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .scene import SensorSpec
-from .world import Section
+from .angles import TWO_PI
+from .specs import SensorSpec
 
-TWO_PI = 2.0 * math.pi
+if TYPE_CHECKING:  # the sensors read a world's sections; only the type is needed here
+    from .world import Section
+
 _SWAP = np.array([1, 0, 3, 2])  # (ax, ay, bx, by) -> (ay, ax, by, bx)
 _SIGN = np.array([1.0, -1.0, 1.0, -1.0])
 

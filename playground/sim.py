@@ -13,10 +13,11 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .controller import ControlRecord, Controller
+from .angles import wrap, wrap_angle
+from .controller import Controller, ControlRecord
 from .robot import RobotModel
-from .scene import Scene
 from .sensors import Lrf, LrfArray, Scan
+from .specs import Scene
 from .world import World
 
 
@@ -53,7 +54,7 @@ def integrate_se2(pose: tuple[float, float, float], v: float, phi: float, omega:
         dx = (vx * sa - vy * ca) / omega
         dy = (vx * ca + vy * sa) / omega
     c, s = math.cos(yaw), math.sin(yaw)
-    yaw2 = (yaw + th + math.pi) % (2 * math.pi) - math.pi
+    yaw2 = wrap_angle(yaw + th)
     return (x + c * dx - s * dy, y + s * dx + c * dy, yaw2)
 
 
@@ -70,8 +71,8 @@ class Simulator:
         if scene is not None:
             self.scene = scene
         sc = self.scene
-        self.world = World.from_scene(sc)
-        self.robot = RobotModel.from_spec(sc.robot)
+        built = sc.take_built()  # what the scene's check built, if this is its first simulator
+        self.world, self.robot = built if built is not None else (World.from_scene(sc), RobotModel.from_spec(sc.robot))
         self.lrfs = [Lrf(s) for s in sc.sensors]
         self.sections = [self.world.section(s.height_m) for s in sc.sensors]
         self.lrf_array = LrfArray(self.lrfs, self.sections)
@@ -152,7 +153,7 @@ class Simulator:
         return StepRecord(self.steps - 1, (self.steps - 1) * sc.sim.dt, pose, scans, rec, ctrl_s, new_pose,
                           self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status)
 
-    def run(self, keep_records: bool = False) -> "Episode":
+    def run(self, keep_records: bool = False) -> Episode:
         """Run the episode to its end; the metrics are computed from the step records."""
         ep = Episode(self.scene)
         ep.add_start(self.pose, self.clearance_m, self.status)
@@ -191,7 +192,7 @@ class Episode:
         self.rows.append((r.t_s, *r.pose, c.v, c.phi_out_rad, c.omega, self._clearances[-1], int(c.turn_limited)))
         self._clearances.append(r.clearance_m)
         self.controller_s.append(r.controller_s)
-        self.goal_bearing_err.append(abs(float((c.phi_goal_rad + math.pi) % (2 * math.pi) - math.pi)))
+        self.goal_bearing_err.append(abs(float(wrap_angle(c.phi_goal_rad))))
         self.turn_limited_steps += int(c.turn_limited)
         self.status = r.status
         self._final = (r.t_s + self.scene.sim.dt, r.next_pose)
@@ -225,7 +226,7 @@ class Episode:
         traj = self.trajectory
         xy = traj[:, 1:3]
         yaw = traj[:, 3]
-        dyaw = np.abs((np.diff(yaw) + math.pi) % (2 * math.pi) - math.pi)
+        dyaw = np.abs(wrap(np.diff(yaw)))
         clear = np.array(self._clearances)
         ctrl = np.array(self.controller_s) * 1e3 if self.controller_s else np.zeros(1)
         d_s = self.scene.controller.d_s

@@ -17,7 +17,7 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
-from .scene import ObstacleSpec, Scene, SceneError
+from .specs import ObstacleSpec, Scene, SceneError
 
 _EPS_Z = 1e-6
 
@@ -280,7 +280,7 @@ class World:
         self._query_cache: tuple[list, list[tuple[Slab, np.ndarray]]] | None = None
 
     @classmethod
-    def from_scene(cls, scene: Scene) -> "World":
+    def from_scene(cls, scene: Scene) -> World:
         """The scene's obstacles as solids; a mesh file that cannot be used is a :class:`SceneError`."""
         solids = []
         for i, o in enumerate(scene.obstacles):

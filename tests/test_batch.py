@@ -13,8 +13,16 @@ from pathlib import Path
 import pytest
 
 from playground.batch import generate as gen
-from playground.batch.sweep import (COLUMNS, METRIC_COLUMNS, TIMING_COLUMNS, ResultsFile, make_jobs, parse_grid,
-                                    read_rows, sweep)
+from playground.batch.sweep import (
+    COLUMNS,
+    METRIC_COLUMNS,
+    TIMING_COLUMNS,
+    ResultsFile,
+    make_jobs,
+    parse_grid,
+    read_rows,
+    sweep,
+)
 from playground.scene import SceneError, load_scene
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -4,9 +4,10 @@ import csv
 import json
 import subprocess
 import sys
-from pathlib import Path
 
-SCENES = Path(__file__).resolve().parent.parent / "scenes"
+from playground.resources import bundled_scenes_dir
+
+SCENES = bundled_scenes_dir()
 KEYS = {"scene", "reached", "collided", "time_s", "path_length_m", "min_clearance_m", "max_abs_yaw_deg", "steps",
         "wall_time_s", "controller_ms_median"}
 

@@ -12,7 +12,8 @@ import pytest
 
 from playground import editing
 from playground.editing import SceneDocument, safe_scene_path
-from playground.scene import SCENES_DIR, SceneError, load_scene
+from playground.resources import bundled_scenes_dir
+from playground.scene import SceneError, load_scene
 
 COMMENTED = """\
 # top comment: keep me
@@ -49,16 +50,16 @@ def files(folder: Path) -> dict[str, bytes]:
 
 def test_load_save_load_gives_an_equal_scene(tmp_path):
     for name in ("paper_situation_c.yaml", "paper_situation_d.yaml"):
-        doc = SceneDocument.open(SCENES_DIR / name, scenes_dir=tmp_path)
+        doc = SceneDocument.open(bundled_scenes_dir() / name, scenes_dir=tmp_path)
         out = doc.save_as(name)
         assert out == (tmp_path / name).resolve()
-        assert load_scene(out) == load_scene(SCENES_DIR / name)
+        assert load_scene(out) == load_scene(bundled_scenes_dir() / name)
         again = SceneDocument.open(out)
         assert again.to_yaml() == doc.to_yaml()  # a second round trip changes nothing
 
 
 def test_mesh_scene_round_trip(tmp_path):
-    doc = SceneDocument.open(SCENES_DIR / "paper_situation_c.yaml", scenes_dir=tmp_path)
+    doc = SceneDocument.open(bundled_scenes_dir() / "paper_situation_c.yaml", scenes_dir=tmp_path)
     name = doc.add_mesh("table.glb", 8.0, 0.0, 90.0)
     doc.save_as("with_table")
     scene = load_scene(tmp_path / "with_table.yaml")
@@ -278,9 +279,9 @@ def test_save_keeps_the_file_mode(doc, folder):
 
 def test_project_scenes_untouched(tmp_path):
     """Editing a copy of a project scene writes only where it is told."""
-    shutil.copy(SCENES_DIR / "paper_situation_b.yaml", tmp_path / "b.yaml")
-    before = (SCENES_DIR / "paper_situation_b.yaml").read_bytes()
+    shutil.copy(bundled_scenes_dir() / "paper_situation_b.yaml", tmp_path / "b.yaml")
+    before = (bundled_scenes_dir() / "paper_situation_b.yaml").read_bytes()
     doc = SceneDocument.open(tmp_path / "b.yaml")
     doc.move_obstacle("obstacle_1", 3.2, -0.6)
     doc.save()
-    assert (SCENES_DIR / "paper_situation_b.yaml").read_bytes() == before
+    assert (bundled_scenes_dir() / "paper_situation_b.yaml").read_bytes() == before

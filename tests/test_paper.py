@@ -1,20 +1,20 @@
 """The paper's situations A–D (SPEC §9) and their mirror images: outcomes, yaw histories, safety."""
 
-from functools import lru_cache
-from pathlib import Path
+from functools import cache
 
 import numpy as np
 import pytest
 
 from playground import Simulator, load_scene
+from playground.resources import bundled_scenes_dir
 from playground.robot import RobotModel
 
-SCENES = Path(__file__).resolve().parent.parent / "scenes"
+SCENES = bundled_scenes_dir()
 OBSTACLE_1_X = (1.0, 4.5)  # the stretch where the robot meets obstacle 1 (x = 3.0)
 OBSTACLE_2_X = (4.5, 8.0)  # ... and obstacle 2 (x = 6.5)
 
 
-@lru_cache(maxsize=None)
+@cache
 def episode(name: str):
     sim = Simulator(load_scene(SCENES / f"{name}.yaml"))
     ep = sim.run(keep_records=True)

@@ -2,7 +2,6 @@
 
 import copy
 import math
-from pathlib import Path
 
 import numpy as np
 from hypothesis import HealthCheck, given, settings
@@ -11,12 +10,13 @@ from hypothesis.extra.numpy import arrays
 
 from playground import Simulator, load_scene
 from playground.controller import Controller
+from playground.resources import bundled_scenes_dir
 from playground.robot import RobotModel
 from playground.scene import ControllerParams, Limits, read_scene_mapping, scene_from_mapping
 from playground.sensors import Scan
 from playground.transforms import rotate_mapping
 
-SCENES = Path(__file__).resolve().parent.parent / "scenes"
+SCENES = bundled_scenes_dir()
 PAPER_C = load_scene(SCENES / "paper_situation_c.yaml")
 ROBOT = RobotModel.from_spec(PAPER_C.robot)
 

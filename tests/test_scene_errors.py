@@ -13,8 +13,14 @@ from pathlib import Path
 
 import pytest
 
+from playground.resources import bundled_scenes_dir
 from playground.scene import (
-    PROJECT_ROOT, SceneError, apply_overrides, load_scene, loads_scene, parse_yaml, scene_from_mapping,
+    SceneError,
+    apply_overrides,
+    load_scene,
+    loads_scene,
+    parse_yaml,
+    scene_from_mapping,
 )
 
 # a valid scene: the robot at the origin, an obstacle off to the side, the goal 3 m ahead
@@ -221,7 +227,7 @@ def test_error_lines_point_at_the_line_in_the_file(tmp_path):
 
 
 def paper_c():
-    return parse_yaml((PROJECT_ROOT / "scenes" / "paper_situation_c.yaml").read_text(), "c.yaml")
+    return parse_yaml((bundled_scenes_dir() / "paper_situation_c.yaml").read_text(), "c.yaml")
 
 
 def test_overrides_by_index_by_obstacle_name_and_into_new_sections():
@@ -273,10 +279,10 @@ def test_bad_override_paths_name_the_path(item, field_path, expected):
 
 
 def test_load_scene_applies_overrides_before_validating(tmp_path):
-    scene = load_scene(PROJECT_ROOT / "scenes" / "paper_situation_c.yaml", overrides=["obstacles.obstacle_1.x=4"])
+    scene = load_scene(bundled_scenes_dir() / "paper_situation_c.yaml", overrides=["obstacles.obstacle_1.x=4"])
     assert scene.obstacles[2].x_m == 4.0
     with pytest.raises(SceneError) as e:
-        load_scene(PROJECT_ROOT / "scenes" / "paper_situation_c.yaml", overrides=["controller.d_s=-1"])
+        load_scene(bundled_scenes_dir() / "paper_situation_c.yaml", overrides=["controller.d_s=-1"])
     assert e.value.field_path == "controller.d_s"
 
 
@@ -285,7 +291,7 @@ def test_load_scene_applies_overrides_before_validating(tmp_path):
 
 def doc_tables() -> dict[str, dict[str, str]]:
     """Section heading (its first `code` span) -> {field: default cell} from docs/scene-format.md."""
-    text = (PROJECT_ROOT / "docs" / "scene-format.md").read_text(encoding="utf-8")
+    text = (Path(__file__).resolve().parent.parent / "docs" / "scene-format.md").read_text(encoding="utf-8")
     tables: dict[str, dict[str, str]] = {}
     section = None
     for line in text.splitlines():
@@ -298,15 +304,22 @@ def doc_tables() -> dict[str, dict[str, str]]:
     return tables
 
 
-def test_docs_list_every_field_with_its_default():
-    from playground import scene as sc
+def _schema_sections():
+    from playground.scene import schema as S
+    from playground.scene.fields import Field
 
-    specs = {"robot.start": sc._POSE, "robot.goal": sc._GOAL, "robot.body": sc._BODY, "robot.arms": sc._ARMS,
-             "robot.baggage": sc._BAGGAGE, "robot.circles[i]": sc._CIRCLE, "robot.limits": sc._LIMITS,
-             "sensors[i]": sc._SENSOR, "controller": sc._CONTROLLER, "sim": sc._SIM,
-             "obstacles[i]": {**sc._OBSTACLE, "box": sc.F("number", None)}}
+    return {"robot.start": S.POSE, "robot.goal": S.GOAL, "robot.body": S.BODY, "robot.arms": S.ARMS,
+            "robot.baggage": S.BAGGAGE, "robot.circles[i]": S.CIRCLE, "robot.limits": S.LIMITS,
+            "sensors[i]": S.SENSOR, "controller": S.CONTROLLER, "sim": S.SIM,
+            "obstacles[i]": {**S.OBSTACLE, "box": Field("number", None)}}
+
+
+def test_docs_list_every_field_with_its_default():
+    from playground.scene import schema as S
+
+    specs = _schema_sections()
     tables = doc_tables()
-    assert set(tables["top level"]) == set(sc._TOP)
+    assert set(tables["top level"]) == set(S.TOP_KEYS)
     for section, spec in specs.items():
         doc = tables[section]
         assert set(doc) == set(spec), section
@@ -322,9 +335,49 @@ def test_docs_list_every_field_with_its_default():
                 assert float(cell) == f.default, (section, name, cell)
 
 
+#: each schema section's dataclass, and the file keys whose dataclass field has another name (a key ending in
+#: _deg fills a field in radians)
+_DATACLASS_FIELDS = {
+    "robot.start": ("Pose2", {"x": "x_m", "y": "y_m", "yaw_deg": "yaw_rad"}),
+    "robot.body": ("Body", {"radius": "radius_m", "height": "height_m"}),
+    "robot.arms": ("Arms", {"angle_deg": "angle_rad", "length": "length_m", "shoulder_x": "shoulder_x_m",
+                            "shoulder_y": "shoulder_y_m", "height": "height_m", "thickness": "thickness_m"}),
+    "robot.baggage": ("Baggage", {"length": "length_m", "depth": "depth_m", "z_min": "z_min_m", "z_max": "z_max_m"}),
+    "robot.limits": ("Limits", {}),
+    "sensors[i]": ("SensorSpec", {"height": "height_m", "range": "range_m", "fov_deg": "fov_rad",
+                                  "resolution_deg": "resolution_rad", "noise_std": "noise_std_m"}),
+    "controller": ("ControllerParams", {"zeta_deg": "zeta_rad", "grid_deg": "grid_rad", "turn_horizon": "turn_horizon_s",
+                                        "turn_clearance": "turn_clearance_m", "memory": "memory_s"}),
+    "sim": ("SimParams", {}),
+    "obstacles[i]": ("ObstacleSpec", {"x": "x_m", "y": "y_m", "yaw_deg": "yaw_rad", "z_min": "z_min_m"}),
+}
+
+
+def test_schema_defaults_equal_the_dataclass_defaults():
+    """The file's defaults (schema tables) and the specs' defaults (dataclasses, SI units) are one fact."""
+    import dataclasses
+    import math
+
+    from playground import specs
+
+    sections = _schema_sections()
+    checked = 0
+    for section, (cls_name, renames) in _DATACLASS_FIELDS.items():
+        fields = {f.name: f for f in dataclasses.fields(getattr(specs, cls_name))}
+        for key, f in sections[section].items():
+            name = renames.get(key, key)
+            if f.required or name not in fields or fields[name].default is dataclasses.MISSING:
+                continue
+            want = fields[name].default
+            got = math.radians(f.default) if key.endswith("_deg") and f.default is not None else f.default
+            assert got == want, (section, key, got, want)
+            checked += 1
+    assert checked >= 40
+
+
 def test_docs_example_is_a_valid_scene_equal_to_paper_situation_c():
-    text = (PROJECT_ROOT / "docs" / "scene-format.md").read_text(encoding="utf-8")
+    text = (Path(__file__).resolve().parent.parent / "docs" / "scene-format.md").read_text(encoding="utf-8")
     example = text.split("## Example", 1)[1].split("```yaml\n", 1)[1].split("```", 1)[0]
     doc_scene = loads_scene(example, "docs example")
-    file_scene = load_scene(PROJECT_ROOT / "scenes" / "paper_situation_c.yaml")
+    file_scene = load_scene(bundled_scenes_dir() / "paper_situation_c.yaml")
     assert doc_scene == file_scene

@@ -134,10 +134,11 @@ def test_skipping_segments_seen_from_behind_changes_no_range(scene_file):
     of casting against every segment (to rounding at a corner both segments meet)."""
     import copy
 
-    from playground.scene import SCENES_DIR, load_scene
+    from playground.resources import bundled_scenes_dir
+    from playground.scene import load_scene
     from playground.sim import Simulator
 
-    sim = Simulator(load_scene(SCENES_DIR / scene_file))
+    sim = Simulator(load_scene(bundled_scenes_dir() / scene_file))
     every = copy.copy(sim.lrf_array)
     every.seg_any_side = np.ones_like(sim.lrf_array.seg_any_side)
     poses = []

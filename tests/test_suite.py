@@ -5,9 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from playground.batch.sweep import make_jobs, read_rows, sweep
+from playground.resources import bundled_scenes_dir
 from playground.scene import load_scene
 
-SUITE = Path(__file__).resolve().parent.parent / "scenes" / "suite"
+SUITE = bundled_scenes_dir() / "suite"
 
 
 def test_suite_has_twenty_scenes_with_expectations() -> None:

@@ -11,16 +11,25 @@ import shapely
 import trimesh
 from shapely.geometry import Point, box
 
+from playground.resources import bundled_assets_dir, bundled_scenes_dir
 from playground.robot import RobotModel
 from playground.scene import (
-    PROJECT_ROOT, Arms, Baggage, Body, ObstacleSpec, Pose2, RobotSpec, SensorSpec, load_scene, loads_scene,
+    Arms,
+    Baggage,
+    Body,
+    ObstacleSpec,
+    Pose2,
+    RobotSpec,
+    SensorSpec,
+    load_scene,
+    loads_scene,
     resolve_asset,
 )
 from playground.sensors import Lrf
 from playground.sim import Simulator
 from playground.world import BoxSolid, MeshSolid, World
 
-ASSETS = PROJECT_ROOT / "assets"
+ASSETS = bundled_assets_dir()
 TABLE = ASSETS / "table.glb"
 SHELF = ASSETS / "shelf.glb"
 SENSOR_HEIGHTS = (0.23, 0.60)
@@ -302,7 +311,7 @@ def test_robot_under_a_table_top_collides_with_its_body_only_if_taller_than_the_
 
 
 def test_table_top_above_every_sensor_is_invisible_and_the_simulator_reports_the_collision():
-    scene = load_scene(PROJECT_ROOT / "scenes" / "table_top_collision.yaml")
+    scene = load_scene(bundled_scenes_dir() / "table_top_collision.yaml")
     assert scene.robot.arms is None and scene.robot.baggage is None
     assert sorted(s.height_m for s in scene.sensors) == list(SENSOR_HEIGHTS)
     assert scene.expect == "collided"
@@ -347,9 +356,10 @@ def test_connected_components_label_the_parts_of_a_graph():
 def test_every_sided_segment_has_its_solid_on_that_side(scene_file):
     """Section.side says which side of a segment the solid is on (the LRFs skip segments seen from behind):
     just beside the segment's middle, the footprint is on that side and not on the other."""
-    from playground.scene import SCENES_DIR, load_scene
+    from playground.resources import bundled_scenes_dir
+    from playground.scene import load_scene
 
-    sim = Simulator(load_scene(SCENES_DIR / scene_file))
+    sim = Simulator(load_scene(bundled_scenes_dir() / scene_file))
     checked = 0
     for sec in sim.sections:
         footprints = dict(sim.world.footprints_at(sec.height_m))
@@ -371,9 +381,10 @@ def test_clearance_is_the_brute_force_distance_at_any_pose(scene_file):
     """The ground truth moves one set of part polygons in place from pose to pose (posed_parts(reuse=True));
     at random poses anywhere in the world it equals the distance of freshly made polygons to every
     obstacle of each part's slab."""
-    from playground.scene import SCENES_DIR, load_scene
+    from playground.resources import bundled_scenes_dir
+    from playground.scene import load_scene
 
-    sim = Simulator(load_scene(SCENES_DIR / scene_file))
+    sim = Simulator(load_scene(bundled_scenes_dir() / scene_file))
     rng = np.random.default_rng(3)
     x0, y0, x1, y1 = sim.world.bounds
     for _ in range(300):

@@ -20,13 +20,15 @@ import os
 import random
 import sys
 import textwrap
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
-from ..scene import PROJECT_ROOT, loads_scene
+from ..resources import bundled_scenes_dir
+from ..scene import loads_scene
 
-SUITE_DIR = PROJECT_ROOT / "scenes" / "suite"
+SUITE_DIR = bundled_scenes_dir() / "suite"
 
 # ----------------------------------------------------------------------------------------------
 # Building blocks

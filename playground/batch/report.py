@@ -15,9 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from ..scene import SCENES_DIR, Scene, load_scene
+from ..resources import bundled_scenes_dir
+from ..scene import Scene, load_scene
 
-PAPER = {k: SCENES_DIR / f"paper_situation_{k.lower()}.yaml" for k in "ABCD"}
+PAPER = {k: bundled_scenes_dir() / f"paper_situation_{k.lower()}.yaml" for k in "ABCD"}
 PART_COLOURS = {"body": "#1f3b73", "arm_left": "#3c7dd9", "arm_right": "#3c7dd9", "baggage": "#e07b00"}
 
 

@@ -22,9 +22,10 @@ import signal
 import sys
 import time
 from collections import defaultdict
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any
 
 from ..scene import Scene, SceneError, apply_overrides, check_scene, parse_yaml, scene_from_mapping
 
@@ -187,7 +188,7 @@ def outcome_of(m: dict) -> str:
 
 def run_job(job: Job) -> dict[str, Any]:
     """Run one episode and return its CSV row (a dict over :data:`COLUMNS`)."""
-    from ..heap import keep_freed_memory
+    from ..malloc_tuning import keep_freed_memory
     from ..sim import Simulator
 
     keep_freed_memory()  # once per process; a Dask worker was not started by our command line

@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING
 
 import viser
 
-from ..scene import MODEL_MODES, SCENES_DIR, SceneError
+from ..resources import bundled_scenes_dir, user_scenes_dir
+from ..scene import MODEL_MODES, SceneError
 from . import panels as P
 from .state import SPEEDS, Snapshot
 
@@ -41,8 +42,10 @@ def speed_label(s: float) -> str:
 
 
 def scene_files(extra: Path | None = None) -> dict[str, Path]:
-    """The scene picker's options: scenes/*.yaml by file stem (plus the served file if it lives elsewhere)."""
-    out = {p.stem: p for p in sorted(SCENES_DIR.glob("*.yaml"))}
+    """The scene picker's options by file stem: the bundled scenes' top folder, then ``./scenes/*.yaml`` of the
+    working folder (a saved copy of a bundled scene replaces it), plus the served file if it lives elsewhere."""
+    out = {p.stem: p for p in sorted(bundled_scenes_dir().glob("*.yaml"))}
+    out.update({p.stem: p for p in sorted(user_scenes_dir().glob("*.yaml"))})
     if extra is not None and Path(extra).resolve() not in {p.resolve() for p in out.values()}:
         out[Path(extra).stem] = Path(extra)
     return out
@@ -58,7 +61,7 @@ class Controls:
     #: the text readouts (parsed as markdown by every tab) follow at a lower rate than the plots
     TEXT_HZ = 5.0
 
-    def __init__(self, server: viser.ViserServer, app: "App"):
+    def __init__(self, server: viser.ViserServer, app: App):
         self.server = server
         self.app = app
         self._syncing = False

@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import math
 import threading
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 import viser
 
-from ..editing import SceneDocument, describe_obstacle, list_assets
+from ..editing import SceneDocument, describe_obstacle
+from ..resources import list_assets
 from ..scene import Scene, SceneError
 
 SELECT_RGB = (255, 170, 0)

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from ..angles import wrap
 from ..controller import ControlRecord
 
 #: one colour per sensor height, in scene order; the 3-D rays and the panel series use the same ones
@@ -54,7 +55,7 @@ def phi_deg(rec: ControlRecord) -> np.ndarray:
 def marker(rec: ControlRecord, angle_rad: float) -> np.ndarray:
     """A series that is a vertical line at the grid bin nearest ``angle_rad`` (φ_out, ψ_ori)."""
     m = np.full(len(rec.phi_rad), MARK_LOW)
-    d = np.abs((rec.phi_rad - angle_rad + math.pi) % (2 * math.pi) - math.pi)
+    d = np.abs(wrap(rec.phi_rad - angle_rad))
     m[int(np.argmin(d))] = MARK_HIGH
     return m
 

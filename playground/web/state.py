@@ -15,14 +15,15 @@ import math
 import threading
 import time
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
 from ..controller import ControlRecord
-from ..scene import SCENES_DIR, MODEL_MODES, Scene, SceneError, load_scene
+from ..resources import default_scene_path
+from ..scene import MODEL_MODES, Scene, SceneError, load_scene
 from ..sensors import Scan
 from ..sim import Simulator, StepRecord
 
@@ -166,7 +167,7 @@ class Playground:
     def __init__(self, scene_path: str | Path | None = None, scene: Scene | None = None):
         if scene is None:
             if scene_path is None:
-                scene_path = SCENES_DIR / "paper_situation_c.yaml"
+                scene_path = default_scene_path()
             scene = load_scene(scene_path)
         self.scene_path = Path(scene_path) if scene_path is not None else scene.source
         self.lock = threading.RLock()

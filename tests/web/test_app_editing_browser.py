@@ -5,12 +5,12 @@ into the scene file with its comments. No skip: without Chromium or Playwright t
 from __future__ import annotations
 
 import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
 from playwright.sync_api import sync_playwright
 
+from playground.resources import bundled_scenes_dir
 from playground.scene import load_scene
 from playground.web.app import App, free_port
 
@@ -18,7 +18,7 @@ from .browser import ARGS, CHROMIUM, wait_for
 from .test_editor_browser import mouse_drag, screen_point
 
 pytestmark = pytest.mark.browser
-SCENES = Path(__file__).resolve().parents[2] / "scenes"
+SCENES = bundled_scenes_dir()
 
 
 def test_drag_an_obstacle_in_the_playground_then_save(tmp_path):

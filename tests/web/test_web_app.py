@@ -9,14 +9,15 @@ import time
 import numpy as np
 import pytest
 
-from playground.scene import SCENES_DIR, SceneError
+from playground.resources import bundled_scenes_dir
+from playground.scene import SceneError
 from playground.web import panels as P
 from playground.web.app import App, free_port
 
 
 @pytest.fixture
 def app():
-    a = App(SCENES_DIR / "paper_situation_c.yaml", port=free_port(), start=False)
+    a = App(bundled_scenes_dir() / "paper_situation_c.yaml", port=free_port(), start=False)
     yield a
     a.close()
 
@@ -152,7 +153,7 @@ def test_status_text_names_the_outcome():
 
 
 def test_background_thread_runs_episode_to_the_end_and_stops_cleanly():
-    a = App(SCENES_DIR / "paper_situation_d.yaml", port=free_port())
+    a = App(bundled_scenes_dir() / "paper_situation_d.yaml", port=free_port())
     try:
         a.set_speed(64.0)
         a.play()

@@ -12,7 +12,7 @@ import pytest
 from PIL import Image
 from playwright.sync_api import sync_playwright
 
-from playground.scene import SCENES_DIR
+from playground.resources import bundled_scenes_dir
 from playground.web.app import App, free_port
 
 from .browser import ARGS, CHROMIUM, wait_for
@@ -22,7 +22,7 @@ pytestmark = pytest.mark.browser
 
 @pytest.fixture(scope="module")
 def app():
-    a = App(SCENES_DIR / "paper_situation_c.yaml", port=free_port())
+    a = App(bundled_scenes_dir() / "paper_situation_c.yaml", port=free_port())
     yield a
     a.close()
 

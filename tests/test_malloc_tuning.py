@@ -1,4 +1,4 @@
-"""playground.heap: freed numpy temporaries stay in the process instead of being faulted in again."""
+"""playground.malloc_tuning: freed numpy temporaries stay in the process instead of being faulted in again."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ SNIPPET = r"""
 import resource, sys
 import numpy as np
 if sys.argv[1] == "keep":
-    from playground.heap import keep_freed_memory
+    from playground.malloc_tuning import keep_freed_memory
     assert keep_freed_memory() and keep_freed_memory()  # in force, and idempotent
 for _ in range(3):
     big, small = np.ones(60_000), [np.ones(5_000) for _ in range(40)]

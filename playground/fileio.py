@@ -1,0 +1,85 @@
+"""Files: the one atomic write and the one YAML reader/writer of the package.
+
+Every file the project writes (scenes, sweep results, trajectories, figures) goes through
+:func:`atomic_write`, so a crash leaves the old file or the new one, whole. YAML is read and written with
+ruamel's round-trip mode, which keeps the user's comments and key order and gives line numbers for errors.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from ruamel.yaml import YAML
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
+
+from .specs import SceneError
+
+
+def atomic_write(path: str | Path, data: str | bytes) -> None:
+    """Write ``data`` (text as UTF-8, or bytes) to ``path`` through a temporary file in the same folder (flush, fsync, rename): a
+    crash at any point leaves either the old file or the new one, whole, and no temporary file."""
+    path = Path(path)
+    mode = path.stat().st_mode & 0o777 if path.exists() else 0o644
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data.encode("utf-8") if isinstance(data, str) else data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, mode)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    try:  # make the rename itself durable (best effort: not every file system allows it)
+        dfd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(dfd)
+        finally:
+            os.close(dfd)
+    except OSError:
+        pass
+
+
+def yaml_rt() -> YAML:
+    """The round-trip YAML reader/writer: keeps comments and key order."""
+    y = YAML(typ="rt")
+    y.preserve_quotes = True
+    y.indent(mapping=2, sequence=4, offset=2)
+    y.width = 120
+    return y
+
+
+def parse_yaml(text: str, file: str | Path | None = None) -> Any:
+    try:
+        return yaml_rt().load(io.StringIO(text))
+    except MarkedYAMLError as e:
+        line = e.problem_mark.line + 1 if e.problem_mark is not None else None
+        raise SceneError(file, "", f"not valid YAML: {e.problem or e.context}", line) from None
+    except YAMLError as e:
+        raise SceneError(file, "", f"not valid YAML: {e}") from None
+
+
+def read_scene_mapping(path: str | Path) -> Any:
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SceneError(path, "", "file not found") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise SceneError(path, "", f"cannot read the file ({e})") from None
+    return parse_yaml(text, path)
+
+
+def dump_yaml(data: Any) -> str:
+    """YAML text of a mapping (a round-trip mapping keeps its comments, flow style and key order)."""
+    buf = io.StringIO()
+    yaml_rt().dump(data, buf)
+    return buf.getvalue()

@@ -1,0 +1,209 @@
+"""Scene files, section by section: a parsed YAML mapping in, a validated :class:`~playground.specs.Scene`
+out (no geometry checks here: see :mod:`playground.scene.check`)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+from ..specs import (
+    DEFAULT_SENSORS,
+    EXPECTED_OUTCOMES,
+    Arms,
+    Baggage,
+    Body,
+    Circle,
+    ControllerParams,
+    Limits,
+    ObstacleSpec,
+    Pose2,
+    RobotSpec,
+    Scene,
+    SensorSpec,
+    SimParams,
+)
+from . import schema as S
+from .assets import asset_candidates, resolve_asset
+from .fields import Ctx, join, number_list, positive, section, show, value
+
+
+def _robot(raw: Any, ctx: Ctx, root: Any) -> RobotSpec:
+    path = "robot"
+    if not isinstance(raw, dict):
+        ctx.fail(path, f"expected a mapping with start and goal, got {show(raw)}", root, "robot")
+    for k in raw:
+        if k not in S.ROBOT_KEYS:
+            ctx.fail(join(path, str(k)), f"unknown field, expected one of: {', '.join(S.ROBOT_ORDER)}", raw, k)
+    for k in ("start", "goal"):
+        if k not in raw:
+            ctx.fail(join(path, k), "required field is missing (expected {x: ..., y: ...})", raw)
+    s = section(raw["start"], "robot.start", S.POSE, ctx, raw, "start")
+    g = section(raw["goal"], "robot.goal", S.GOAL, ctx, raw, "goal")
+    b = section(raw.get("body"), "robot.body", S.BODY, ctx, raw, "body")
+    body = Body(radius_m=b["radius"], height_m=b["height"])
+    arms = None
+    if raw.get("arms") is not None:
+        a = section(raw["arms"], "robot.arms", S.ARMS, ctx, raw, "arms")
+        arms = Arms(math.radians(a["angle_deg"]), a["length"], a["shoulder_x"], a["shoulder_y"], a["height"],
+                    a["thickness"])
+        if arms.height_m + arms.thickness_m / 2 > body.height_m:
+            ctx.fail("robot.arms.height", f"expected arms within the body's height ({body.height_m:g} m), but "
+                     f"arms at {arms.height_m:g} m stick out above it", raw["arms"], "height")
+        if arms.height_m - arms.thickness_m / 2 < 0:
+            ctx.fail("robot.arms.height", f"expected height >= thickness/2 ({arms.thickness_m / 2:g}), got "
+                     f"{arms.height_m:g} (the arms would reach below the floor)", raw["arms"], "height")
+        hand_y = arms.shoulder_y_m + arms.length_m * math.sin(arms.angle_rad)
+        if hand_y < 0:
+            lo = -math.degrees(math.asin(min(1.0, arms.shoulder_y_m / arms.length_m)))
+            ctx.fail("robot.arms.angle_deg", f"expected angle_deg >= {lo:.1f} (the hands would cross: each hand "
+                     f"{-hand_y:.3f} m beyond the middle), got {a['angle_deg']:g}", raw["arms"], "angle_deg")
+    baggage = None
+    if raw.get("baggage") is not None:
+        if arms is None:
+            ctx.fail("robot.baggage", "needs robot.arms (the baggage is held between the hands)", raw, "baggage")
+        c = section(raw["baggage"], "robot.baggage", S.BAGGAGE, ctx, raw, "baggage")
+        if c["z_max"] <= c["z_min"]:
+            ctx.fail("robot.baggage.z_max", f"expected z_max > z_min ({c['z_min']:g}), got {c['z_max']:g}",
+                     raw["baggage"], "z_max")
+        baggage = Baggage(c["length"], c["depth"], c["z_min"], c["z_max"])
+        if baggage.length_m is None and arms.shoulder_y_m + arms.length_m * math.sin(arms.angle_rad) <= 0:
+            ctx.fail("robot.baggage.length", "expected a length: the hands meet, so the distance between them "
+                     "is 0", raw["baggage"])
+    circles = None
+    if raw.get("circles") is not None:
+        lst = raw["circles"]
+        if not isinstance(lst, list) or not lst:
+            ctx.fail("robot.circles", f"expected a non-empty list of circles, got {show(lst)}", raw, "circles")
+        out = []
+        for i, item in enumerate(lst):
+            p = f"robot.circles[{i}]"
+            c = section(item, p, S.CIRCLE, ctx, lst, i)
+            if c["z_max"] <= c["z_min"]:
+                ctx.fail(p + ".z_max", f"expected z_max > z_min ({c['z_min']:g}), got {c['z_max']:g}", item, "z_max")
+            out.append(Circle(c["x"], c["y"], c["r"], c["z_min"], c["z_max"]))
+        circles = tuple(out)
+    lim = section(raw.get("limits"), "robot.limits", S.LIMITS, ctx, raw, "limits")
+    if lim["v_min"] > lim["v_max"]:
+        ctx.fail("robot.limits.v_min", f"expected v_min <= v_max ({lim['v_max']:g}), got {lim['v_min']:g}",
+                 raw.get("limits"), "v_min")
+    if lim["omega_min"] > lim["omega_max"]:
+        ctx.fail("robot.limits.omega_min",
+                 f"expected omega_min <= omega_max ({lim['omega_max']:g}), got {lim['omega_min']:g}",
+                 raw.get("limits"), "omega_min")
+    return RobotSpec(
+        start=Pose2(s["x"], s["y"], math.radians(s["yaw_deg"])),
+        goal=(g["x"], g["y"]),
+        body=body,
+        arms=arms,
+        baggage=baggage,
+        circles=circles,
+        limits=Limits(**lim),
+    )
+
+
+def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[ObstacleSpec, ...]:
+    if not isinstance(raw, list):
+        ctx.fail("obstacles", f"expected a list of obstacles, got {show(raw)}", root, "obstacles")
+    out: list[ObstacleSpec] = []
+    names: set[str] = set()
+    for i, item in enumerate(raw):
+        p = f"obstacles[{i}]"
+        if not isinstance(item, dict):
+            ctx.fail(p, f"expected a mapping, got {show(item)}", raw, i)
+        for k in item:
+            if k != "box" and k not in S.OBSTACLE:
+                ctx.fail(join(p, str(k)), "unknown field, expected one of: name, box, mesh, x, y, yaw_deg, z_min, "
+                         "scale", item, k)
+        has_box, has_mesh = item.get("box") is not None, item.get("mesh") is not None
+        if has_box == has_mesh:
+            ctx.fail(p, "expected exactly one of box: [sx, sy, sz] or mesh: FILE", raw, i)
+        fields = dict(S.OBSTACLE)
+        plain = {k: v for k, v in item.items() if k != "box"}
+        o = section(plain, p, fields, ctx, raw, i)
+        if has_box and item.get("scale") is not None:
+            ctx.fail(p + ".scale", "expected scale only with mesh: FILE (a box gives its size in box: [sx, sy, sz])",
+                     item, "scale")
+        if o["name"] in names:
+            ctx.fail(p + ".name", f"expected a name no other obstacle has, got {o['name']!r} again", item, "name")
+        names.add(o["name"])
+        box = None
+        mesh = None
+        if has_box:
+            box = number_list(item["box"], p + ".box", 3, ctx, item, "box", positive)
+        else:
+            mesh = resolve_asset(o["mesh"], base_dir)
+            if mesh is None:
+                looked = ", ".join(str(c) for c in asset_candidates(o["mesh"], base_dir))
+                ctx.fail(p + ".mesh", f"expected an existing mesh file, {o['mesh']!r} not found (looked at: {looked})",
+                         item, "mesh")
+        out.append(ObstacleSpec(name=o["name"], x_m=o["x"], y_m=o["y"], yaw_rad=math.radians(o["yaw_deg"]), box=box,
+                                z_min_m=o["z_min"], mesh=mesh, scale=o["scale"]))
+    return tuple(out)
+
+
+
+def _sensors(raw: Any, ctx: Ctx, root: Any, robot: RobotSpec) -> tuple[SensorSpec, ...]:
+    if raw is None:
+        sensors = DEFAULT_SENSORS
+    else:
+        if not isinstance(raw, list) or not raw:
+            ctx.fail("sensors", f"expected a non-empty list of sensors, got {show(raw)}", root, "sensors")
+        sensors_l = []
+        for i, item in enumerate(raw):
+            s = section(item, f"sensors[{i}]", S.SENSOR, ctx, raw, i)
+            sensors_l.append(SensorSpec(s["name"], s["height"], s["range"], math.radians(s["fov_deg"]),
+                                        math.radians(s["resolution_deg"]), s["noise_std"]))
+        sensors = tuple(sensors_l)
+    top = robot.body.height_m
+    for i, s in enumerate(sensors):
+        if s.height_m > top:
+            item = raw[i] if raw is not None else None
+            ctx.fail(f"sensors[{i}].height", f"expected a height on the robot (at most robot.body.height = "
+                     f"{top:g} m), got {s.height_m:g}", item, "height")
+    names = [s.name for s in sensors]
+    if len(set(names)) != len(names):
+        ctx.fail("sensors", f"expected a different name for every sensor, got {names}", root, "sensors")
+    return sensors
+
+
+def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path | None = None) -> Scene:
+    """Validate a parsed YAML mapping into a :class:`Scene` (no geometry checks; see ``check_scene``)."""
+    ctx = Ctx(file)
+    if raw is None:
+        ctx.fail("", "the file is empty: expected a mapping with name, robot and obstacles")
+    if not isinstance(raw, dict):
+        ctx.fail("", f"expected a mapping with name, robot and obstacles at the top of the file, got {show(raw)}",
+                 raw)
+    for k in raw:
+        if k not in S.TOP_KEYS:
+            ctx.fail(str(k), f"unknown field, expected one of: {', '.join(S.TOP_ORDER)}", raw, k)
+    name = value("str", raw["name"], "name", ctx, raw, "name") if "name" in raw else ctx.fail(
+        "name", "required field is missing (expected a text)", raw)
+    description = raw.get("description") or ""
+    if not isinstance(description, str):
+        ctx.fail("description", f"expected a text, got {show(description)}", raw, "description")
+    if "robot" not in raw:
+        ctx.fail("robot", "required field is missing (expected a mapping with start and goal)", raw)
+    if "obstacles" not in raw:
+        ctx.fail("obstacles", "required field is missing (expected a list, possibly empty: [])", raw)
+    robot = _robot(raw["robot"], ctx, raw)
+    sensors = _sensors(raw.get("sensors"), ctx, raw, robot)
+    c = section(raw.get("controller"), "controller", S.CONTROLLER, ctx, raw, "controller")
+    if c["influence"] <= c["d_s"]:
+        ctx.fail("controller.influence", f"expected influence > d_s ({c['d_s']:g}), got {c['influence']:g}",
+                 raw.get("controller"), "influence")
+    controller = ControllerParams(
+        model=c["model"], d_s=c["d_s"], d_r=c["d_r"], eta=c["eta"], epsilon=c["epsilon"],
+        zeta_rad=math.radians(c["zeta_deg"]), influence=c["influence"], lookahead=c["lookahead"],
+        grid_rad=math.radians(c["grid_deg"]), rot_goal=c["rot_goal"], turn_horizon_s=c["turn_horizon"],
+        turn_clearance_m=c["turn_clearance"], tie_tolerance=c["tie_tolerance"], memory_s=c["memory"],
+        travel_tie_tolerance=c["travel_tie_tolerance"],
+    )
+    sim = SimParams(**section(raw.get("sim"), "sim", S.SIM, ctx, raw, "sim"))
+    obstacles = _obstacles(raw["obstacles"], ctx, raw, base_dir)
+    expect = raw.get("expect")
+    if expect is not None and expect not in EXPECTED_OUTCOMES:
+        ctx.fail("expect", f"expected one of {', '.join(EXPECTED_OUTCOMES)}, got {expect!r}", raw, "expect")
+    return Scene(name=name, description=description, robot=robot, obstacles=obstacles, sensors=sensors,
+                 controller=controller, sim=sim, expect=expect, source=Path(file) if file else None)

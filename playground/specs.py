@@ -1,0 +1,190 @@
+"""The scene as plain data: frozen dataclasses in SI units (metres, radians, seconds) and :class:`SceneError`.
+
+This is the bottom of the package: it imports nothing else of the project. The world, the robot model and
+the sensors are built from these specs; the YAML loader (:mod:`playground.scene`) fills them in from a file.
+The scene file's fields, their defaults and units are described in docs/scene-format.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+MODEL_MODES = ("circle", "footprint", "by_height")
+EXPECTED_OUTCOMES = ("reached", "not_reached", "collided")
+
+
+class SceneError(ValueError):
+    """A scene that cannot be used; ``str()`` is one line naming file, field and expectation."""
+
+    def __init__(self, file: str | Path | None, field_path: str, message: str, line: int | None = None):
+        self.file = str(file) if file is not None else "<scene>"
+        self.field_path = field_path
+        self.message = message
+        self.line = line
+        where = f"{self.file}:{line}" if line else self.file
+        super().__init__(f"{where}: {field_path or '(top level)'}: {message}")
+
+    def __reduce__(self):  # pickles whole, e.g. from a sweep worker process to the parent
+        return (type(self), (self.file, self.field_path, self.message, self.line), self.__dict__)
+
+
+# ----------------------------------------------------------------------------------------------
+# The data
+
+
+@dataclass(frozen=True)
+class Pose2:
+    x_m: float
+    y_m: float
+    yaw_rad: float = 0.0
+
+
+@dataclass(frozen=True)
+class Body:
+    radius_m: float = 0.3
+    height_m: float = 1.2
+
+
+@dataclass(frozen=True)
+class Arms:
+    """Two arms from shoulders at (shoulder_x, ±shoulder_y); 0° = straight ahead, + opens outward."""
+
+    angle_rad: float = 0.0
+    length_m: float = 0.35
+    shoulder_x_m: float = 0.0
+    shoulder_y_m: float = 0.22
+    height_m: float = 0.60
+    thickness_m: float = 0.06
+
+
+@dataclass(frozen=True)
+class Baggage:
+    """A box held between the hands, centred on them; ``length`` runs left–right."""
+
+    length_m: float | None = None  # None: the distance between the hands
+    depth_m: float = 0.2
+    z_min_m: float = 0.5
+    z_max_m: float = 0.75
+
+
+@dataclass(frozen=True)
+class Circle:
+    x_m: float
+    y_m: float
+    r_m: float
+    z_min_m: float
+    z_max_m: float
+
+
+@dataclass(frozen=True)
+class Limits:
+    v_max: float = 0.5
+    v_min: float = 0.0
+    omega_max: float = 1.0
+    omega_min: float = 0.0
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    start: Pose2
+    goal: tuple[float, float]
+    body: Body = Body()
+    arms: Arms | None = None
+    baggage: Baggage | None = None
+    circles: tuple[Circle, ...] | None = None
+    limits: Limits = Limits()
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    name: str
+    height_m: float
+    range_m: float = 4.0
+    fov_rad: float = math.radians(240.0)
+    resolution_rad: float = math.radians(0.5)
+    noise_std_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    model: str = "by_height"
+    d_s: float = 0.2
+    d_r: float = 0.2
+    eta: float = 0.3
+    epsilon: float = 0.5
+    zeta_rad: float = math.radians(10.0)
+    influence: float = 2.0
+    lookahead: float = 2.0
+    grid_rad: float = math.radians(1.0)
+    rot_goal: str = "goal"  # rμ_g peaked at the goal direction, or at φ_out ("travel")
+    turn_horizon_s: float = 0.5
+    turn_clearance_m: float | None = None  # None: d_s
+    tie_tolerance: float = 0.05  # near-ties of h(ψ), relative
+    travel_tie_tolerance: float = 0.0  # near-ties of tμ_mix, relative (0: SPEC's exact argmax)
+    memory_s: float = 2.0  # keep what left the field of view this long (0: the paper's purely reactive FPM)
+
+
+@dataclass(frozen=True)
+class SimParams:
+    dt: float = 0.05
+    max_time: float = 90.0
+    goal_tolerance: float = 0.1
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class ObstacleSpec:
+    name: str
+    x_m: float
+    y_m: float
+    yaw_rad: float = 0.0
+    box: tuple[float, float, float] | None = None
+    z_min_m: float = 0.0
+    mesh: Path | None = None
+    scale: float = 1.0
+
+
+@dataclass(frozen=True)
+class Scene:
+    name: str
+    robot: RobotSpec
+    obstacles: tuple[ObstacleSpec, ...]
+    description: str = ""
+    sensors: tuple[SensorSpec, ...] = ()
+    controller: ControllerParams = ControllerParams()
+    sim: SimParams = SimParams()
+    expect: str | None = None
+    source: Path | None = field(default=None, compare=False)
+    #: what the scene's check built from it (its World and RobotModel), for its first simulator to take over;
+    #: not copied by ``dataclasses.replace``, not compared, not pickled
+    _built: Any = field(default=None, init=False, compare=False, repr=False)
+
+    def keep_built(self, built: Any) -> None:
+        object.__setattr__(self, "_built", built)
+
+    def take_built(self) -> Any:
+        """What the check built (once: a second simulator of the same scene builds its own), or None."""
+        built = self._built
+        object.__setattr__(self, "_built", None)
+        return built
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state.pop("_built", None)
+        return state
+
+    def with_params(self, **sections: Any) -> Scene:
+        """A copy with some parameters replaced, e.g. ``with_params(controller={'d_s': 0.3})``."""
+        changes = {}
+        for name, values in sections.items():
+            changes[name] = replace(getattr(self, name), **values)
+        return replace(self, **changes)
+
+
+DEFAULT_SENSORS = (
+    SensorSpec(name="base", height_m=0.23),
+    SensorSpec(name="arms", height_m=0.60),
+)
