@@ -4,7 +4,7 @@
 
 Scenes: the paper's situation C (2 heights x 481 beams, 360-direction grid), the paper's four situations A-D
 run back to back (what `playground sweep` runs 250 times in the 1,000-episode target), and a generated field of
-100 boxes. Each figure is the median over repeated full episodes in this one process. Targets (issue 2, this
+100 boxes. Each figure is the median over repeated full episodes in this one process. Targets (README.md "Speed", this
 2-core machine): controller <= 0.3 ms per step, >= 2,500 steps/s on the paper scene, >= 1,000 with 100 boxes.
 
 ``--against GIT_REF`` also runs the core of that commit (checked out into a temporary git worktree and imported

@@ -3,7 +3,7 @@
     pip install 'fpm-playground[irsim]'      # ir-sim==2.12.*
     python benchmarks/bench_irsim.py [--repeats 5] [--steps 600]
 
-The scene is the paper's passage (SPEC §9: 2.3 m between the walls, obstacle 1 at x = 3.0, obstacle 2 at
+The scene is the paper's passage (docs/method.md §11: 2.3 m between the walls, obstacle 1 at x = 3.0, obstacle 2 at
 x = 6.5, goal at x = 10) with ONE range sensor in both simulators: 481 beams over 240 deg, 4 m range, dt 0.05 s,
 an omnidirectional robot. Both run headless (no plotting), in this one process, for the same number of steps.
 

@@ -23,7 +23,7 @@ HEIGHTS_M = (0.4, 0.8, 1.0)  # below the arms, above them, above the baggage
 
 def clutter_mapping(seed: int, n_boxes: int = 8, length_m: float = 12.0, width_m: float = 6.0,
                     model: str = "by_height", max_time_s: float = 120.0, min_gap_m: float = 0.3) -> dict:
-    """A scene mapping (SPEC §10): start at (0, 0), goal at (length, 0), walls around, boxes between."""
+    """A scene mapping (docs/scene-format.md): start at (0, 0), goal at (length, 0), walls around, boxes between."""
     rng = np.random.default_rng(seed)
     boxes: list[dict] = []
     placed: list[tuple[float, float, float]] = []  # x, y, radius of the box's bounding circle

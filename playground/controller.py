@@ -1,7 +1,7 @@
 """The FPM controller: scans per height → every PMF stage → (v, φ_out, ω), all kept in a record.
 
 The record is the one source the web panels, the metrics and the tests read; nothing recomputes the
-controller on the side. Model modes (SPEC §3): ``circle`` (one enclosing circle, translation only),
+controller on the side. Model modes (docs/method.md §3.5): ``circle`` (one enclosing circle, translation only),
 ``footprint`` (all circles against all scans), ``by_height`` (each height's circles against its own scan).
 """
 
@@ -177,7 +177,7 @@ class Controller:
         psi_ori = float(phi[k])
         omega0 = fpm.angular_speed(psi_ori, lim.omega_max, lim.omega_min, self.step_rad)
 
-        # --- the turning limit (SPEC §6): the swept model must keep clearance at every height
+        # --- the turning limit (docs/method.md §7.4): the swept model must keep clearance at every height
         factor = 1.0
         if omega0 != 0.0 and p.turn_horizon_s > 0:
             sweep = omega0 * p.turn_horizon_s
@@ -201,7 +201,7 @@ class Controller:
                             lr_h: np.ndarray, sides: tuple[np.ndarray, np.ndarray], yaw_rad: float) -> int:
         """ψ_ori = argmax h (eq. 7, grades higher-is-better). Near-ties (within ``tie_tolerance`` of the best)
         go to the orientation closest to the previous step's choice; the side of the goal direction the
-        front turns to is fixed when the turn starts: toward the nearer side of the gap (SPEC §6), and kept
+        front turns to is fixed when the turn starts: toward the nearer side of the gap (docs/method.md §7.2), and kept
         while rotation is needed, so a turn that starts in a wide gap keeps its side as the gap narrows."""
         phi = self.phi
         best = float(np.maximum.reduce(h))

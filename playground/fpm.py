@@ -1,4 +1,4 @@
-"""The fuzzy potential method, one equation a function (paper §3, SPEC §5–§6).
+"""The fuzzy potential method, one equation a function (paper §3; docs/method.md §5–§7).
 
 Every potential membership function (PMF) is an array of grades in [0, 1] over a fixed grid of
 directions φ_k = -π + kΔ (robot frame, counter-clockwise). Logical product is the pointwise minimum.
@@ -22,7 +22,7 @@ def angular_distance(a_rad, b_rad):
 
 
 def direction_grid(grid_rad: float) -> np.ndarray:
-    """φ_k = -π + kΔ, k = 0 … K-1 (SPEC §1)."""
+    """φ_k = -π + kΔ, k = 0 … K-1 (docs/method.md §1.5)."""
     k = int(round(TWO_PI / grid_rad))
     return -math.pi + np.arange(k) * (TWO_PI / k)
 
@@ -44,7 +44,7 @@ def mu_goal(phi_rad: np.ndarray, phi_goal_rad: float, distance_m: float, epsilon
 
 
 def obstacle_depth(clearance_m: np.ndarray, d_s: float, influence_m: float) -> np.ndarray:
-    """Depth of a point's notch, a(p) = clip((d_inf − e)/(d_inf − d_s), 0, 1) (SPEC §5)."""
+    """Depth of a point's notch, a(p) = clip((d_inf − e)/(d_inf − d_s), 0, 1) (docs/method.md §5.3)."""
     a = (influence_m - np.asarray(clearance_m, dtype=float)) / (influence_m - d_s)
     np.minimum(a, 1.0, out=a)
     return np.maximum(a, 0.0, out=a)
@@ -79,7 +79,7 @@ def notch_intervals(points_m: np.ndarray, circles: CircleRows, d_s: float, influ
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """For the (point, circle) pairs of a batch of heights (at least every pair that matters, of depth > 0):
     the blocked directions' centre β and half-width w, the point's depth a(p), and the height index. A circle
-    moving along φ comes within d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (SPEC §5).
+    moving along φ comes within d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (docs/method.md §5.3).
 
     ``points_m`` (H, P, 2): each height's points, padded far away (padding gets depth 0); ``circles`` each
     height's circles (:class:`CircleRows`): a point is paired only with the circles of its own height."""
@@ -215,7 +215,7 @@ def pad_points(points: list[np.ndarray], within_m: float = math.inf) -> np.ndarr
 def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.ndarray, outside_fov: np.ndarray,
                         d_s: float, influence_m: float) -> np.ndarray:
     """Obstacle PMFs tμ_o^{hi} of a batch of heights (H, K): min over points of 1 − a(p)·Blocked(p, φ)
-    (SPEC §5); 0 where ``outside_fov`` (H, K) (what the robot cannot see is not free)."""
+    (docs/method.md §5.3); 0 where ``outside_fov`` (H, K) (what the robot cannot see is not free)."""
     k = len(phi_rad)
     inv_step = k / TWO_PI
     beta, w, a, row = notch_intervals(points_m, circles, d_s, influence_m)
@@ -265,7 +265,7 @@ def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad:
 
     Ties — grades within ``tie_tolerance`` (relative) of the best — go to the direction closest to the
     previous step's ``phi_prev_rad`` when given (no chatter between two equal ways round an obstacle),
-    else to the one closest to φ_g (SPEC §5)."""
+    else to the one closest to φ_g (docs/method.md §5.5)."""
     best = np.maximum.reduce(mu_mix)
     cand = (mu_mix >= best * (1.0 - tie_tolerance) - 1e-12).nonzero()[0]
     ref = phi_goal_rad if phi_prev_rad is None else phi_prev_rad
@@ -280,7 +280,7 @@ def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad:
 def movable_widths(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float,
                    range_m: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """L_a^{hi} of a batch of point sets (G, P, 2), padded far away (:func:`stack_points`): the width of the gap
-    around the path ahead (SPEC §6). Returns (L_a, left, right), each (G,): the nearest lateral distance of
+    around the path ahead (docs/method.md §6.2). Returns (L_a, left, right), each (G,): the nearest lateral distance of
     points with along-track s in (0, lookahead] on each side (α, the sensor's range, where none)."""
     c, s = math.cos(phi_goal_rad), math.sin(phi_goal_rad)
     x, y = points_m[..., 0], points_m[..., 1]
@@ -304,7 +304,7 @@ def movable_width(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float,
 
 def robot_width(centres_m: np.ndarray, radii_m: np.ndarray, psi_rad: np.ndarray, phi_goal_rad: float,
                 cos_sin_psi: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
-    """L_r^{hi}(ψ): the model's extent across the goal direction when its front is turned to ψ (SPEC §6),
+    """L_r^{hi}(ψ): the model's extent across the goal direction when its front is turned to ψ (docs/method.md §6.3),
     max_c(n·R(ψ)o_c + r_c) − min_c(n·R(ψ)o_c − r_c), n the unit normal of φ_g. ``cos_sin_psi``: cos ψ and
     sin ψ, when the caller has them (a fixed grid)."""
     psi = np.atleast_1d(psi_rad)
@@ -366,7 +366,7 @@ def turn_clearance(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndar
 
 def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndarray, sweep_rad: float,
                       clearance_m: float, step_rad: float = math.radians(1.0)) -> float:
-    """SPEC §6, safe turning: the share of ``sweep_rad`` the model can turn before its clearance to the
+    """Safe turning (docs/method.md §7.4): the share of ``sweep_rad`` the model can turn before its clearance to the
     points falls below ``clearance_m`` (or below what it has now, if that is less). 1 = no limit."""
     if sweep_rad == 0 or len(points_m) == 0 or len(radii_m) == 0:
         return 1.0

@@ -1,4 +1,4 @@
-"""The robot (SPEC §3): its parts as solids with z-ranges, and the multi-circle model (paper §2).
+"""The robot (docs/method.md §3): its parts as solids with z-ranges, and the multi-circle model (paper §2).
 
 Parts are shapely polygons in the robot frame (x = front, y = left). The model encloses the body in one
 circle and every piece of a part that the body circle does not cover in circles of its own: its minimum
@@ -42,7 +42,7 @@ class Circles:
         return len(self.r)
 
     def at_height(self, height_m: float) -> Circles:
-        """The model at a sensor height: the circles whose z-range contains it (SPEC §3)."""
+        """The model at a sensor height: the circles whose z-range contains it (docs/method.md §3.4)."""
         m = (self.z_min <= height_m) & (height_m <= self.z_max)
         return Circles(self.xy[m], self.r[m], self.z_min[m], self.z_max[m])
 
@@ -118,7 +118,7 @@ def _row_of_circles(geom: BaseGeometry, r_max: float) -> list[tuple[float, float
 
 
 def derive_circles(parts: list[Part]) -> Circles:
-    """Paper §2 / SPEC §3: body circle, plus circles for what of each other part it cannot enclose."""
+    """Paper §2, docs/method.md §3.2: body circle, plus circles for what of each other part it cannot enclose."""
     body = parts[0]
     bx, by, br = _enclosing_circle(body.shape)
     rows = [(bx, by, br, body.z_min_m, body.z_max_m)]

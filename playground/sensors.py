@@ -1,4 +1,4 @@
-"""Laser range finders (SPEC §4): one 2-D LRF per sensor height, vectorised ray casting.
+"""Laser range finders (docs/method.md §4): one 2-D LRF per sensor height, vectorised ray casting.
 
 A beam returns the distance to the first crossing with the world's section at its height. Instead of testing
 every beam against every segment, each segment is tested only against the beams inside the angle it spans as

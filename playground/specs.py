@@ -123,7 +123,7 @@ class ControllerParams:
     turn_horizon_s: float = 0.5
     turn_clearance_m: float | None = None  # None: d_s
     tie_tolerance: float = 0.05  # near-ties of h(ψ), relative
-    travel_tie_tolerance: float = 0.0  # near-ties of tμ_mix, relative (0: SPEC's exact argmax)
+    travel_tie_tolerance: float = 0.0  # near-ties of tμ_mix, relative (0: the exact argmax, docs/method.md §5.5)
     memory_s: float = 2.0  # keep what left the field of view this long (0: the paper's purely reactive FPM)
 
 

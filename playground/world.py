@@ -1,4 +1,4 @@
-"""The world (SPEC §2): solids on the floor and their cross-sections, cached per height.
+"""The world (docs/method.md §2): solids on the floor and their cross-sections, cached per height.
 
 Two obstacle kinds share one small interface (:class:`Solid`): a box and a trimesh mesh. Adding a kind
 means one more class here. Everything the sensors and the ground truth ask of the world — segments at a

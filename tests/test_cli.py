@@ -48,3 +48,43 @@ def test_python_dash_m_and_the_console_script_agree():
     a, b = json.loads(p.stdout), json.loads(q.stdout)
     for k in ("time_s", "path_length_m", "min_clearance_m", "steps"):
         assert a[k] == b[k]
+
+
+def scenes_cmd(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "playground", *map(str, args)], capture_output=True, text=True,
+                          timeout=120, cwd=cwd)
+
+
+def test_a_bundled_scene_runs_by_name_from_any_folder(tmp_path):
+    p = scenes_cmd("run", "paper_situation_d", "--json", "--set", "sim.max_time=2", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["scene"] == "Paper situation D"
+    q = scenes_cmd("run", "suite/door_210", "--json", "--set", "sim.max_time=1", cwd=tmp_path)
+    assert q.returncode == 0, q.stderr
+    bad = scenes_cmd("run", "no_such_scene", cwd=tmp_path)
+    assert bad.returncode == 2
+    assert "no_such_scene" in bad.stderr and "file not found" in bad.stderr and "playground scenes" in bad.stderr
+
+
+def test_a_copy_in_the_working_folder_comes_before_the_bundled_scene(tmp_path):
+    """``./scenes/NAME.yaml`` (where the page saves an edited bundled scene) is what NAME then means."""
+    (tmp_path / "scenes").mkdir()
+    text = (SCENES / "paper_situation_d.yaml").read_text()
+    (tmp_path / "scenes" / "paper_situation_d.yaml").write_text(text.replace("name: Paper situation D", "name: My D", 1))
+    p = scenes_cmd("run", "paper_situation_d", "--json", "--set", "sim.max_time=1", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["scene"] == "My D"
+
+
+def test_scenes_lists_and_copies_the_bundled_scenes(tmp_path):
+    p = scenes_cmd("scenes", cwd=tmp_path)
+    names = p.stdout.split()
+    assert p.returncode == 0 and "paper_situation_c" in names and "suite/door_100" in names
+    assert len(names) == len(list(SCENES.rglob("*.yaml")))
+    q = scenes_cmd("scenes", "--copy", tmp_path / "mine", cwd=tmp_path)
+    assert q.returncode == 0, q.stderr
+    assert (tmp_path / "mine" / "suite" / "door_100.yaml").read_bytes() == (SCENES / "suite" / "door_100.yaml").read_bytes()
+    # a second copy keeps what is there (the user's edits are never overwritten)
+    (tmp_path / "mine" / "paper_situation_c.yaml").write_text("# mine\n")
+    assert scenes_cmd("scenes", "--copy", tmp_path / "mine", cwd=tmp_path).returncode == 0
+    assert (tmp_path / "mine" / "paper_situation_c.yaml").read_text() == "# mine\n"

@@ -1,4 +1,4 @@
-"""Scene editing (issue 4): round trip, comments, atomic and confined saves, refused edits, undo/redo."""
+"""Scene editing (README.md "Editing scenes in the page"): round trip, comments, atomic and confined saves, refused edits, undo/redo."""
 
 from __future__ import annotations
 
@@ -285,3 +285,18 @@ def test_project_scenes_untouched(tmp_path):
     doc.move_obstacle("obstacle_1", 3.2, -0.6)
     doc.save()
     assert (bundled_scenes_dir() / "paper_situation_b.yaml").read_bytes() == before
+
+
+def test_saving_a_bundled_scene_writes_into_the_working_folder_never_the_package(in_tmp_cwd):
+    """A bundled scene edited and saved goes to ./scenes/ (same sub-folder), and the document goes on there."""
+    bundled = bundled_scenes_dir() / "suite" / "door_210.yaml"
+    before = bundled.read_bytes()
+    doc = SceneDocument.open(bundled)
+    doc.set_field("controller.d_s", 0.25)
+    out = doc.save()
+    assert out == (in_tmp_cwd / "scenes" / "suite" / "door_210.yaml").resolve()
+    assert bundled.read_bytes() == before
+    assert load_scene(out).controller.d_s == 0.25 and doc.path == out
+    doc.set_field("controller.d_s", 0.3)
+    assert doc.save() == out and load_scene(out).controller.d_s == 0.3
+    assert bundled.read_bytes() == before

@@ -1,4 +1,4 @@
-"""Each equation of the paper against values computed by hand (SPEC §5–§6)."""
+"""Each equation of the paper against values computed by hand (docs/method.md §5–§7)."""
 
 import math
 
@@ -82,7 +82,7 @@ def test_multi_circle_notch_is_the_union_of_the_circles_notches():
     xy = np.array([[0.0, 0.0], [0.35, 0.4], [0.35, -0.4]])
     r = np.array([0.3, 0.2, 0.2])
     both = fpm.mu_obstacle(pts, xy, r, PHI, 2 * math.pi, 0.2, 2.0)
-    # brute force over (point, circle, direction) straight from the SPEC's definition
+    # brute force over (point, circle, direction) straight from the definition in docs/method.md §5.3
     q = pts[:, None, :] - xy[None]
     rho = np.hypot(q[..., 0], q[..., 1])
     depth = np.clip((2.0 - (rho - r).min(axis=1)) / 1.8, 0, 1)

@@ -1,4 +1,4 @@
-"""The paper's situations A–D (SPEC §9) and their mirror images: outcomes, yaw histories, safety."""
+"""The paper's situations A–D (docs/method.md §11) and their mirror images: outcomes, yaw histories, safety."""
 
 from functools import cache
 

@@ -1,4 +1,4 @@
-"""Bad input through the real CLI (SPEC §10): exit status 2, one stderr line naming the file, the field path and
+"""Bad input through the real CLI (docs/scene-format.md): exit status 2, one stderr line naming the file, the field path and
 what was expected, never a traceback. Plus ``apply_overrides`` (``--set``) by index and by obstacle name."""
 
 from __future__ import annotations

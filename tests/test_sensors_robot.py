@@ -85,14 +85,14 @@ def test_several_sensors_cast_together_equal_each_alone():
     assert both[0].hit.sum() > both[1].hit.sum() > 0  # the low box is seen only by the low LRF
 
 
-# ---- the robot model (paper §2, SPEC §3)
+# ---- the robot model (paper §2, docs/method.md §3)
 
-SPEC = RobotSpec(start=Pose2(0, 0), goal=(5, 0), body=Body(0.3, 1.2), arms=Arms(math.radians(20.0)),
+PAPER_ROBOT = RobotSpec(start=Pose2(0, 0), goal=(5, 0), body=Body(0.3, 1.2), arms=Arms(math.radians(20.0)),
                  baggage=Baggage(length_m=1.15))
 
 
 def test_model_circles_cover_every_part():
-    parts = robot_parts(SPEC)
+    parts = robot_parts(PAPER_ROBOT)
     assert [p.name for p in parts] == ["body", "arm_left", "arm_right", "baggage"]
     circles = derive_circles(parts)
     for part in parts:
@@ -105,7 +105,7 @@ def test_model_circles_cover_every_part():
 
 
 def test_long_baggage_is_split_into_circles_no_larger_than_the_body():
-    m = RobotModel.from_spec(SPEC)
+    m = RobotModel.from_spec(PAPER_ROBOT)
     at_arms = m.circles.at_height(0.6)
     assert len(at_arms) == 6  # body, two arms, three for the baggage
     assert at_arms.r.max() == pytest.approx(0.3)
@@ -118,6 +118,22 @@ def test_explicit_circles_replace_the_derived_model():
     spec = RobotSpec(start=Pose2(0, 0), goal=(5, 0), circles=(Circle(0, 0, 0.3, 0, 1.2), Circle(0.2, 0.5, 0.1, 0.5, 0.7)))
     m = RobotModel.from_spec(spec)
     assert len(m.circles) == 2 and m.width_m(0.6) == pytest.approx(0.9)
+
+
+def test_mode_circle_encloses_explicit_circles_wider_than_the_body():
+    """With explicit circles, mode ``circle``'s one circle encloses the model, not just the parts: a robot whose
+    model is wider than its body must not pass, in mode circle, a gap its own model cannot."""
+    from playground.controller import Controller
+    from playground.specs import ControllerParams, Limits
+
+    model = (Circle(0, 0, 0.3, 0, 1.2), Circle(0.0, 0.55, 0.15, 0.5, 0.7), Circle(0.0, -0.55, 0.15, 0.5, 0.7))
+    m = RobotModel.from_spec(RobotSpec(start=Pose2(0, 0), goal=(5, 0), circles=model))
+    (cx, cy), r = m.enclosing.xy[0], m.enclosing.r[0]
+    for c in model:
+        assert math.hypot(c.x_m - cx, c.y_m - cy) + c.r_m <= r + 1e-12
+    assert r >= 0.7 - 1e-9
+    ctrl = Controller(ControllerParams(model="circle"), m, [0.23, 0.6], Limits())
+    assert all(c.r[0] == r for c in ctrl.circles_h)
 
 
 def test_arm_angle_moves_the_hands_and_the_baggage():

@@ -1,4 +1,4 @@
-"""The world (SPEC §2, §3): sections per height, slab footprints, caching, 3-D ground truth, mesh assets."""
+"""The world (docs/method.md §2, §3): sections per height, slab footprints, caching, 3-D ground truth, mesh assets."""
 
 from __future__ import annotations
 

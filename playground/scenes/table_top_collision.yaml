@@ -1,4 +1,4 @@
-# A real limit of the method (SPEC §3): an obstacle between the sensor heights is invisible to the controller.
+# A real limit of the method (docs/method.md §2.4, §7.7): an obstacle between the sensor heights is invisible to the controller.
 # The table top (0.70–0.75 m) is above both LRFs (0.23 and 0.60 m): they see only the four thin legs.
 # Turned 90°, the table's long side faces the robot: 1.30 m between the legs (y = ±0.65), room for the
 # 0.6 m body with d_s = 0.2 m on each side and 0.15 m to spare, so the controller drives straight on —

@@ -1,4 +1,4 @@
-# Turning must be safe too (SPEC §6): the goal is behind the robot on its left, so the goal PMF turns it
+# Turning must be safe too (docs/method.md §7.4): the goal is behind the robot on its left, so the goal PMF turns it
 # counter-clockwise at once, and that turn would swing the left end of its long baggage into the box beside
 # it (with controller.turn_horizon=0 it does, after 1.3 s). The turning limit scales the rotation down until
 # the swept model keeps d_s from what the arms' LRF sees, and the robot gets round the box.
