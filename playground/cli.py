@@ -87,11 +87,13 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--copy", metavar="DIR", help="copy every bundled scene into DIR (sub-folders kept)")
     sc.set_defaults(func=cmd_scenes)
     # batch evaluation: playground generate | sweep | report
+    from . import mapscene
     from .batch import generate as _generate
     from .batch import report as _report
     from .batch import sweep as _sweep
 
     _generate.add_parser(sub)
+    mapscene.add_parser(sub)
     _sweep.add_parser(sub)
     _report.add_parser(sub)
     return ap

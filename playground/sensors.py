@@ -56,6 +56,14 @@ class Lrf:
         return LrfArray([self], [section]).scan(pose, rng)[0]
 
 
+INDEX_MIN_SEGMENTS = 2000  # from this many segments on, the LRFs look them up in a grid of cells
+
+
+def _cell_key(ix, iy):
+    """One integer per grid cell (cells within ±2^30 of the origin)."""
+    return (np.asarray(ix, dtype=np.int64) + (1 << 30)) * (1 << 31) + (np.asarray(iy, dtype=np.int64) + (1 << 30))
+
+
 class LrfArray:
     """All the robot's LRFs against their sections, cast together in one vectorised pass.
 
@@ -96,11 +104,41 @@ class LrfArray:
         #: per beam: its sensor's range
         self.beam_range = np.repeat([sp.range_m for sp in specs], counts).astype(float)
         self.noisy = any(sp.noise_std_m > 0 for sp in specs)
+        #: in a large world (an imported map), the segments whose reach covers each grid cell, so a step
+        #: looks only at the segments near the robot: None below INDEX_MIN_SEGMENTS
+        self.cell_m = float(max((sp.range_m for sp in specs), default=1.0))
+        self.cell_index = self._build_index() if len(self.segments) >= INDEX_MIN_SEGMENTS else None
+
+    def _build_index(self) -> dict[int, np.ndarray]:
+        """Cell key -> the (ascending) indices of the segments whose reach box overlaps that cell."""
+        c = self.cell_m
+        ix0, ix1 = np.floor(self.reach_x0 / c).astype(np.int64), np.floor(self.reach_x1 / c).astype(np.int64)
+        iy0, iy1 = np.floor(self.reach_y0 / c).astype(np.int64), np.floor(self.reach_y1 / c).astype(np.int64)
+        ny = iy1 - iy0 + 1
+        cnt = (ix1 - ix0 + 1) * ny
+        seg = np.repeat(np.arange(len(cnt)), cnt)
+        local = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        keys = _cell_key(ix0[seg] + local // ny[seg], iy0[seg] + local % ny[seg])
+        order = np.argsort(keys, kind="stable")  # within a cell, segments stay in ascending order
+        keys, seg = keys[order], seg[order]
+        starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
+        return dict(zip(keys[starts].tolist(), np.split(seg, starts[1:])))
 
     def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None) -> tuple[Scan, ...]:
         x, y, yaw = pose
         ranges = np.full(self.n_total, np.inf)
-        if len(self.segments):
+        if self.cell_index is not None:
+            cand = self.cell_index.get(int(_cell_key(math.floor(x / self.cell_m), math.floor(y / self.cell_m))))
+            if cand is not None:
+                rel = self.segments.take(cand, axis=0) - np.array([x, y, x, y])
+                cross = rel[:, 0] * self.seg_ey.take(cand) - rel[:, 1] * self.seg_ex.take(cand)
+                side = self.seg_side.take(cand)
+                ok = ((self.reach_x0.take(cand) <= x) & (self.reach_x1.take(cand) >= x)
+                      & (self.reach_y0.take(cand) <= y) & (self.reach_y1.take(cand) >= y)
+                      & ((cross * side < 0) | (side == 0))).nonzero()[0]
+                if len(ok):
+                    self._cast(cand.take(ok), rel.take(ok, axis=0), cross.take(ok), yaw, ranges)
+        elif len(self.segments):
             rel = self.segments - np.array([x, y, x, y])
             # a ray from outside enters a closed solid through a segment that faces it: skip the others
             # (a × e > 0 with the solid on the left: the sensor is behind the segment)

@@ -14,6 +14,8 @@ from typing import Any
 
 MODEL_MODES = ("circle", "footprint", "by_height")
 EXPECTED_OUTCOMES = ("reached", "not_reached", "collided")
+#: the obstacle kinds, by the key that gives each one's shape in a scene file
+OBSTACLE_KINDS = ("box", "cylinder", "polygon", "mesh")
 
 
 class SceneError(ValueError):
@@ -145,6 +147,23 @@ class ObstacleSpec:
     z_min_m: float = 0.0
     mesh: Path | None = None
     scale: float = 1.0
+    #: a vertical cylinder: (radius, height)
+    cylinder: tuple[float, float] | None = None
+    #: a prism: its floor polygon (obstacle frame, counter-clockwise or not), holes, and height
+    polygon: tuple[tuple[float, float], ...] | None = None
+    holes: tuple[tuple[tuple[float, float], ...], ...] = ()
+    height_m: float | None = None
+
+    @property
+    def kind(self) -> str:
+        """box, cylinder, polygon or mesh (exactly one is given)."""
+        if self.box is not None:
+            return "box"
+        if self.cylinder is not None:
+            return "cylinder"
+        if self.polygon is not None:
+            return "polygon"
+        return "mesh"
 
 
 @dataclass(frozen=True)

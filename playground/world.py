@@ -1,8 +1,9 @@
 """The world (docs/method.md §2): solids on the floor and their cross-sections, cached per height.
 
-Two obstacle kinds share one small interface (:class:`Solid`): a box and a trimesh mesh. Adding a kind
-means one more class here. Everything the sensors and the ground truth ask of the world — segments at a
-sensor height, footprints inside a z-slab — is computed once per scene and cached, never per step.
+The obstacle kinds share one small interface (:class:`Solid`): a box, a prism (a cylinder or a polygon,
+holes allowed) and a trimesh mesh. Adding a kind means one more class here and a line in :func:`make_solid`.
+Everything the sensors and the ground truth ask of the world — segments at a sensor height, footprints inside
+a z-slab — is computed once per scene and cached, never per step.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
+from shapely.geometry.polygon import orient
 
 from .specs import ObstacleSpec, Scene, SceneError
 
@@ -70,6 +72,64 @@ class BoxSolid(Solid):
 
     def sides_at(self, height_m: float) -> np.ndarray:
         return np.ones(len(self.segments_at(height_m)))  # the corners run counter-clockwise
+
+    def footprint_at(self, height_m: float) -> BaseGeometry | None:
+        return self.polygon if self.z_min_m <= height_m <= self.z_max_m else None
+
+    def slab_footprint(self, z0: float, z1: float) -> BaseGeometry | None:
+        return self.polygon if (self.z_min_m < z1 and z0 < self.z_max_m) else None
+
+
+def cylinder_sides(radius_m: float, max_error_m: float = 1e-3) -> int:
+    """How many sides the polygon of a cylinder has: enough that its edges lie within ``max_error_m`` of the
+    circle (at least 16, at most 256)."""
+    n = math.pi / math.acos(radius_m / (radius_m + max_error_m))
+    return int(min(256, max(16, math.ceil(n))))
+
+
+class PrismSolid(Solid):
+    """A vertical prism: a floor polygon (holes allowed) from ``z_min`` to ``z_max``, the same at every height
+    in between. Cylinders and polygon obstacles are prisms; a cylinder's polygon circumscribes its circle, its
+    edges within 1 mm of it (:func:`cylinder_sides`), so the robot never sees or clears less than the cylinder."""
+
+    def __init__(self, name: str, polygon: Polygon, z_min_m: float, z_max_m: float):
+        self.name = name
+        self.z_min_m = z_min_m
+        self.z_max_m = z_max_m
+        # exterior counter-clockwise, holes clockwise: the solid is on the left of every segment
+        self.polygon = orient(polygon, sign=1.0)
+        rings = [self.polygon.exterior, *self.polygon.interiors]
+        segs = []
+        for ring in rings:
+            c = np.asarray(ring.coords)[:, :2]  # closed: the last point repeats the first
+            segs.append(np.hstack([c[:-1], c[1:]]))
+        self.segments = np.vstack(segs)
+
+    @classmethod
+    def from_spec(cls, spec: ObstacleSpec) -> PrismSolid:
+        m = _pose_matrix(spec.x_m, spec.y_m, spec.yaw_rad)
+        if spec.cylinder is not None:
+            r, h = spec.cylinder
+            n = cylinder_sides(r)
+            a = (np.arange(n) + 0.5) * (2 * math.pi / n)
+            rc = r / math.cos(math.pi / n)  # circumscribed: the edges touch the circle at their middles
+            poly = Polygon(np.column_stack([spec.x_m + rc * np.cos(a), spec.y_m + rc * np.sin(a)]))
+            return cls(spec.name, poly, spec.z_min_m, spec.z_min_m + h)
+
+        def place(ring):
+            pts = np.asarray(ring, dtype=float)
+            return pts @ m[:, :2].T + m[:, 2]
+
+        poly = Polygon(place(spec.polygon), [place(h) for h in spec.holes])
+        return cls(spec.name, poly, spec.z_min_m, spec.z_min_m + spec.height_m)
+
+    def segments_at(self, height_m: float) -> np.ndarray:
+        if self.z_min_m <= height_m <= self.z_max_m:
+            return self.segments
+        return np.empty((0, 4))
+
+    def sides_at(self, height_m: float) -> np.ndarray:
+        return np.ones(len(self.segments_at(height_m)))
 
     def footprint_at(self, height_m: float) -> BaseGeometry | None:
         return self.polygon if self.z_min_m <= height_m <= self.z_max_m else None
@@ -240,9 +300,12 @@ def connected_components(edges: np.ndarray, n: int) -> np.ndarray:
 
 
 def make_solid(spec: ObstacleSpec) -> Solid:
-    """The one place that knows the obstacle kinds."""
-    if spec.box is not None:
+    """The one place that knows the obstacle kinds (a new kind is a Solid class and a line here)."""
+    kind = spec.kind
+    if kind == "box":
         return BoxSolid(spec)
+    if kind in ("cylinder", "polygon"):
+        return PrismSolid.from_spec(spec)
     return MeshSolid(spec)
 
 
@@ -260,6 +323,28 @@ class Section:
         s = self.segments
         return np.column_stack([np.minimum(s[:, 0], s[:, 2]), np.minimum(s[:, 1], s[:, 3]),
                                 np.maximum(s[:, 0], s[:, 2]), np.maximum(s[:, 1], s[:, 3])])
+
+
+TILE_M = 4.0  # a footprint with more vertices than TILE_VERTICES is cut into tiles this wide
+TILE_VERTICES = 256
+
+
+def tiles(geom: BaseGeometry) -> list[BaseGeometry]:
+    """A footprint as pieces that together are exactly it: itself when small, else its parts on a grid of
+    ``TILE_M`` squares. The ground truth then measures distances to the pieces near the robot only, so a
+    step in a large map (one wall polygon of thousands of vertices) costs what is near, not what is in the
+    map; the distance to the whole is the smallest distance to a piece."""
+    if shapely.get_num_coordinates(geom) <= TILE_VERTICES:
+        return [geom]
+    x0, y0, x1, y1 = geom.bounds
+    xs = np.arange(math.floor(x0 / TILE_M), math.ceil(x1 / TILE_M)) * TILE_M
+    ys = np.arange(math.floor(y0 / TILE_M), math.ceil(y1 / TILE_M)) * TILE_M
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    boxes = shapely.box(gx.ravel(), gy.ravel(), gx.ravel() + TILE_M, gy.ravel() + TILE_M)
+    boxes = boxes[shapely.intersects(boxes, geom)]
+    parts = shapely.intersection(boxes, geom)
+    keep = ~shapely.is_empty(parts) & (shapely.area(parts) > 0)
+    return list(parts[keep])
 
 
 @dataclass(frozen=True)
@@ -323,8 +408,9 @@ class World:
             for s in self.solids:
                 g = s.slab_footprint(z0, z1)
                 if g is not None and not g.is_empty:
-                    geoms.append(g)
-                    names.append(s.name)
+                    pieces = tiles(g)
+                    geoms += pieces
+                    names += [s.name] * len(pieces)
             arr = np.array(geoms, dtype=object)
             slab = Slab(arr, tuple(names), shapely.STRtree(arr) if geoms else None)
             self._slabs[key] = slab

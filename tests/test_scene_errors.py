@@ -86,7 +86,7 @@ CASES: dict[str, tuple[str | None, list[str], str, str]] = {
     "unknown_robot_field": (variant(setter("robot.wheels", 3)), [], "robot.wheels",
                             "unknown field, expected one of: start, goal"),
     "unknown_obstacle_field": (variant(setter("obstacles.0.hight", 1)), [], "obstacles[0].hight",
-                               "unknown field, expected one of: name, box, mesh"),
+                               "unknown field, expected one of: name, box, cylinder, polygon"),
     "negative_box_size": (variant(with_obstacle(name="c", box=[1, -2, 1], x=0, y=3)), [], "obstacles[1].box[1]",
                           "expected a positive number, got -2"),
     "negative_radius": (variant(setter("robot.body.radius", -0.3)), [], "robot.body.radius",
@@ -311,7 +311,7 @@ def _schema_sections():
     return {"robot.start": S.POSE, "robot.goal": S.GOAL, "robot.body": S.BODY, "robot.arms": S.ARMS,
             "robot.baggage": S.BAGGAGE, "robot.circles[i]": S.CIRCLE, "robot.limits": S.LIMITS,
             "sensors[i]": S.SENSOR, "controller": S.CONTROLLER, "sim": S.SIM,
-            "obstacles[i]": {**S.OBSTACLE, "box": Field("number", None)}}
+            "obstacles[i]": {**S.OBSTACLE, **{k: Field("number", None) for k in S.OBSTACLE_SHAPES}}}
 
 
 def test_docs_list_every_field_with_its_default():
@@ -349,7 +349,8 @@ _DATACLASS_FIELDS = {
     "controller": ("ControllerParams", {"zeta_deg": "zeta_rad", "grid_deg": "grid_rad", "turn_horizon": "turn_horizon_s",
                                         "turn_clearance": "turn_clearance_m", "memory": "memory_s"}),
     "sim": ("SimParams", {}),
-    "obstacles[i]": ("ObstacleSpec", {"x": "x_m", "y": "y_m", "yaw_deg": "yaw_rad", "z_min": "z_min_m"}),
+    "obstacles[i]": ("ObstacleSpec", {"x": "x_m", "y": "y_m", "yaw_deg": "yaw_rad", "z_min": "z_min_m",
+                                      "height": "height_m"}),
 }
 
 
@@ -359,6 +360,7 @@ def test_schema_defaults_equal_the_dataclass_defaults():
     import math
 
     from playground import specs
+    from playground.scene import schema as S
 
     sections = _schema_sections()
     checked = 0
@@ -366,6 +368,8 @@ def test_schema_defaults_equal_the_dataclass_defaults():
         fields = {f.name: f for f in dataclasses.fields(getattr(specs, cls_name))}
         for key, f in sections[section].items():
             name = renames.get(key, key)
+            if section == "obstacles[i]" and key in S.OBSTACLE_SHAPES:
+                continue  # lists checked by the obstacle parser, not defaults of the table
             if f.required or name not in fields or fields[name].default is dataclasses.MISSING:
                 continue
             want = fields[name].default

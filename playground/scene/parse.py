@@ -10,6 +10,7 @@ from typing import Any
 from ..specs import (
     DEFAULT_SENSORS,
     EXPECTED_OUTCOMES,
+    OBSTACLE_KINDS,
     Arms,
     Baggage,
     Body,
@@ -112,35 +113,82 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
         if not isinstance(item, dict):
             ctx.fail(p, f"expected a mapping, got {show(item)}", raw, i)
         for k in item:
-            if k != "box" and k not in S.OBSTACLE:
-                ctx.fail(join(p, str(k)), "unknown field, expected one of: name, box, mesh, x, y, yaw_deg, z_min, "
-                         "scale", item, k)
-        has_box, has_mesh = item.get("box") is not None, item.get("mesh") is not None
-        if has_box == has_mesh:
-            ctx.fail(p, "expected exactly one of box: [sx, sy, sz] or mesh: FILE", raw, i)
-        fields = dict(S.OBSTACLE)
-        plain = {k: v for k, v in item.items() if k != "box"}
-        o = section(plain, p, fields, ctx, raw, i)
-        if has_box and item.get("scale") is not None:
-            ctx.fail(p + ".scale", "expected scale only with mesh: FILE (a box gives its size in box: [sx, sy, sz])",
-                     item, "scale")
+            if k not in S.OBSTACLE_SHAPES and k not in S.OBSTACLE:
+                ctx.fail(join(p, str(k)), "unknown field, expected one of: name, box, cylinder, polygon, holes, "
+                         "height, mesh, x, y, yaw_deg, z_min, scale", item, k)
+        given = [k for k in OBSTACLE_KINDS if item.get(k) is not None]
+        if len(given) != 1:
+            ctx.fail(p, "expected exactly one of box: [sx, sy, sz], cylinder: [radius, height], polygon: "
+                     f"[[x, y], ...] or mesh: FILE, got {' and '.join(given) if given else 'none'}", raw, i)
+        kind = given[0]
+        plain = {k: v for k, v in item.items() if k not in S.OBSTACLE_SHAPES}
+        if kind == "polygon":  # a polygon is placed by its points: x and y default to 0
+            plain.setdefault("x", 0.0)
+            plain.setdefault("y", 0.0)
+        o = section(plain, p, S.OBSTACLE, ctx, raw, i)
+        if kind != "mesh" and item.get("scale") is not None:
+            ctx.fail(p + ".scale", f"expected scale only with mesh: FILE (a {kind} gives its size in {kind}: "
+                     f"{S.OBSTACLE_SHAPES[kind]})", item, "scale")
+        if kind != "polygon":
+            for k in ("height", "holes"):
+                if item.get(k) is not None:
+                    ctx.fail(join(p, k), f"expected {k} only with polygon: [[x, y], ...] (a {kind} gives its "
+                             f"height in its own field)", item, k)
         if o["name"] in names:
             ctx.fail(p + ".name", f"expected a name no other obstacle has, got {o['name']!r} again", item, "name")
         names.add(o["name"])
-        box = None
-        mesh = None
-        if has_box:
-            box = number_list(item["box"], p + ".box", 3, ctx, item, "box", positive)
+        shape: dict[str, Any] = {}
+        if kind == "box":
+            shape["box"] = number_list(item["box"], p + ".box", 3, ctx, item, "box", positive)
+        elif kind == "cylinder":
+            shape["cylinder"] = number_list(item["cylinder"], p + ".cylinder", 2, ctx, item, "cylinder", positive)
+        elif kind == "polygon":
+            if o["height"] is None:
+                ctx.fail(p + ".height", "required field is missing (expected a number: the prism's height)", item)
+            shape.update(_polygon(item, p, ctx), height_m=o["height"])
         else:
             mesh = resolve_asset(o["mesh"], base_dir)
             if mesh is None:
                 looked = ", ".join(str(c) for c in asset_candidates(o["mesh"], base_dir))
                 ctx.fail(p + ".mesh", f"expected an existing mesh file, {o['mesh']!r} not found (looked at: {looked})",
                          item, "mesh")
-        out.append(ObstacleSpec(name=o["name"], x_m=o["x"], y_m=o["y"], yaw_rad=math.radians(o["yaw_deg"]), box=box,
-                                z_min_m=o["z_min"], mesh=mesh, scale=o["scale"]))
+            shape["mesh"] = mesh
+        out.append(ObstacleSpec(name=o["name"], x_m=o["x"], y_m=o["y"], yaw_rad=math.radians(o["yaw_deg"]),
+                                z_min_m=o["z_min"], scale=o["scale"], **shape))
     return tuple(out)
 
+
+def _ring(raw: Any, path: str, ctx: Ctx, parent: Any, key: Any) -> tuple[tuple[float, float], ...]:
+    if not isinstance(raw, list) or len(raw) < 3:
+        got = f"a list of {len(raw)}" if isinstance(raw, list) else show(raw)
+        ctx.fail(path, f"expected a list of at least 3 points [x, y], got {got}", parent, key)
+    pts = tuple(number_list(v, join(path, j), 2, ctx, raw, j, None) for j, v in enumerate(raw))
+    if len(pts) > 3 and pts[0] == pts[-1]:  # a closed ring as shapely writes it: drop the repeated point
+        pts = pts[:-1]
+    return pts
+
+
+def _polygon(item: Any, p: str, ctx: Ctx) -> dict[str, Any]:
+    """The polygon and its holes, checked: a simple polygon of positive area (edges do not cross), holes
+    inside it."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    outer = _ring(item["polygon"], p + ".polygon", ctx, item, "polygon")
+    holes_raw = item.get("holes") or []
+    if not isinstance(holes_raw, list):
+        ctx.fail(p + ".holes", f"expected a list of rings [[x, y], ...], got {show(holes_raw)}", item, "holes")
+    holes = tuple(_ring(h, f"{p}.holes[{j}]", ctx, holes_raw, j) for j, h in enumerate(holes_raw))
+    shell = Polygon(outer)
+    if not shell.is_valid or shell.area <= 1e-12:
+        why = shapely.is_valid_reason(shell) if not shell.is_valid else "zero area"
+        ctx.fail(p + ".polygon", f"expected a simple polygon of positive area (edges that do not cross), got "
+                 f"{len(outer)} points with {why}", item, "polygon")
+    poly = Polygon(outer, holes)
+    if holes and (not poly.is_valid or poly.area <= 1e-12):
+        ctx.fail(p + ".holes", f"expected holes inside the polygon that neither cross it nor each other "
+                 f"({shapely.is_valid_reason(poly)})", item, "holes")
+    return {"polygon": outer, "holes": holes}
 
 
 def _sensors(raw: Any, ctx: Ctx, root: Any, robot: RobotSpec) -> tuple[SensorSpec, ...]:

@@ -83,6 +83,10 @@ OBSTACLE = {
     "z_min": F("number", 0.0, non_negative),
     "mesh": F("str", None),
     "scale": F("number", 1.0, positive),
+    "height": F("number", None, positive),
 }
+#: the keys whose value is a list (checked by the obstacle parser, not by the table): each kind's shape
+OBSTACLE_SHAPES = {"box": "[sx, sy, sz]", "cylinder": "[radius, height]", "polygon": "[[x, y], ...]",
+                   "holes": "[[[x, y], ...], ...]"}
 TOP_ORDER = ("name", "description", "expect", "robot", "sensors", "controller", "sim", "obstacles")
 TOP_KEYS = set(TOP_ORDER)
