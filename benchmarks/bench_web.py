@@ -1,7 +1,7 @@
 """Benchmark of the web playground (not a test): real-time factor and panel update rate with one headless
 Chromium tab connected and every panel on.
 
-    python benchmarks/bench_web.py [--seconds 30] [--speed 1] [--scene scenes/paper_situation_c.yaml]
+    python benchmarks/bench_web.py [--seconds 30] [--speed 1] [--scene paper_situation_c.yaml]
 
 Prints: simulated time / wall time over the window (target >= 0.95 at x1), the rates at which the server
 sent panel and 3-D updates, and the rate at which each uPlot chart in the browser actually received new
@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from playwright.sync_api import sync_playwright  # noqa: E402
 
-from playground.scene import SCENES_DIR  # noqa: E402
+from playground.resources import default_scene_path  # noqa: E402
 from playground.web.app import App, free_port  # noqa: E402
 
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
@@ -52,7 +52,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--speed", type=float, default=1.0)
-    ap.add_argument("--scene", default=str(SCENES_DIR / "paper_situation_c.yaml"))
+    ap.add_argument("--scene", default=str(default_scene_path()))
     ap.add_argument("--scene-hz", type=float, default=None,
                     help="3-D update rate (the page's '3-D updates'; default: the app's default)")
     a = ap.parse_args()
@@ -76,7 +76,7 @@ def main() -> int:
             page.evaluate(COUNTER_JS, [uuids])
             app.reset()
             app.set_speed(a.speed)
-            pushes0, panel0, scene0 = app.pushes, app.panel_pushes, app.scene_pushes
+            panel0, scene0 = app.panel_pushes, app.scene_pushes
             sim0 = app.play_sim_s
             t0 = time.perf_counter()
             app.play()
@@ -90,7 +90,6 @@ def main() -> int:
             counts = page.evaluate("() => window.__benchCounts")
             frames, frames_ms = page.evaluate(FRAMES_JS)
             browser.close()
-        pushes = app.pushes - pushes0
         panel_pushes, scene_pushes = app.panel_pushes - panel0, app.scene_pushes - scene0
         per_s = [(s1 - s0) / (w1 - w0) for (w0, s0), (w1, s1) in zip([(0.0, 0.0)] + samples[:-1], samples)]
         print(f"scene: {app.sim.scene.name}, speed x{a.speed:g}, window {wall:.1f} s wall "

@@ -16,6 +16,7 @@ sys.path.insert(0, str(ROOT))
 
 from playwright.sync_api import sync_playwright  # noqa: E402
 
+from playground.resources import bundled_scenes_dir  # noqa: E402
 from playground.web.app import App, free_port  # noqa: E402
 
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
@@ -24,7 +25,7 @@ ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--d
 
 def main() -> int:
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "docs" / "playground.png"
-    app = App(ROOT / "scenes" / "paper_situation_c.yaml", port=free_port(), start=False)
+    app = App(bundled_scenes_dir() / "paper_situation_c.yaml", port=free_port(), start=False)
     try:
         while app.sim.t_s < 9.0:
             app.step_once()

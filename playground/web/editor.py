@@ -1,11 +1,12 @@
-"""The scene editor in the page (issue 4): select, drag and turn obstacles, the start and the goal; edit
-fields; add, duplicate, delete; undo/redo; save, save as, download, upload.
+"""The scene editor in the page (README.md, "Editing scenes in the page"): select, drag and turn obstacles,
+the start and the goal; edit fields; add, duplicate, delete; undo/redo; save, save as, download, upload.
 
 :class:`Editor` puts an "Edit" folder in a viser server's GUI and editing handles in its 3-D scene. It edits a
 :class:`playground.editing.SceneDocument` (the core validates and writes the file) and, after every committed
-change, calls ``on_scene_changed(scene)`` so the app can apply it (``sim.set_scene(scene)``). A refused edit
-leaves everything as it was and shows the reason in the page. Every tab shares the one server-wide GUI and
-scene, so every tab sees each change.
+change, calls ``on_scene_changed(scene)`` if given, so a simulation can follow (``sim.set_scene(scene)``; the
+playground's session listens to the document itself and passes none). A refused edit leaves everything as it
+was and shows the reason in the page. Every tab shares the one server-wide GUI and scene, so every tab sees
+each change.
 """
 
 from __future__ import annotations

@@ -22,7 +22,7 @@ from ..robot import RobotModel
 from ..sim import Simulator
 from ..world import BoxSolid, MeshSolid
 from .panels import GOAL_RGB, H_RGB, MIX_RGB, sensor_rgb
-from .state import Snapshot
+from .snapshot import Snapshot
 
 TOP_Z = 1.32  # height of the velocity arrow and the rotation marker (just above the 1.2 m body)
 RAY_STRIDE = 12  # draw every n-th beam as a ray (6 degrees apart at 0.5-degree beams)

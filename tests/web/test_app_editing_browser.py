@@ -1,6 +1,7 @@
-"""Editing inside the playground itself (issue 4 wired into issue 3's page), in Debian's Chromium: drag an
-obstacle of the running scene with the mouse, the simulation's world follows, Save writes the new position
-into the scene file with its comments. No skip: without Chromium or Playwright this fails."""
+"""Editing inside the playground itself (README.md, "Editing scenes in the page", wired into "The playground
+in the browser"), in Debian's Chromium: drag an obstacle of the running scene with the mouse, the simulation's
+world follows, Save writes the new position into the scene file with its comments. No skip: without Chromium
+or Playwright this fails."""
 
 from __future__ import annotations
 

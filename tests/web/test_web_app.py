@@ -11,7 +11,7 @@ import pytest
 
 from playground.resources import bundled_scenes_dir
 from playground.scene import SceneError
-from playground.web import panels as P
+from playground.web import panels
 from playground.web.app import App, free_port
 
 
@@ -146,10 +146,10 @@ def test_bad_parameter_is_refused_with_the_field(app):
 
 
 def test_status_text_names_the_outcome():
-    s = P.status_markdown("collided", 12.3, -0.01, -0.01, "baggage", "obstacle_2", False, 1.0)
+    s = panels.status_markdown("collided", 12.3, -0.01, -0.01, "baggage", "obstacle_2", False, 1.0)
     assert "COLLIDED" in s and "obstacle_2" in s and "baggage" in s and "12.30" in s
-    assert "Reached" in P.status_markdown("reached", 34.25, 0.3, 0.14, "body", "wall_left", False, 1.0)
-    assert "Timed out" in P.status_markdown("timeout", 90, 0.3, 0.14, None, None, False, 1.0)
+    assert "Reached" in panels.status_markdown("reached", 34.25, 0.3, 0.14, "body", "wall_left", False, 1.0)
+    assert "Timed out" in panels.status_markdown("timeout", 90, 0.3, 0.14, None, None, False, 1.0)
 
 
 def test_background_thread_runs_episode_to_the_end_and_stops_cleanly():

@@ -1,0 +1,291 @@
+"""The simulation session behind the page, without viser: one scene document, one Simulator, one lock, one
+stepping thread.
+
+:class:`Session` runs the episode of one scene file. The file is open as a
+:class:`~playground.editing.SceneDocument`, the one source of the scene: a slider (:meth:`Session.set_param`,
+by the table in :mod:`playground.web.params`), an obstacle folder (:meth:`Session.set_obstacle`) and the
+scene editor all edit the document, which validates each edit, and every committed edit comes back as one
+``Simulator.set_scene`` (the core decides what is a geometry change, with its caches rebuilt, and what is a
+parameter change, applied at once). Every action takes the lock; one background thread steps the simulator
+at real time (dt × speed), and a consumer (the viser app) gets an immutable :class:`Snapshot` at a bounded
+rate through ``on_snapshot``.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+import traceback
+from collections import deque
+from collections.abc import Callable
+from pathlib import Path
+
+from ..editing import SceneDocument
+from ..resources import default_scene_path
+from ..scene import load_scene
+from ..sim import Simulator, StepRecord
+from ..specs import Scene, SceneError
+from .params import PARAMS
+from .snapshot import EpisodeHistory, Snapshot
+
+
+def open_document(path: str | Path | None) -> SceneDocument:
+    """The scene file the session runs, open for editing (the playground edits files: no file, no session)."""
+    if path is None or not Path(path).is_file():
+        raise ValueError("the playground edits scene files: start it on a scene file")
+    return SceneDocument.open(path)
+
+
+class Session:
+    """The simulation behind the web page; thread-safe; no viser in here."""
+
+    PUSH_HZ = 15.0
+    MAX_STEPS_PER_TICK = 200
+
+    def __init__(self, scene_path: str | Path | None = None, scene: Scene | None = None):
+        if scene is None:
+            if scene_path is None:
+                scene_path = default_scene_path()
+            scene = load_scene(scene_path)
+        self.scene_path = Path(scene_path) if scene_path is not None else scene.source
+        self.lock = threading.RLock()
+        self.document = self._open(self.scene_path)
+        self.sim = Simulator(scene)
+        self.playing = False
+        self.speed = 1.0
+        self.version = 0
+        self.scene_version = 0
+        self.geometry_version = 0
+        self.on_snapshot: Callable[[Snapshot], bool | None] | None = None
+        self.last_error: str | None = None
+        # statistics for the benchmark
+        self.steps_taken = 0
+        self.play_sim_s = 0.0  # simulated time while playing
+        self.pushes = 0
+        self.push_times: deque[float] = deque(maxlen=2000)
+        self._thread: threading.Thread | None = None
+        self._stop = threading.Event()
+        self._debt = 0.0
+        self._last_tick: float | None = None
+        self.history = EpisodeHistory(self.sim)
+        self._refresh_preview()
+
+    # ------------------------------------------------------------------ the document
+    def _open(self, path: str | Path | None) -> SceneDocument:
+        document = open_document(path)
+        document.on_change.append(self._document_changed)
+        return document
+
+    def _document_changed(self, document: SceneDocument, what: str) -> None:
+        """Every committed edit of the document reaches the running episode; an uploaded scene (``load``)
+        also restarts it from its own start pose."""
+        if what == "save":
+            return
+        self.apply_scene(document.scene)
+        if what == "load":
+            self.reset()
+
+    # ------------------------------------------------------------------ state helpers (lock held)
+    def _refresh_preview(self) -> None:
+        self.history.preview(self.sim)
+        self.version += 1
+
+    def _take(self, rec: StepRecord) -> None:
+        self.history.take(rec)
+        self.steps_taken += 1
+        self.version += 1
+
+    def _apply(self, scene: Scene) -> None:
+        old = self.sim.scene
+        geometry = (scene.obstacles != old.obstacles or scene.robot.arms != old.robot.arms
+                    or scene.robot.baggage != old.robot.baggage or scene.controller.model != old.controller.model)
+        self.sim.set_scene(scene)
+        if geometry:
+            self.geometry_version += 1
+        self.history.note_clearance(self.sim.clearance_m)
+        if not self.playing:
+            self._refresh_preview()
+        self.version += 1
+
+    # ------------------------------------------------------------------ the GUI's actions
+    def play(self) -> None:
+        with self.lock:
+            if self.sim.done:
+                return
+            self.playing = True
+            self._debt = 0.0
+            self._last_tick = None  # the next tick starts the clock
+            self.version += 1
+
+    def pause(self) -> None:
+        with self.lock:
+            self.playing = False
+            self.version += 1
+
+    def toggle(self) -> None:
+        with self.lock:
+            self.pause() if self.playing else self.play()
+
+    def step_once(self) -> StepRecord | None:
+        """One simulation step (pauses first); None when the episode has ended."""
+        with self.lock:
+            self.playing = False
+            if self.sim.done:
+                self.version += 1
+                return None
+            rec = self.sim.step()
+            self._take(rec)
+            return rec
+
+    def reset(self) -> None:
+        """Restart the episode at the start pose (parameters as they are now)."""
+        with self.lock:
+            self.playing = False
+            self.sim.reset()
+            self.history.restart(self.sim)
+            self._refresh_preview()
+
+    def set_speed(self, speed: float) -> None:
+        if not (0 < float(speed) <= 64):
+            raise ValueError(f"speed must be in (0, 64], got {speed!r}")
+        with self.lock:
+            self.speed = float(speed)
+            self.version += 1
+
+    def set_param(self, name: str, value) -> None:
+        """One GUI parameter (:data:`playground.web.params.PARAMS`), in the file's units: an edit of the
+        document (validated, undoable, saved with the scene) that applies at once to the running episode."""
+        param = PARAMS.get(name)
+        if param is None:
+            raise SceneError(self.sim.scene.source, name, f"unknown parameter (known: {', '.join(PARAMS)})")
+        self.document.set_field(param.path, value)
+
+    def set_obstacle(self, name: str, *, height: float | None = None, size_x: float | None = None,
+                     size_y: float | None = None, scale: float | None = None) -> None:
+        """One obstacle's box height or size (or a mesh's scale), the rest of it kept: an edit of the
+        document like :meth:`set_param`."""
+        o = next((o for o in self.sim.scene.obstacles if o.name == name), None)
+        if o is None:
+            raise SceneError(self.sim.scene.source, f"obstacles.{name}", "no obstacle of that name")
+        if o.box is not None:
+            sx, sy, sz = o.box
+            box = (size_x if size_x is not None else sx, size_y if size_y is not None else sy,
+                   height if height is not None else sz)
+            self.document.set_obstacle(name, box=[round(float(v), 4) for v in box])
+        else:
+            self.document.set_obstacle(name, scale=round(float(scale if scale is not None else o.scale), 4))
+
+    def apply_scene(self, scene: Scene) -> None:
+        """Apply an edited scene at once to the running episode; the robot keeps its pose
+        (``Simulator.set_scene``); ``reset()`` restarts."""
+        with self.lock:
+            self._apply(scene)
+
+    def load_scene(self, path: str | Path) -> Scene:
+        """Open another scene file and start its episode (paused)."""
+        scene = load_scene(path)
+        with self.lock:
+            self.playing = False
+            document = self._open(path)
+            self.document.on_change.remove(self._document_changed)  # the old file's edits no longer apply
+            self.document = document
+            self.scene_path = Path(path)
+            self.sim = Simulator(scene)
+            self.scene_version += 1
+            self.geometry_version += 1
+            self.history.restart(self.sim)
+            self._refresh_preview()
+            return scene
+
+    # ------------------------------------------------------------------ views
+    def snapshot(self) -> Snapshot:
+        with self.lock:
+            return self.history.snapshot(self.sim, version=self.version, scene_version=self.scene_version,
+                                         geometry_version=self.geometry_version, playing=self.playing,
+                                         speed=self.speed)
+
+    # ------------------------------------------------------------------ the stepping thread
+    def tick(self, now: float | None = None) -> int:
+        """Advance the simulation by the wall time since the last tick × speed; the number of steps."""
+        now = time.perf_counter() if now is None else now
+        n = 0
+        with self.lock:
+            last = now if self._last_tick is None else self._last_tick
+            self._last_tick = now
+            if not self.playing:
+                return 0
+            dt = self.sim.scene.sim.dt
+            self._debt += (now - last) * self.speed
+            while self._debt >= dt - 1e-12 and not self.sim.done and n < self.MAX_STEPS_PER_TICK:
+                self._take(self.sim.step())
+                self._debt -= dt
+                self.play_sim_s += dt
+                n += 1
+            if n == self.MAX_STEPS_PER_TICK:  # too slow for this speed: drop the backlog, do not spiral
+                self._debt = min(self._debt, dt)
+            if self.sim.done:
+                self.playing = False
+                self.version += 1
+        return n
+
+    def start(self) -> None:
+        if self._thread is not None and self._thread.is_alive():
+            return
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, name="playground-stepper", daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=5.0)
+        self._thread = None
+
+    def until_next_step(self, min_interval: float = 0.0) -> float | None:
+        """Wall seconds until the step that ends the next ``min_interval`` of wall time is due: the next step,
+        or, when steps come faster than that, the k-th next one (None when not playing)."""
+        with self.lock:
+            if not self.playing or self.sim.done:
+                return None
+            interval = self.sim.scene.sim.dt / self.speed  # wall seconds between steps
+            k = max(1, math.ceil(min_interval / interval - 1e-9))
+            last = self._last_tick
+            since = 0.0 if last is None else time.perf_counter() - last
+            return max(0.0, (k * self.sim.scene.sim.dt - self._debt) / self.speed - since)
+
+    def _run(self) -> None:
+        # A tick at least every 1/PUSH_HZ s (GUI edits while paused), and one just when each simulation step
+        # is due: at x1 the page then gets one update per step, evenly spaced (ticks at a fixed rate that
+        # step at another would send them unevenly, two in quick succession and then a gap).
+        period = 1.0 / self.PUSH_HZ
+        pushed = -1
+        next_t = time.perf_counter()
+        while not self._stop.is_set():
+            self.tick()
+            snap = None
+            with self.lock:
+                if self.version != pushed:
+                    snap = self.snapshot()
+            if snap is not None and self.on_snapshot is not None:
+                try:
+                    done = self.on_snapshot(snap)  # False: the consumer wants this version again next tick
+                    self.pushes += 1
+                    self.push_times.append(time.perf_counter())
+                except Exception as e:  # noqa: BLE001 - the UI must never kill the simulation
+                    self.last_error = f"{type(e).__name__}: {e}"
+                    traceback.print_exc()
+                    done = True
+                if done is not False:
+                    pushed = snap.version
+            next_t += period
+            now = time.perf_counter()
+            delay = next_t - now
+            if delay < 0:
+                next_t = now
+                delay = 0.0
+            step_in = self.until_next_step(period)
+            if step_in is not None and step_in + 5e-4 < delay:
+                delay = step_in + 5e-4
+                next_t = now + delay
+            self._stop.wait(delay)
