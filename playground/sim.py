@@ -13,8 +13,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .angles import wrap, wrap_angle
+from .angles import wrap_angle
 from .controller import Controller, ControlRecord
+from .metrics import episode_metrics
 from .robot import RobotModel
 from .sensors import Lrf, LrfArray, Scan
 from .specs import Scene
@@ -34,6 +35,7 @@ class StepRecord:
     nearest_part: str | None
     nearest_obstacle: str | None
     status: str  # running | reached | collided | timeout
+    goal_index: int = 0  # which of robot.goals the robot was heading for (waypoints first, then the goal)
 
     @property
     def goal_bearing_rad(self) -> float:
@@ -113,14 +115,20 @@ class Simulator:
         self.rng = np.random.default_rng(sc.sim.seed)
         self.controller.reset()
         self.status = "running"
+        self.goal_index = 0  # into scene.robot.goals: the waypoints, then the goal
         self._update_ground_truth()
+
+    @property
+    def goal(self) -> tuple[float, float]:
+        """The goal the robot heads for now: the next waypoint, or at last ``robot.goal``."""
+        return self.scene.robot.goals[self.goal_index]
 
     @property
     def done(self) -> bool:
         return self.status != "running"
 
     def goal_in_robot_frame(self, pose: tuple[float, float, float]) -> tuple[float, float]:
-        gx, gy = self.scene.robot.goal
+        gx, gy = self.goal
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         dx, dy = gx - x, gy - y
@@ -143,15 +151,20 @@ class Simulator:
         self.steps += 1
         self.t_s = self.steps * sc.sim.dt
         self.clearance_m, self.nearest_part, self.nearest_obstacle = self.world.clearance(self.robot, new_pose)
-        gx, gy = sc.robot.goal
+        heading_for = self.goal_index
+        gx, gy = self.goal
+        last = self.goal_index == len(sc.robot.waypoints)
+        to_goal = math.hypot(gx - new_pose[0], gy - new_pose[1])
         if self.clearance_m <= 0.0:
             self.status = "collided"
-        elif math.hypot(gx - new_pose[0], gy - new_pose[1]) <= sc.sim.goal_tolerance:
+        elif last and to_goal <= sc.sim.goal_tolerance:
             self.status = "reached"
         elif self.t_s >= sc.sim.max_time - 1e-9:
             self.status = "timeout"
+        if not last and to_goal <= sc.sim.waypoint_tolerance:
+            self.goal_index += 1  # a waypoint passed: head for the next goal from the next step on
         return StepRecord(self.steps - 1, (self.steps - 1) * sc.sim.dt, pose, scans, rec, ctrl_s, new_pose,
-                          self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status)
+                          self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status, heading_for)
 
     def run(self, keep_records: bool = False) -> Episode:
         """Run the episode to its end; the metrics are computed from the step records."""
@@ -221,36 +234,14 @@ class Episode:
             rows.append((t, *pose, 0.0, 0.0, 0.0, self._clearances[-1], 0))
         return rows
 
-    # ---- metrics (SPEC §8)
+    # ---- metrics (docs/method.md §10; the table and the computation: playground/metrics.py)
     def metrics(self) -> dict:
-        traj = self.trajectory
-        xy = traj[:, 1:3]
-        yaw = traj[:, 3]
-        dyaw = np.abs(wrap(np.diff(yaw)))
-        clear = np.array(self._clearances)
-        ctrl = np.array(self.controller_s) * 1e3 if self.controller_s else np.zeros(1)
-        d_s = self.scene.controller.d_s
-        steps = len(self.rows)
-        return {
-            "scene": self.scene.name,
-            "status": self.status,
-            "reached": self.status == "reached",
-            "collided": self.status == "collided",
-            "collided_with": self.collided_with,
-            "time_s": round(float(traj[-1, 0]), 6),
-            "path_length_m": float(np.sum(np.hypot(*np.diff(xy, axis=0).T))) if len(xy) > 1 else 0.0,
-            "min_clearance_m": float(clear.min()),
-            "time_within_d_s": float(np.mean(clear[1:] < d_s)) if steps else 0.0,
-            "total_abs_dyaw_deg": float(np.degrees(dyaw.sum())),
-            "max_abs_yaw_deg": float(np.degrees(np.max(np.abs(yaw)))),
-            "max_goal_bearing_err_deg": float(np.degrees(max(self.goal_bearing_err))) if steps else 0.0,
-            "turn_limited_steps": self.turn_limited_steps,
-            "steps": steps,
-            "wall_time_s": self.wall_time_s,
-            "controller_ms_median": float(np.median(ctrl)),
-            "controller_ms_mean": float(np.mean(ctrl)),
-            "controller_ms_max": float(np.max(ctrl)),
-        }
+        """Every metric of :data:`playground.metrics.METRICS`, in its order."""
+        return episode_metrics(
+            scene_name=self.scene.name, status=self.status, collided_with=self.collided_with,
+            trajectory=self.trajectory, clearances=self._clearances, controller_s=self.controller_s,
+            goal_bearing_err_rad=self.goal_bearing_err, turn_limited_steps=self.turn_limited_steps,
+            steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s)
 
 
 def run_scene(scene: Scene, keep_records: bool = False) -> Episode:

@@ -98,6 +98,13 @@ class RobotSpec:
     baggage: Baggage | None = None
     circles: tuple[Circle, ...] | None = None
     limits: Limits = Limits()
+    #: goals reached in turn before ``goal`` (a route through a map as one episode)
+    waypoints: tuple[tuple[float, float], ...] = ()
+
+    @property
+    def goals(self) -> tuple[tuple[float, float], ...]:
+        """Every goal in the order the robot is to reach them: the waypoints, then ``goal``."""
+        return (*self.waypoints, self.goal)
 
 
 @dataclass(frozen=True)
@@ -134,6 +141,7 @@ class SimParams:
     dt: float = 0.05
     max_time: float = 90.0
     goal_tolerance: float = 0.1
+    waypoint_tolerance: float = 0.3
     seed: int = 0
 
 

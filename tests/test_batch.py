@@ -12,17 +12,10 @@ from pathlib import Path
 
 import pytest
 
-from playground.batch import generate as gen
-from playground.batch.sweep import (
-    COLUMNS,
-    METRIC_COLUMNS,
-    TIMING_COLUMNS,
-    ResultsFile,
-    make_jobs,
-    parse_grid,
-    read_rows,
-    sweep,
-)
+from playground.batch import families
+from playground.batch.jobs import make_jobs, parse_grid
+from playground.batch.results import COLUMNS, METRIC_COLUMNS, TIMING_COLUMNS, ResultsFile, read_rows
+from playground.batch.sweep import sweep
 from playground.scene import SceneError, load_scene
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -178,7 +171,8 @@ def test_ctrl_c_on_the_command_line_keeps_rows_and_resumes(tiny: Path, tmp_path:
 
 def test_an_error_in_a_worker_reaches_the_caller_whole_and_keeps_the_rows(tiny: Path, tmp_path: Path,
                                                                         monkeypatch: pytest.MonkeyPatch) -> None:
-    """The workers are forked, so a patched run_job runs in them: the third job fails there."""
+    """The workers are forked, so a patched run_job (the function sweep() hands to its runner) runs in them:
+    the third job fails there."""
     import playground.batch.sweep as sw
     real = sw.run_job
 
@@ -237,12 +231,12 @@ def test_sweep_errors_name_the_file_and_field(tiny: Path, tmp_path: Path) -> Non
 
 
 def test_generator_is_deterministic_per_seed_and_every_scene_validates(tmp_path: Path) -> None:
-    a = [(n, d.text()) for n, d in gen.generate(11, 27)]
-    b = [(n, d.text()) for n, d in gen.generate(11, 27)]
-    c = [(n, d.text()) for n, d in gen.generate(12, 27)]
+    a = [(n, d.text()) for n, d in families.generate(11, 27)]
+    b = [(n, d.text()) for n, d in families.generate(11, 27)]
+    c = [(n, d.text()) for n, d in families.generate(12, 27)]
     assert a == b
     assert [t for _, t in a] != [t for _, t in c]
-    assert {n.split("_", 3)[-1][:-5] for n, _ in a} == set(gen.FAMILIES)
+    assert {n.split("_", 3)[-1][:-5] for n, _ in a} == set(families.FAMILIES)
     r = subprocess.run([sys.executable, "-m", "playground", "generate", "--seed", "11", "--count", "27", "--out",
                         str(tmp_path / "g")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr

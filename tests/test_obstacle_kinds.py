@@ -149,3 +149,24 @@ def test_large_footprints_are_cut_into_tiles_that_give_the_same_clearance():
     for x, y in rng.uniform(-25, 25, (40, 2)):
         p = shapely.Point(x, y).buffer(0.3)
         assert min(g.distance(p) for g in pieces) == pytest.approx(ring.distance(p), abs=1e-9)
+
+
+def test_waypoints_are_reached_in_turn_before_the_goal():
+    from playground import Simulator
+
+    text = HEAD.replace("goal: {x: 8, y: 0}}", "goal: {x: 0, y: 0}, waypoints: [{x: 3, y: 0}, {x: 3, y: 2}]}")
+    text = text.replace("start: {x: 0, y: 0}", "start: {x: 0, y: 0.01}") + "  - {name: far, box: [1, 1, 1], x: 9, y: 9}\n"
+    s = loads_scene(text, "w.yaml")
+    assert s.robot.goals == ((3.0, 0.0), (3.0, 2.0), (0.0, 0.0))
+    sim = Simulator(s)
+    seen = []
+    while not sim.done:
+        rec = sim.step()
+        if not seen or seen[-1] != rec.goal_index:
+            seen.append(rec.goal_index)
+            assert rec.goal_index == 0 or math.dist(rec.pose[:2], s.robot.goals[rec.goal_index - 1]) <= 0.3 + 0.05
+    assert seen == [0, 1, 2] and sim.status == "reached"
+    assert math.dist(sim.pose[:2], (0.0, 0.0)) <= 0.1
+    with pytest.raises(SceneError) as e:
+        loads_scene(text.replace("{x: 3, y: 2}", "{x: 9, y: 9}"), "w.yaml")
+    assert e.value.field_path == "robot.waypoints[1]" and "inside obstacle 'far'" in e.value.message

@@ -308,7 +308,7 @@ def _schema_sections():
     from playground.scene import schema as S
     from playground.scene.fields import Field
 
-    return {"robot.start": S.POSE, "robot.goal": S.GOAL, "robot.body": S.BODY, "robot.arms": S.ARMS,
+    return {"robot.start": S.POSE, "robot.goal": S.GOAL, "robot.waypoints[i]": S.GOAL, "robot.body": S.BODY, "robot.arms": S.ARMS,
             "robot.baggage": S.BAGGAGE, "robot.circles[i]": S.CIRCLE, "robot.limits": S.LIMITS,
             "sensors[i]": S.SENSOR, "controller": S.CONTROLLER, "sim": S.SIM,
             "obstacles[i]": {**S.OBSTACLE, **{k: Field("number", None) for k in S.OBSTACLE_SHAPES}}}

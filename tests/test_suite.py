@@ -1,10 +1,14 @@
-"""The scenario suite: every scene in scenes/suite/ ends as its ``expect:`` says, under its own settings."""
+"""The scenario suite: the files are what ``write_suite()`` writes, and every scene in scenes/suite/ ends as its
+``expect:`` says, under its own settings."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from playground.batch.sweep import make_jobs, read_rows, sweep
+from playground.batch.jobs import make_jobs
+from playground.batch.results import read_rows
+from playground.batch.suite import SUITE_DIR, write_suite
+from playground.batch.sweep import sweep
 from playground.resources import bundled_scenes_dir
 from playground.scene import load_scene
 
@@ -20,6 +24,14 @@ def test_suite_has_twenty_scenes_with_expectations() -> None:
     # every kind of outcome is in the suite, and so are overhangs (boxes that do not reach the floor)
     assert {s.expect for s in scenes} == {"reached", "not_reached", "collided"}
     assert any(o.z_min_m > 0 for s in scenes for o in s.obstacles)
+
+
+def test_the_committed_suite_is_what_write_suite_writes(tmp_path: Path) -> None:
+    written = write_suite(tmp_path)
+    assert SUITE_DIR == SUITE
+    assert sorted(p.name for p in written) == sorted(p.name for p in SUITE.glob("*.yaml"))
+    stale = [p.name for p in written if p.read_text(encoding="utf-8") != (SUITE / p.name).read_text(encoding="utf-8")]
+    assert not stale, f"regenerate the suite with playground.batch.suite.write_suite(): {stale} differ"
 
 
 def test_every_suite_scene_ends_as_expected(tmp_path: Path) -> None:

@@ -7,16 +7,19 @@ robot's own part footprints (``RobotModel.posed_parts``), nothing is recomputed 
 from __future__ import annotations
 
 import argparse
+import io
 import math
-import os
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..fileio import atomic_write
 from ..resources import bundled_scenes_dir
 from ..scene import Scene, load_scene
+from .results import read_rows
+from .summary import group_value, sort_key
 
 PAPER = {k: bundled_scenes_dir() / f"paper_situation_{k.lower()}.yaml" for k in "ABCD"}
 PART_COLOURS = {"body": "#1f3b73", "arm_left": "#3c7dd9", "arm_right": "#3c7dd9", "baggage": "#e07b00"}
@@ -34,10 +37,11 @@ def _mpl():
 
 
 def _save(fig, path: Path) -> Path:
+    """Render ``fig`` as PNG and write it whole (:func:`playground.fileio.atomic_write`)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=130, bbox_inches="tight")
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.png")
-    fig.savefig(tmp, dpi=130, bbox_inches="tight")
-    tmp.replace(path)
+    atomic_write(path, buf.getvalue())
     return path
 
 
@@ -52,10 +56,10 @@ def run_episode(scene: Scene):
 def _obstacle_footprints(sim) -> list[tuple[str, Any, float, float]]:
     """(name, footprint, z_min, z_max) for every obstacle, from the world's own solids."""
     out = []
-    for s in sim.world.solids:
-        g = s.slab_footprint(s.z_min_m, s.z_max_m)
-        if g is not None and not g.is_empty:
-            out.append((s.name, g, s.z_min_m, s.z_max_m))
+    for solid in sim.world.solids:
+        footprint = solid.slab_footprint(solid.z_min_m, solid.z_max_m)
+        if footprint is not None and not footprint.is_empty:
+            out.append((solid.name, footprint, solid.z_min_m, solid.z_max_m))
     return out
 
 
@@ -78,14 +82,14 @@ def _outline(ax, geom, **kw) -> None:
 def draw_top_view(ax, sim, ep, norm, cmap, every_s: float = 2.0, title: str | None = None) -> None:
     """Obstacles coloured by their height (overhangs hatched, with their z-range), the trajectory, and the
     robot's parts at intervals."""
-    for name, g, z0, z1 in _obstacle_footprints(sim):
+    for name, footprint, z0, z1 in _obstacle_footprints(sim):
         colour = cmap(norm(z1))
-        _fill(ax, g, facecolor=colour, edgecolor="0.25", linewidth=0.6, hatch="///" if z0 > 0 else None,
+        _fill(ax, footprint, facecolor=colour, edgecolor="0.25", linewidth=0.6, hatch="///" if z0 > 0 else None,
               alpha=0.9, zorder=1)
         if not name.startswith("wall") and not name.startswith("leg"):
-            c = g.centroid
+            centre = footprint.centroid
             label = f"{z1:.2f} m" if z0 <= 0 else f"{z0:.2f}-{z1:.2f} m"
-            ax.annotate(label, (c.x, c.y), ha="center", va="center", fontsize=7, zorder=5,
+            ax.annotate(label, (centre.x, centre.y), ha="center", va="center", fontsize=7, zorder=5,
                         bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.75))
     traj = ep.trajectory
     dt = sim.scene.sim.dt
@@ -104,9 +108,9 @@ def draw_top_view(ax, sim, ep, norm, cmap, every_s: float = 2.0, title: str | No
         x, y, yaw = pose
         ax.plot([x, x + 0.25 * math.cos(yaw)], [y, y + 0.25 * math.sin(yaw)], color="k", linewidth=0.8, zorder=4)
     ax.plot(traj[:, 1], traj[:, 2], color="#c0392b", linewidth=1.4, zorder=4, label="trajectory")
-    st = sim.scene.robot.start
+    start = sim.scene.robot.start
     gx, gy = sim.scene.robot.goal
-    ax.plot([st.x_m], [st.y_m], "o", color="#2e7d32", markersize=5, zorder=6)
+    ax.plot([start.x_m], [start.y_m], "o", color="#2e7d32", markersize=5, zorder=6)
     ax.plot([gx], [gy], "*", color="#2e7d32", markersize=12, zorder=6)
     ax.set_aspect("equal")
     ax.grid(True, linewidth=0.3, alpha=0.5)
@@ -162,9 +166,9 @@ def top_views(paths: list[Path], out_dir: Path, every_s: float = 2.0, name: str 
     for sim, _ in runs:
         x0, y0, x1, y1 = sim.world.bounds
         spans.append((x1 - x0, y1 - y0))
-    w = max(sx for sx, _ in spans)
-    fig, axes = plt.subplots(len(runs), 1, figsize=(min(14, 1.0 * w + 2), sum(min(4, 0.9 * sy + 0.8) for _, sy in spans)),
-                             squeeze=False, layout="constrained")
+    widest = max(sx for sx, _ in spans)
+    figsize = (min(14, 1.0 * widest + 2), sum(min(4, 0.9 * sy + 0.8) for _, sy in spans))
+    fig, axes = plt.subplots(len(runs), 1, figsize=figsize, squeeze=False, layout="constrained")
     for ax, (sim, ep) in zip(axes[:, 0], runs):
         sc = sim.scene
         draw_top_view(ax, sim, ep, norm, cmap, every_s,
@@ -188,33 +192,33 @@ def fig7(out_dir: Path, scenes: dict[str, Path] | None = None) -> Path:
     colours = {"B": "#c0392b", "C": "#1f77b4", "D": "#2ca02c"}
     styles = {"B": dict(linewidth=3.2, alpha=0.75, zorder=2), "C": dict(linewidth=1.5, linestyle="--", zorder=3),
               "D": dict(linewidth=1.5, zorder=3)}
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.2))
+    fig, (by_time, by_x) = plt.subplots(2, 1, figsize=(9, 6.2))
     obstacles = None
     for k, p in scenes.items():
         sim, ep = run_episode(load_scene(p))
         traj = ep.trajectory
         yaw = np.degrees(np.unwrap(traj[:, 3]))
         label = f"{k}: {sim.scene.controller.model}, {sim.scene.name}"
-        st = styles.get(k, dict(linewidth=1.5))
-        a1.plot(traj[:, 0], yaw, color=colours.get(k), label=label, **st)
-        a2.plot(traj[:, 1], yaw, color=colours.get(k), label=label, **st)
+        style = styles.get(k, dict(linewidth=1.5))
+        by_time.plot(traj[:, 0], yaw, color=colours.get(k), label=label, **style)
+        by_x.plot(traj[:, 1], yaw, color=colours.get(k), label=label, **style)
         if obstacles is None:
             obstacles = [(s.name, s.slab_footprint(s.z_min_m, s.z_max_m), s.z_max_m) for s in sim.world.solids
                          if not s.name.startswith("wall")]
-    for name, g, z1 in obstacles or []:
-        x0, _, x1, _ = g.bounds
-        a2.axvspan(x0, x1, color="0.85", zorder=0)
-        a2.annotate(f"{name}\n{z1:.2f} m tall", ((x0 + x1) / 2, 0.98), xycoords=("data", "axes fraction"),
+    for name, footprint, z1 in obstacles or []:
+        x0, _, x1, _ = footprint.bounds
+        by_x.axvspan(x0, x1, color="0.85", zorder=0)
+        by_x.annotate(f"{name}\n{z1:.2f} m tall", ((x0 + x1) / 2, 0.98), xycoords=("data", "axes fraction"),
                     ha="center", va="top", fontsize=8)
-    a1.set_xlabel("time (s)")
-    a2.set_xlabel("x (m)")
-    for a in (a1, a2):
-        a.set_ylabel("yaw (deg)")
-        a.axhline(0.0, color="0.4", linewidth=0.6)
-        a.grid(True, linewidth=0.3, alpha=0.5)
-    a1.legend(fontsize=8, loc="lower right")
-    a1.set_title("Fig. 7 — time history of the yaw angle in situations B-D", fontsize=10, loc="left")
-    a2.set_title("the same against x: B turns at both obstacles, C at obstacle 1 only, D never", fontsize=10,
+    by_time.set_xlabel("time (s)")
+    by_x.set_xlabel("x (m)")
+    for ax in (by_time, by_x):
+        ax.set_ylabel("yaw (deg)")
+        ax.axhline(0.0, color="0.4", linewidth=0.6)
+        ax.grid(True, linewidth=0.3, alpha=0.5)
+    by_time.legend(fontsize=8, loc="lower right")
+    by_time.set_title("Fig. 7 — time history of the yaw angle in situations B-D", fontsize=10, loc="left")
+    by_x.set_title("the same against x: B turns at both obstacles, C at obstacle 1 only, D never", fontsize=10,
                  loc="left")
     fig.tight_layout()
     path = _save(fig, out_dir / "fig7_yaw.png")
@@ -222,19 +226,10 @@ def fig7(out_dir: Path, scenes: dict[str, Path] | None = None) -> Path:
     return path
 
 
-def _sort_key(v: str) -> tuple:
-    try:
-        return (0, float(v), "")
-    except ValueError:
-        return (1, 0.0, v)
-
-
 def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "success_rate",
             name: str | None = None) -> Path:
     """A sweep's ``value`` (success_rate, mean_rotation_deg, mean_time_s, collision_rate) over two swept
     fields, averaged over everything else in the CSV (scenes, seeds, other fields)."""
-    from .sweep import group_value, read_rows
-
     matplotlib, plt = _mpl()
     rows = read_rows(csv_path)
     if not rows:
@@ -242,8 +237,8 @@ def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "s
     cells: dict[tuple[str, str], list] = defaultdict(list)
     for r in rows:
         cells[(group_value(r, x), group_value(r, y))].append(r)
-    xs = sorted({k[0] for k in cells}, key=_sort_key)
-    ys = sorted({k[1] for k in cells}, key=_sort_key)
+    xs = sorted({k[0] for k in cells}, key=sort_key)
+    ys = sorted({k[1] for k in cells}, key=sort_key)
 
     def val(rs: list) -> float:
         if value == "success_rate":
@@ -253,8 +248,8 @@ def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "s
         if value == "mean_rotation_deg":
             return float(np.mean([r["total_abs_dyaw_deg"] for r in rs]))
         if value == "mean_time_s":
-            t = [r["time_s"] for r in rs if r["reached"]]
-            return float(np.mean(t)) if t else math.nan
+            times = [r["time_s"] for r in rs if r["reached"]]
+            return float(np.mean(times)) if times else math.nan
         raise SystemExit(f"error: unknown --value {value!r} (success_rate, collision_rate, mean_rotation_deg, "
                          "mean_time_s)")
 

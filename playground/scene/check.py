@@ -28,10 +28,12 @@ def check_scene(scene: Scene) -> tuple[World, RobotModel]:
     if hit is not None:
         raise SceneError(scene.source, "robot.start", f"expected a start where the robot is clear of every "
                          f"obstacle, but at ({start.x_m:g}, {start.y_m:g}) it overlaps obstacle {hit!r}")
-    gx, gy = scene.robot.goal
-    inside = world.obstacle_at_point(gx, gy, 0.0, robot.top_m)
-    if inside is not None:
-        raise SceneError(scene.source, "robot.goal", f"expected a goal outside every obstacle, but ({gx:g}, {gy:g}) "
-                         f"is inside obstacle {inside!r}")
+    fields = [f"robot.waypoints[{j}]" for j in range(len(scene.robot.waypoints))] + ["robot.goal"]
+    for field_path, (gx, gy) in zip(fields, scene.robot.goals):
+        inside = world.obstacle_at_point(gx, gy, 0.0, robot.top_m)
+        if inside is not None:
+            what = "a goal" if field_path == "robot.goal" else "a waypoint"
+            raise SceneError(scene.source, field_path, f"expected {what} outside every obstacle, but ({gx:g}, "
+                             f"{gy:g}) is inside obstacle {inside!r}")
     scene.keep_built((world, robot))
     return world, robot

@@ -41,6 +41,15 @@ def _robot(raw: Any, ctx: Ctx, root: Any) -> RobotSpec:
             ctx.fail(join(path, k), "required field is missing (expected {x: ..., y: ...})", raw)
     s = section(raw["start"], "robot.start", S.POSE, ctx, raw, "start")
     g = section(raw["goal"], "robot.goal", S.GOAL, ctx, raw, "goal")
+    waypoints = []
+    if raw.get("waypoints") is not None:
+        wl = raw["waypoints"]
+        if not isinstance(wl, list):
+            ctx.fail("robot.waypoints", f"expected a list of goals {{x: ..., y: ...}}, got {show(wl)}", raw,
+                     "waypoints")
+        for j, item in enumerate(wl):
+            w = section(item, f"robot.waypoints[{j}]", S.GOAL, ctx, wl, j)
+            waypoints.append((w["x"], w["y"]))
     b = section(raw.get("body"), "robot.body", S.BODY, ctx, raw, "body")
     body = Body(radius_m=b["radius"], height_m=b["height"])
     arms = None
@@ -95,6 +104,7 @@ def _robot(raw: Any, ctx: Ctx, root: Any) -> RobotSpec:
     return RobotSpec(
         start=Pose2(s["x"], s["y"], math.radians(s["yaw_deg"])),
         goal=(g["x"], g["y"]),
+        waypoints=tuple(waypoints),
         body=body,
         arms=arms,
         baggage=baggage,

@@ -41,7 +41,7 @@ LIMITS = {
     "omega_max": F("number", 1.0, positive),
     "omega_min": F("number", 0.0, non_negative),
 }
-ROBOT_ORDER = ("start", "goal", "body", "arms", "baggage", "circles", "limits")
+ROBOT_ORDER = ("start", "goal", "waypoints", "body", "arms", "baggage", "circles", "limits")
 ROBOT_KEYS = set(ROBOT_ORDER)
 SENSOR = {
     "name": F("str", required=True),
@@ -73,6 +73,7 @@ SIM = {
     "dt": F("number", 0.05, in_range(1e-4, 1.0)),
     "max_time": F("number", 90.0, positive),
     "goal_tolerance": F("number", 0.1, positive),
+    "waypoint_tolerance": F("number", 0.3, positive),
     "seed": F("int", 0, non_negative),
 }
 OBSTACLE = {

@@ -2,8 +2,8 @@
 # hits it.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: collided
-name: "bar between the sensor heights: collides"
-description: "a bar across the corridor at 0.32-0.48 m, between the sensor heights: invisible, the body hits it"
+name: 'bar between the sensor heights: collides'
+description: 'a bar across the corridor at 0.32-0.48 m, between the sensor heights: invisible, the body hits it'
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

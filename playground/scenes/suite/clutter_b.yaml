@@ -2,8 +2,8 @@
 # goal.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "clutter B"
-description: "4.2 m room with 3 boxes (1 low, under the arms); tall ones keep out of a 2.0 m lane to the goal"
+name: clutter B
+description: 4.2 m room with 3 boxes (1 low, under the arms); tall ones keep out of a 2.0 m lane to the goal
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 7.0, y: 0.0}

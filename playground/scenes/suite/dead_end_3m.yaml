@@ -2,8 +2,10 @@
 # local method cannot plan around it).
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: not_reached
-name: "dead end 3 m ahead"
-description: "2.30 m corridor closed 3.0 m ahead, goal behind the wall: stops in front of the wall (a local method cannot plan around it)"
+name: dead end 3 m ahead
+description: >-
+  2.30 m corridor closed 3.0 m ahead, goal behind the wall: stops in front of the wall (a local method cannot
+  plan around it)
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -2,8 +2,10 @@
 # local method cannot plan around it).
 # Robot: short baggage (0.8 m wide at 0.60 m), by_height model.
 expect: not_reached
-name: "dead end 2 m ahead, short baggage"
-description: "2.80 m corridor closed 2.0 m ahead, goal behind the wall: stops in front of the wall (a local method cannot plan around it)"
+name: dead end 2 m ahead, short baggage
+description: >-
+  2.80 m corridor closed 2.0 m ahead, goal behind the wall: stops in front of the wall (a local method cannot
+  plan around it)
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

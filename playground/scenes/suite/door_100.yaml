@@ -1,8 +1,8 @@
 # Family door: 2.60 m corridor, a doorway 1.00 m wide at y = +0.00 m; too narrow even turned sideways.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: not_reached
-name: "door 1.00 m (too narrow)"
-description: "2.60 m corridor, a doorway 1.00 m wide at y = +0.00 m; too narrow even turned sideways"
+name: door 1.00 m (too narrow)
+description: 2.60 m corridor, a doorway 1.00 m wide at y = +0.00 m; too narrow even turned sideways
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -1,8 +1,8 @@
 # Family door: 2.60 m corridor, a doorway 1.50 m wide at y = +0.30 m; it passes the doorway turned sideways.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "door 1.50 m off-centre (turn)"
-description: "2.60 m corridor, a doorway 1.50 m wide at y = +0.30 m; it passes the doorway turned sideways"
+name: door 1.50 m off-centre (turn)
+description: 2.60 m corridor, a doorway 1.50 m wide at y = +0.30 m; it passes the doorway turned sideways
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

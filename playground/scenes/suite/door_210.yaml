@@ -1,8 +1,8 @@
 # Family door: 2.60 m corridor, a doorway 2.10 m wide at y = +0.00 m; no turn needed.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "door 2.10 m (no turn)"
-description: "2.60 m corridor, a doorway 2.10 m wide at y = +0.00 m; no turn needed"
+name: door 2.10 m (no turn)
+description: 2.60 m corridor, a doorway 2.10 m wide at y = +0.00 m; no turn needed
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

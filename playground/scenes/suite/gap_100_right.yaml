@@ -2,8 +2,10 @@
 # it must stop without collision.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: not_reached
-name: "gap 1.00 m (too narrow)"
-description: "2.30 m corridor, 0.80 m block on the right wall leaves 1.00 m; too narrow even turned sideways: it must stop without collision"
+name: gap 1.00 m (too narrow)
+description: >-
+  2.30 m corridor, 0.80 m block on the right wall leaves 1.00 m; too narrow even turned sideways: it must stop
+  without collision
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

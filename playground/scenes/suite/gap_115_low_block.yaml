@@ -3,8 +3,11 @@
 # needs a turn (eq. 5), so the robot stops although it would pass turned sideways.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: not_reached
-name: "gap 1.15 m beside a low block (known limit)"
-description: "2.30 m corridor, 0.35 m block on the left wall leaves 1.15 m; KNOWN LIMIT: the body fits the floor-level gap, but there the baggage would come within d_s of the opposite wall; neither height alone needs a turn (eq. 5), so the robot stops although it would pass turned sideways"
+name: gap 1.15 m beside a low block (known limit)
+description: >-
+  2.30 m corridor, 0.35 m block on the left wall leaves 1.15 m; KNOWN LIMIT: the body fits the floor-level
+  gap, but there the baggage would come within d_s of the opposite wall; neither height alone needs a turn
+  (eq. 5), so the robot stops although it would pass turned sideways
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -5,8 +5,11 @@
 # gap_145_left does), but the robot turns and then dithers in front of the block's corner (a local minimum of
 # the reactive method) until max_time
 expect: not_reached
-name: "gap 1.44 m beside a wide block (known limit)"
-description: "KNOWN LIMIT: a block 1.31 m across reaches to 0.07 m from the line to the goal; the 1.44 m gap beside it fits the robot turned sideways (as gap_145_left does), but the robot turns and then dithers in front of the block's corner (a local minimum of the reactive method) until max_time"
+name: gap 1.44 m beside a wide block (known limit)
+description: >-
+  KNOWN LIMIT: a block 1.31 m across reaches to 0.07 m from the line to the goal; the 1.44 m gap beside it
+  fits the robot turned sideways (as gap_145_left does), but the robot turns and then dithers in front of the
+  block's corner (a local minimum of the reactive method) until max_time
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

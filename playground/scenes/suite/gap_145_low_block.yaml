@@ -2,8 +2,10 @@
 # robot passes without a turn.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "gap 1.45 m beside a low block (no turn)"
-description: "2.30 m corridor, 0.35 m block on the left wall leaves 1.45 m; the block is below the arms: the robot passes without a turn"
+name: gap 1.45 m beside a low block (no turn)
+description: >-
+  2.30 m corridor, 0.35 m block on the left wall leaves 1.45 m; the block is below the arms: the robot passes
+  without a turn
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -1,8 +1,8 @@
 # Family gap: 2.30 m corridor, 0.80 m block on the right wall leaves 1.45 m; the short baggage fits.
 # Robot: short baggage (0.8 m wide at 0.60 m), by_height model.
 expect: reached
-name: "gap 1.45 m, short baggage (no turn)"
-description: "2.30 m corridor, 0.80 m block on the right wall leaves 1.45 m; the short baggage fits"
+name: gap 1.45 m, short baggage (no turn)
+description: 2.30 m corridor, 0.80 m block on the right wall leaves 1.45 m; the short baggage fits
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

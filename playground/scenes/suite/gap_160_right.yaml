@@ -1,8 +1,8 @@
 # Family gap: 2.60 m corridor, 0.80 m block on the right wall leaves 1.60 m; it must turn sideways to pass.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "gap 1.60 m right (turn)"
-description: "2.60 m corridor, 0.80 m block on the right wall leaves 1.60 m; it must turn sideways to pass"
+name: gap 1.60 m right (turn)
+description: 2.60 m corridor, 0.80 m block on the right wall leaves 1.60 m; it must turn sideways to pass
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -2,8 +2,8 @@
 # goal.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "gap 2.00 m left (no turn)"
-description: "2.60 m corridor, 0.80 m block on the left wall leaves 2.00 m; wide enough to pass facing the goal"
+name: gap 2.00 m left (no turn)
+description: 2.60 m corridor, 0.80 m block on the left wall leaves 2.00 m; wide enough to pass facing the goal
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -3,8 +3,8 @@
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model. The footprint model treats the boxes as tall
 # and needs the baggage to fit too.
 expect: not_reached
-name: "low boxes, 0.90 m at the floor (too narrow)"
-description: "2.60 m corridor, 0.35 m tall boxes on both walls leave 0.90 m at the floor; too narrow for the body"
+name: low boxes, 0.90 m at the floor (too narrow)
+description: 2.60 m corridor, 0.35 m tall boxes on both walls leave 0.90 m at the floor; too narrow for the body
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -3,8 +3,10 @@
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model. The footprint model treats the boxes as tall
 # and needs the baggage to fit too.
 expect: reached
-name: "low boxes, 1.20 m at the floor"
-description: "2.60 m corridor, 0.35 m tall boxes on both walls leave 1.20 m at the floor; the boxes are below the arms and the baggage: only the body must fit, no turn"
+name: low boxes, 1.20 m at the floor
+description: >-
+  2.60 m corridor, 0.35 m tall boxes on both walls leave 1.20 m at the floor; the boxes are below the arms and
+  the baggage: only the body must fit, no turn
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

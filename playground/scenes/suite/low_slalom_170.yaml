@@ -3,8 +3,10 @@
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model. The footprint model takes the boxes for tall
 # ones and turns at each.
 expect: reached
-name: "low slalom, 1.70 m gaps"
-description: "2.60 m corridor, 3 boxes 0.30 m tall on alternating walls leave 1.70 m at the floor; below the arms: the body weaves through without a turn"
+name: low slalom, 1.70 m gaps
+description: >-
+  2.60 m corridor, 3 boxes 0.30 m tall on alternating walls leave 1.70 m at the floor; below the arms: the
+  body weaves through without a turn
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 7.0, y: 0.0}

@@ -2,8 +2,10 @@
 # wall leaves 1.80 m at the arms; 1.8 m at the arms: it passes facing the goal.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "mesh shelf, 2.20 m corridor (no turn)"
-description: "2.20 m corridor, the mesh shelf (0.4 m deep, kick plate recessed 0.1 m) on the left wall leaves 1.80 m at the arms; 1.8 m at the arms: it passes facing the goal"
+name: mesh shelf, 2.20 m corridor (no turn)
+description: >-
+  2.20 m corridor, the mesh shelf (0.4 m deep, kick plate recessed 0.1 m) on the left wall leaves 1.80 m at
+  the arms; 1.8 m at the arms: it passes facing the goal
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

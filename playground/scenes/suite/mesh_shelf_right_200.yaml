@@ -2,8 +2,10 @@
 # wall leaves 1.60 m at the arms; 1.6 m at the arms: the robot turns to pass.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "mesh shelf, 2.00 m corridor (turn)"
-description: "2.00 m corridor, the mesh shelf (0.4 m deep, kick plate recessed 0.1 m) on the right wall leaves 1.60 m at the arms; 1.6 m at the arms: the robot turns to pass"
+name: mesh shelf, 2.00 m corridor (turn)
+description: >-
+  2.00 m corridor, the mesh shelf (0.4 m deep, kick plate recessed 0.1 m) on the right wall leaves 1.60 m at
+  the arms; 1.6 m at the arms: the robot turns to pass
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

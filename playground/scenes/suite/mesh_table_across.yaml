@@ -3,8 +3,11 @@
 # its baggage hits the top (a real limit of two LRFs).
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: collided
-name: "mesh table across the path: its top is invisible, collides"
-description: "2.60 m corridor, the mesh table (top at 0.70-0.75 m, only its legs are seen) at y = +0.00 m, yaw 90 deg; its top is above both LRFs: the robot turns to pass between the legs (1.3 m apart) and its baggage hits the top (a real limit of two LRFs)"
+name: 'mesh table across the path: its top is invisible, collides'
+description: >-
+  2.60 m corridor, the mesh table (top at 0.70-0.75 m, only its legs are seen) at y = +0.00 m, yaw 90 deg; its
+  top is above both LRFs: the robot turns to pass between the legs (1.3 m apart) and its baggage hits the top
+  (a real limit of two LRFs)
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

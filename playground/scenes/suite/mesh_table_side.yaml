@@ -3,8 +3,11 @@
 # to the top stays near 0.1 m, below d_s (the LRFs see only the legs).
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "mesh table beside the path (overhang eats d_s)"
-description: "2.60 m corridor, the mesh table (top at 0.70-0.75 m, only its legs are seen) at y = +0.80 m, yaw 0 deg; the robot passes beside it; the top overhangs the legs by 0.10 m, so the real clearance to the top stays near 0.1 m, below d_s (the LRFs see only the legs)"
+name: mesh table beside the path (overhang eats d_s)
+description: >-
+  2.60 m corridor, the mesh table (top at 0.70-0.75 m, only its legs are seen) at y = +0.80 m, yaw 0 deg; the
+  robot passes beside it; the top overhangs the legs by 0.10 m, so the real clearance to the top stays near
+  0.1 m, below d_s (the LRFs see only the legs)
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -1,8 +1,8 @@
 # Family narrow: 2.60 m corridor narrowing to 1.40 m over 2.0 m; the short baggage fits.
 # Robot: short baggage (0.8 m wide at 0.60 m), by_height model.
 expect: reached
-name: "narrow 1.40 m, short baggage"
-description: "2.60 m corridor narrowing to 1.40 m over 2.0 m; the short baggage fits"
+name: narrow 1.40 m, short baggage
+description: 2.60 m corridor narrowing to 1.40 m over 2.0 m; the short baggage fits
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

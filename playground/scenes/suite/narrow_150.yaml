@@ -1,8 +1,8 @@
 # Family narrow: 2.60 m corridor narrowing to 1.50 m over 2.0 m; it passes the narrow part turned sideways.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "narrow 1.50 m (sideways)"
-description: "2.60 m corridor narrowing to 1.50 m over 2.0 m; it passes the narrow part turned sideways"
+name: narrow 1.50 m (sideways)
+description: 2.60 m corridor narrowing to 1.50 m over 2.0 m; it passes the narrow part turned sideways
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

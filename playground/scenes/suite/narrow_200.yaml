@@ -1,8 +1,8 @@
 # Family narrow: 2.60 m corridor narrowing to 2.00 m over 2.0 m; no turn needed.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "narrow 2.00 m (no turn)"
-description: "2.60 m corridor narrowing to 2.00 m over 2.0 m; no turn needed"
+name: narrow 2.00 m (no turn)
+description: 2.60 m corridor narrowing to 2.00 m over 2.0 m; no turn needed
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -2,8 +2,10 @@
 # (free floor below); wide enough facing the goal.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "shelf 0.30 m out of the right wall (no turn)"
-description: "2.30 m corridor, a shelf board at 0.45-0.80 m reaches 0.30 m out of the right wall (free floor below); wide enough facing the goal"
+name: shelf 0.30 m out of the right wall (no turn)
+description: >-
+  2.30 m corridor, a shelf board at 0.45-0.80 m reaches 0.30 m out of the right wall (free floor below); wide
+  enough facing the goal
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -2,8 +2,10 @@
 # (free floor below); the arms' LRF sees the board and the robot turns sideways to pass it.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: reached
-name: "shelf 0.85 m out of the left wall (turn)"
-description: "2.30 m corridor, a shelf board at 0.45-0.80 m reaches 0.85 m out of the left wall (free floor below); the arms' LRF sees the board and the robot turns sideways to pass it"
+name: shelf 0.85 m out of the left wall (turn)
+description: >-
+  2.30 m corridor, a shelf board at 0.45-0.80 m reaches 0.85 m out of the left wall (free floor below); the
+  arms' LRF sees the board and the robot turns sideways to pass it
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

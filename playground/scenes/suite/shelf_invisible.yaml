@@ -2,8 +2,10 @@
 # (free floor below); the board is between the sensor heights: invisible, the body hits it.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: collided
-name: "shelf board between the sensor heights: collides"
-description: "2.30 m corridor, a shelf board at 0.30-0.50 m reaches 0.85 m out of the left wall (free floor below); the board is between the sensor heights: invisible, the body hits it"
+name: 'shelf board between the sensor heights: collides'
+description: >-
+  2.30 m corridor, a shelf board at 0.30-0.50 m reaches 0.85 m out of the left wall (free floor below); the
+  board is between the sensor heights: invisible, the body hits it
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

@@ -3,8 +3,10 @@
 # the legs into it.
 # Robot: long baggage (1.2 m wide at 0.60 m), by_height model.
 expect: collided
-name: "table top at 0.72 m: invisible, collides"
-description: "a 1.2 x 2.0 m table with its top at 0.72 m across the path; the top (0.72 m) is between or above the sensor heights and below the body's top (1.20 m): invisible, the robot drives between the legs into it"
+name: 'table top at 0.72 m: invisible, collides'
+description: >-
+  a 1.2 x 2.0 m table with its top at 0.72 m across the path; the top (0.72 m) is between or above the sensor
+  heights and below the body's top (1.20 m): invisible, the robot drives between the legs into it
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}

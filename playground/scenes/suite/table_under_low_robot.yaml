@@ -2,8 +2,10 @@
 # the top; it drives between the legs (1.90 m apart).
 # Robot: a 0.7 m tall body with long baggage, by_height model.
 expect: reached
-name: "table: low robot drives under"
-description: "a 1.2 x 2.0 m table with its top at 0.82 m across the path; the robot fits under the top; it drives between the legs (1.90 m apart)"
+name: 'table: low robot drives under'
+description: >-
+  a 1.2 x 2.0 m table with its top at 0.82 m across the path; the robot fits under the top; it drives between
+  the legs (1.90 m apart)
 robot:
   start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
   goal: {x: 6.0, y: 0.0}
