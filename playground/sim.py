@@ -1,4 +1,4 @@
-"""The simulator (SPEC §7): sense → control → move → 3-D ground-truth check, one step at a time.
+"""The simulator (docs/method.md §8): sense → control → move → 3-D ground-truth check, one step at a time.
 
 ``Simulator.step()`` returns a :class:`StepRecord` holding every stage: the scans per height, the
 controller's record (each PMF, L_a, L_r, the command) and the ground truth after the move. The same core
@@ -45,7 +45,7 @@ class StepRecord:
 
 def integrate_se2(pose: tuple[float, float, float], v: float, phi: float, omega: float,
                   dt: float) -> tuple[float, float, float]:
-    """Exact motion under a constant body twist (v cos φ, v sin φ, ω) for dt (SPEC §7)."""
+    """Exact motion under a constant body twist (v cos φ, v sin φ, ω) for dt (docs/method.md §8.2)."""
     x, y, yaw = pose
     vx, vy = v * math.cos(phi), v * math.sin(phi)
     th = omega * dt
@@ -179,7 +179,7 @@ class Simulator:
 
 @dataclass
 class Episode:
-    """A trajectory and its metrics (SPEC §8), built from step records."""
+    """A trajectory and its metrics (docs/method.md §10), built from step records."""
 
     scene: Scene
     rows: list[tuple] = field(default_factory=list)  # t, x, y, yaw, v, phi_out, omega, min_clearance

@@ -88,3 +88,11 @@ def test_scenes_lists_and_copies_the_bundled_scenes(tmp_path):
     (tmp_path / "mine" / "paper_situation_c.yaml").write_text("# mine\n")
     assert scenes_cmd("scenes", "--copy", tmp_path / "mine", cwd=tmp_path).returncode == 0
     assert (tmp_path / "mine" / "paper_situation_c.yaml").read_text() == "# mine\n"
+
+
+def test_sweep_takes_bundled_scene_and_folder_names(tmp_path):
+    p = scenes_cmd("sweep", "paper_situation_d", "suite", "--set", "sim.max_time=0.5", "--workers", "1",
+                   "--out", tmp_path / "s.csv", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    rows = (tmp_path / "s.csv").read_text().splitlines()
+    assert len(rows) == 1 + 1 + len(list((SCENES / "suite").glob("*.yaml")))

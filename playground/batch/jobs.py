@@ -58,19 +58,22 @@ def parse_grid(items: list[str]) -> list[tuple[str, list[str]]]:
 
 
 def expand_scenes(items: Iterable[str | Path]) -> list[Path]:
-    """Scene files; a folder stands for the ``*.yaml`` files in it (sorted)."""
+    """Scene files; a folder stands for the ``*.yaml`` files in it (sorted). A name that is neither a file nor a
+    folder here is a bundled scene (``paper_situation_c``) or bundled folder (``suite``, ``cylinder_fields``)."""
+    from ..resources import bundled_scenes_dir, find_scene
+
     out: list[Path] = []
     for item in items:
         path = Path(item)
+        if not path.exists() and not path.is_absolute() and (bundled_scenes_dir() / path).is_dir():
+            path = bundled_scenes_dir() / path
         if path.is_dir():
             found = sorted(path.glob("*.yaml")) + sorted(path.glob("*.yml"))
             if not found:
                 raise SceneError(path, "", "expected scene files (*.yaml) in this folder, found none")
             out += found
-        elif path.is_file():
-            out.append(path)
         else:
-            raise SceneError(path, "", "file not found")
+            out.append(path if path.is_file() else find_scene(path))
     return out
 
 
