@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from .fileio import atomic_write
+from .mapimport import MapError
 from .malloc_tuning import keep_freed_memory
 from .resources import bundled_scene_names, copy_bundled_scenes, default_scene_path, find_scene
 from .scene import SceneError, load_scene
@@ -104,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     keep_freed_memory()  # fewer page faults per step (playground/malloc_tuning.py); sweep workers inherit it
     try:
         return args.func(args)
-    except SceneError as e:
+    except (SceneError, MapError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -41,6 +41,41 @@ def _flow_seq(values) -> CommentedSeq:
     return s
 
 
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _seq(values, flow: bool | None = None) -> CommentedSeq:
+    """A (nested) list of numbers as YAML: a list of numbers in flow style (``[x, y]``), a list of lists in
+    ``flow`` style (default: flow when short, like a box; block, one point a line, like an imported map)."""
+    values = list(values)
+    if all(_is_number(v) for v in values):
+        return _flow_seq(values)
+    s = CommentedSeq(_seq(v) for v in values)
+    if flow if flow is not None else len(values) <= 8:
+        s.fa.set_flow_style()
+    else:
+        s.fa.set_block_style()
+    return s
+
+
+_PLACEMENT = ("x", "y", "yaw_deg", "z_min", "height")
+
+
+def _put(item: CommentedMap, key: str, value: Any) -> None:
+    """Set one key of an obstacle: in place if it is there; a new placement key (x, y, yaw_deg, z_min, height)
+    goes before a polygon's point list rather than after its hundreds of points."""
+    if key in item or key not in _PLACEMENT:
+        item[key] = value
+        return
+    keys = list(item.keys())
+    for big in ("polygon", "holes"):
+        if big in keys:
+            item.insert(keys.index(big), key, value)
+            return
+    item[key] = value
+
+
 def _flow_map(items: dict) -> CommentedMap:
     m = CommentedMap(items)
     m.fa.set_flow_style()
@@ -225,7 +260,8 @@ class SceneDocument:
                     obs.fa.set_block_style()
                 flow = all(getattr(o, "fa", None) is None or o.fa.flow_style() for o in obs)
                 it = copy.deepcopy(item)
-                it["x"], it["y"] = _num(x), _num(y)
+                _put(it, "x", _num(x))
+                _put(it, "y", _num(y))
                 if flow:
                     it.fa.set_flow_style()
                 else:
@@ -254,32 +290,34 @@ class SceneDocument:
     def move_obstacle(self, name: str, x: float, y: float, yaw_deg: float | None = None) -> None:
         def change(m):
             _, item = self._find(m, name)
-            item["x"], item["y"] = _num(x), _num(y)
+            _put(item, "x", _num(x))
+            _put(item, "y", _num(y))  # a polygon's points stay: x, y offset them
             if yaw_deg is not None:
-                item["yaw_deg"] = _num(yaw_deg)
+                _put(item, "yaw_deg", _num(yaw_deg))
         self._edit(f"move {name}", change, f"obstacles.{name}")
 
     def set_obstacle(self, name: str, /, **fields: Any) -> None:
-        """Change fields of one obstacle: ``box=[sx, sy, sz]``, ``x``, ``y``, ``yaw_deg``, ``z_min``, ``scale``,
-        ``mesh``, ``name`` (a rename). ``None`` removes the field (it takes its default)."""
+        """Change fields of one obstacle: ``box=[sx, sy, sz]``, ``cylinder=[radius, height]``, ``polygon=[[x, y],
+        ...]``, ``holes``, ``height`` (a polygon's), ``x``, ``y``, ``yaw_deg``, ``z_min``, ``scale``, ``mesh``,
+        ``name`` (a rename). ``None`` removes the field (it takes its default)."""
         def change(m):
             _, item = self._find(m, name)
             for key, value in fields.items():
                 if value is None:
                     item.pop(key, None)
-                elif key == "box":
+                elif isinstance(value, (list, tuple)):
                     vals = list(value)
-                    old = item.get("box")
-                    if isinstance(old, CommentedSeq) and len(old) == len(vals):
+                    old = item.get(key)
+                    if isinstance(old, CommentedSeq) and len(old) == len(vals) and all(map(_is_number, vals)):
                         for i, v in enumerate(vals):  # in place: keeps the list's flow style
                             old[i] = _num(v)
                     else:
-                        item["box"] = _flow_seq(vals)
+                        flow = old.fa.flow_style() if isinstance(old, CommentedSeq) else None
+                        item[key] = _seq(vals, flow)
                 elif key in ("name", "mesh"):
                     item[key] = str(value)
                 else:
-                    item[key] = _num(value) if isinstance(value, (int, float)) and not isinstance(value, bool) \
-                        else value
+                    _put(item, key, _num(value) if _is_number(value) else value)
         self._edit(f"edit {name}", change, f"obstacles.{name}")
 
     def add_box(self, x: float | None = None, y: float | None = None, size: tuple[float, float, float] =
@@ -289,6 +327,15 @@ class SceneDocument:
                              ("x", 0.0), ("y", 0.0)])
         if yaw_deg:
             item["yaw_deg"] = _num(yaw_deg)
+        if z_min is not None:
+            item["z_min"] = _num(z_min)
+        return self._free_spot(item, self._candidates(x, y), f"add {item['name']}")
+
+    def add_cylinder(self, x: float | None = None, y: float | None = None, radius: float = 0.25,
+                     height: float = 1.0, z_min: float | None = None, name: str = "cylinder") -> str:
+        """A new vertical cylinder; without x, y it goes to a free spot near the middle of the way. Its name."""
+        item = CommentedMap([("name", self._unique_name(self.mapping, name)),
+                             ("cylinder", _flow_seq((radius, height))), ("x", 0.0), ("y", 0.0)])
         if z_min is not None:
             item["z_min"] = _num(z_min)
         return self._free_spot(item, self._candidates(x, y), f"add {item['name']}")
@@ -315,9 +362,10 @@ class SceneDocument:
             m = self.mapping
             _, item = self._find(m, name)
             # a fresh mapping with the same fields (the original's comments stay with the original)
-            new = CommentedMap((k, _flow_seq(v) if isinstance(v, list) else v) for k, v in item.items())
+            new = CommentedMap((k, _seq(v, v.fa.flow_style()) if isinstance(v, CommentedSeq) else v)
+                               for k, v in item.items())
             new["name"] = self._unique_name(m, f"{name}_copy")
-            x, y = float(item["x"]), float(item["y"])
+            x, y = float(item.get("x", 0.0)), float(item.get("y", 0.0))  # a polygon's default 0
             offsets = [(0.5, 0.5), (0.5, -0.5), (-0.5, 0.5), (-0.5, -0.5), (1.0, 0.0), (0.0, 1.0)]
             return self._free_spot(new, [(x + dx, y + dy) for dx, dy in offsets], f"duplicate {name}")
 
@@ -420,10 +468,14 @@ class SceneDocument:
 
 
 def describe_obstacle(scene: Scene, name: str) -> dict[str, Any]:
-    """One obstacle in the file's units (degrees) for a GUI: kind, x, y, yaw_deg, z_min, box/scale."""
+    """One obstacle in the file's units (degrees) for a GUI: kind (box, cylinder, polygon, mesh), x, y,
+    yaw_deg, z_min, its shape (box / cylinder / polygon and holes / mesh and scale), and for every kind but a
+    mesh its ``height`` (a box's sz, a cylinder's or a polygon's height; None for a mesh)."""
     o = next((o for o in scene.obstacles if o.name == name), None)
     if o is None:
         raise SceneError(scene.source, f"obstacles.{name}", "no obstacle of that name")
-    return {"kind": "box" if o.box is not None else "mesh", "x": o.x_m, "y": o.y_m,
-            "yaw_deg": math.degrees(o.yaw_rad), "z_min": o.z_min_m, "box": o.box, "scale": o.scale,
-            "mesh": o.mesh}
+    height = {"box": o.box[2] if o.box is not None else None, "cylinder": o.cylinder[1] if o.cylinder else None,
+              "polygon": o.height_m, "mesh": None}[o.kind]
+    return {"kind": o.kind, "x": o.x_m, "y": o.y_m, "yaw_deg": math.degrees(o.yaw_rad), "z_min": o.z_min_m,
+            "box": o.box, "cylinder": o.cylinder, "radius": o.cylinder[0] if o.cylinder else None,
+            "height": height, "polygon": o.polygon, "holes": o.holes, "scale": o.scale, "mesh": o.mesh}

@@ -1,4 +1,5 @@
-"""Scene editing (README.md "Editing scenes in the page"): round trip, comments, atomic and confined saves, refused edits, undo/redo."""
+"""Scene editing (README.md "Editing scenes in the page"): round trip, comments, atomic and confined saves,
+refused edits, undo/redo; every obstacle kind (boxes, cylinders, polygon prisms, meshes)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,8 @@ import threading
 from pathlib import Path
 
 import pytest
+import shapely
+import shapely.affinity
 
 from playground import editing
 from playground.editing import SceneDocument, safe_scene_path
@@ -300,3 +303,100 @@ def test_saving_a_bundled_scene_writes_into_the_working_folder_never_the_package
     doc.set_field("controller.d_s", 0.3)
     assert doc.save() == out and load_scene(out).controller.d_s == 0.3
     assert bundled.read_bytes() == before
+
+
+KINDS = """\
+# a cylinder and a polygon prism
+name: Kinds
+robot:
+  start: {x: 0.0, y: 0.0, yaw_deg: 0.0}
+  goal: {x: 8.0, y: 0.0}
+obstacles:
+  - {name: post, cylinder: [0.3, 1.0], x: 3.0, y: 1.2}   # a round post
+  - name: yard
+    height: 0.5   # below the arms' LRF
+    polygon:
+      - [4.5, -2.5]
+      - [7.0, -2.5]
+      - [7.0, -0.8]
+      - [4.5, -0.8]
+    holes: [[[5.2, -2.0], [6.3, -2.0], [6.3, -1.3], [5.2, -1.3]]]
+"""
+
+
+@pytest.fixture
+def kinds(tmp_path: Path) -> SceneDocument:
+    (tmp_path / "k.yaml").write_text(KINDS, encoding="utf-8")
+    return SceneDocument.open(tmp_path / "k.yaml")
+
+
+def test_set_a_cylinders_radius_and_height_in_place(kinds):
+    kinds.set_obstacle("post", cylinder=[0.45, 1.2])
+    post = kinds.scene.obstacles[0]
+    assert post.kind == "cylinder" and post.cylinder == (0.45, 1.2)
+    line = next(ln for ln in kinds.to_yaml().splitlines() if "name: post" in ln)
+    assert line.startswith("  - {name: post, cylinder: [0.45, 1.2], x: 3.0, y: 1.2}")  # in place, flow style
+    assert line.endswith("# a round post")
+    d = editing.describe_obstacle(kinds.scene, "post")
+    assert (d["kind"], d["radius"], d["height"], d["box"]) == ("cylinder", 0.45, 1.2, None)
+
+
+def test_move_a_polygon_offsets_its_points_and_keeps_them_as_written(kinds):
+    from playground.world import PrismSolid
+
+    before = PrismSolid.from_spec(kinds.scene.obstacles[1]).polygon
+    kinds.move_obstacle("yard", 0.5, -0.25, yaw_deg=0.0)
+    kinds.set_obstacle("yard", height=0.7, z_min=0.05)
+    yard = kinds.scene.obstacles[1]
+    assert (yard.x_m, yard.y_m, yard.height_m, yard.z_min_m) == (0.5, -0.25, 0.7, 0.05)
+    assert yard.polygon == ((4.5, -2.5), (7.0, -2.5), (7.0, -0.8), (4.5, -0.8))  # the points as written
+    after = PrismSolid.from_spec(yard).polygon
+    assert after.equals(shapely.affinity.translate(before, 0.5, -0.25))  # the footprint moved, hole and all
+    text = kinds.to_yaml()
+    # the new placement keys go before the point list, the comment stays on its line
+    assert ("  - name: yard\n    height: 0.7   # below the arms' LRF\n    x: 0.5\n    y: -0.25\n    yaw_deg: 0.0\n"
+            "    z_min: 0.05\n    polygon:\n      - [4.5, -2.5]\n") in text
+    assert load_scene(kinds.path) != kinds.scene  # nothing written until saved
+    kinds.save()
+    assert load_scene(kinds.path) == kinds.scene and "# a cylinder and a polygon prism" in kinds.path.read_text()
+
+
+def test_add_a_cylinder_at_a_free_spot(kinds):
+    name = kinds.add_cylinder()
+    c = kinds.scene.obstacles[-1]
+    assert name == "cylinder" and c.name == name and c.cylinder == (0.25, 1.0) and c.z_min_m == 0.0
+    assert (c.x_m, c.y_m) == (4.0, 0.0)  # the middle of the way is free
+    assert kinds.add_cylinder() == "cylinder_2"
+    assert kinds.add_cylinder(1.5, -1.0, radius=0.1, height=0.3, z_min=0.2) == "cylinder_3"
+    assert kinds.scene.obstacles[-1].cylinder == (0.1, 0.3) and kinds.scene.obstacles[-1].z_min_m == 0.2
+    assert "  - name: cylinder\n    cylinder: [0.25, 1.0]\n    x: 4.0\n    y: 0.0\n" in kinds.to_yaml()
+    assert kinds.undo() and kinds.obstacle_names() == ["post", "yard", "cylinder", "cylinder_2"]
+
+
+def test_duplicate_a_polygon_copies_its_points_and_holes(kinds):
+    name = kinds.duplicate("yard")
+    copy = kinds.scene.obstacles[-1]
+    yard = kinds.scene.obstacles[1]
+    assert name == "yard_copy" and copy.polygon == yard.polygon and copy.holes == yard.holes
+    assert (copy.x_m, copy.y_m) == (0.5, 0.5) and copy.height_m == yard.height_m
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda d: d.set_obstacle("post", cylinder=[-0.3, 1.0]), "obstacles[0].cylinder[0]"),  # a negative radius
+    (lambda d: d.set_obstacle("post", cylinder=[0.0, 1.0]), "obstacles[0].cylinder[0]"),
+    (lambda d: d.set_obstacle("post", cylinder=[0.3, "tall"]), "obstacles.post"),  # not a number
+    (lambda d: d.set_obstacle("post", cylinder=[3.0, 1.0]), "robot.start"),  # grows over the robot
+    (lambda d: d.set_obstacle("post", height=1.0), "obstacles[0].height"),  # a polygon's field
+    (lambda d: d.set_obstacle("yard", height=-0.5), "obstacles[1].height"),
+    (lambda d: d.set_obstacle("yard", height=None), "obstacles[1].height"),  # required with a polygon
+    (lambda d: d.set_obstacle("yard", polygon=[[0, 0], [1, 1], [1, 0], [0, 1]]), "obstacles[1].polygon"),  # crossed
+    (lambda d: d.move_obstacle("yard", -4.5, 1.7), "robot.start"),  # the yard's ring onto the robot
+    (lambda d: d.add_cylinder(0.0, 0.0), "robot.start"),
+    (lambda d: d.add_cylinder(6.0, 3.0, radius=-1.0), "obstacles[2].cylinder[0]"),
+])
+def test_invalid_cylinder_and_polygon_edits_are_refused(kinds, edit, field):
+    text, scene, rev = kinds.to_yaml(), kinds.scene, kinds.revision
+    with pytest.raises(SceneError) as e:
+        edit(kinds)
+    assert e.value.field_path == field
+    assert kinds.to_yaml() == text and kinds.scene == scene and kinds.revision == rev and not kinds.can_undo

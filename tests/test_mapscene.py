@@ -106,3 +106,26 @@ def test_the_depot_map_imports_and_opens(tmp_path):
     q = cli("run", tmp_path / "depot.yaml", "--json", "--set", "sim.max_time=3")
     assert q.returncode == 0, q.stderr
     assert json.loads(q.stdout)["status"] == "timeout"
+
+
+def test_a_sweep_over_route_edges_runs_one_episode_per_edge(tmp_path):
+    scene = import_map(write_room(tmp_path), tmp_path / "room.yaml", start=(1.0, 2.0, 0.0), goal=(7.0, 2.0),
+                       robot="body")
+    graph = {"type": "FeatureCollection", "features": [
+        {"type": "Feature", "geometry": {"type": "Point", "coordinates": [2.0, 1.2]}, "properties": {"id": 0}},
+        {"type": "Feature", "geometry": {"type": "Point", "coordinates": [4.8, 1.2]}, "properties": {"id": 1}},
+        {"type": "Feature", "geometry": {"type": "LineString", "coordinates": [[2.0, 1.2], [4.8, 1.2]]},
+         "properties": {"id": 2, "startid": 0, "endid": 1}},
+        {"type": "Feature", "geometry": {"type": "LineString", "coordinates": [[4.8, 1.2], [2.0, 1.2]]},
+         "properties": {"id": 3, "startid": 1, "endid": 0}}]}
+    (tmp_path / "g.geojson").write_text(json.dumps(graph))
+    p = cli("sweep", scene, "--routes", tmp_path / "g.geojson", "--workers", "1", "--no-progress",
+            "--out", tmp_path / "r.csv", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    import csv
+
+    rows = list(csv.DictReader((tmp_path / "r.csv").open()))
+    assert len(rows) == 2 and all(r["status"] == "reached" for r in rows)
+    assert "robot.goal.x=4.8" in rows[0]["overrides"] and "robot.goal.x=2;" in rows[1]["overrides"]
+    bad = cli("sweep", scene, "--routes", tmp_path / "missing.geojson", "--out", tmp_path / "x.csv", cwd=tmp_path)
+    assert bad.returncode == 2 and "missing.geojson" in bad.stderr

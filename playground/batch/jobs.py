@@ -94,9 +94,12 @@ def _read(path: Path) -> str:
 
 
 def make_jobs(scenes: Iterable[str | Path], grid: list[tuple[str, list[str]]] | None = None,
-              sets: list[str] | None = None, seeds: int | list[int] | None = None) -> list[Job]:
-    """Every combination: scenes × grid values × seeds. ``sets`` are fixed overrides for every episode.
-    Overrides are applied in field-path order, so the key does not depend on the order of the flags."""
+              sets: list[str] | None = None, seeds: int | list[int] | None = None,
+              routes: list[list[str]] | None = None) -> list[Job]:
+    """Every combination: scenes × grid values × routes × seeds. ``sets`` are fixed overrides for every
+    episode; each of ``routes`` is a list of overrides of its own (``playground.mapscene.route_overrides``: one
+    route edge's start and goal). Overrides are applied in field-path order, so the key does not depend on the
+    order of the flags."""
     grid = grid or []
     fixed = []
     for item in sets or []:
@@ -117,10 +120,15 @@ def make_jobs(scenes: Iterable[str | Path], grid: list[tuple[str, list[str]]] | 
     else:
         seed_list = list(seeds)
     files = [(path, _read(path)) for path in expand_scenes(scenes)]
+    route_pairs = [[tuple(part.strip() for part in o.split("=", 1)) for o in route] for route in routes or [[]]]
+    clash = {f for route in route_pairs for f, _ in route} & set(fields)
+    if clash:
+        raise SceneError(None, ", ".join(sorted(clash)), "is set by --routes and by --set or --grid")
     combinations = []
     for combination in itertools.product(*[[(f, v) for v in values] for f, values in grid]):
-        ordered = sorted(fixed + list(combination), key=lambda fv: fv[0])
-        combinations.append(tuple(f"{f}={v}" for f, v in ordered))
+        for route in route_pairs:
+            ordered = sorted(fixed + list(combination) + route, key=lambda fv: fv[0])
+            combinations.append(tuple(f"{f}={v}" for f, v in ordered))
     # seeds outermost, scenes innermost: every stretch of the run is a sample of the whole sweep, so the
     # progress bar's ETA is fair early on and an interrupted sweep has covered every scene and value
     return [Job(_scene_key(path), str(path.resolve()), text, overrides, seed)

@@ -120,6 +120,9 @@ def add_parser(sub: Any) -> None:
                         help="local worker processes (default: one per CPU)")
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:8786",
                         help="run on this Dask distributed scheduler instead of local processes")
+    parser.add_argument("--routes", metavar="GRAPH.geojson", default=None,
+                        help="one episode per edge of a Nav2 route graph (start on its first node facing the "
+                             "second, goal on the second), e.g. with a scene from playground import-map")
     parser.add_argument("--out", required=True, help="results CSV (appended to; re-running resumes)")
     parser.add_argument("--by", action="append", default=None, metavar="FIELD",
                         help="group the summary by these (a swept field, scene, scene_file, model, seed; "
@@ -134,7 +137,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if args.workers is not None and args.scheduler:
         raise SceneError(None, "--workers", "the Dask cluster has its own workers: give --workers or --scheduler")
     grid = parse_grid(args.grid)
-    jobs = make_jobs(args.scenes, grid, args.set, args.seeds)
+    routes = None
+    if args.routes:
+        from ..mapscene import route_overrides
+
+        routes = [overrides for _, overrides in route_overrides(args.routes)]
+    jobs = make_jobs(args.scenes, grid, args.set, args.seeds, routes=routes)
     result = sweep(jobs, args.out, workers=args.workers, scheduler=args.scheduler, progress=not args.no_progress)
     rows = [r for r in read_rows(args.out) if row_key(r) in result.keys]
     by = args.by or [f for f, _ in grid] or ["scene"]

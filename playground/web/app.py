@@ -98,7 +98,8 @@ class App(Session):
                 with self.server.atomic():
                     self.scene3d.update(snap)
                 if rebuild:
-                    self.editor.bind_obstacles(self.scene3d._static)  # click to select, drag to move
+                    # click to select, drag to move (a merged node of prisms: the one under the pointer)
+                    self.editor.bind_obstacles(self.scene3d._static, groups=self.scene3d.prism_groups)
                 self._scene_shown, self._scene_t = snap.version, now
                 self.scene_pushes += 1
             return self._scene_shown == snap.version and self._panels_shown == snap.version

@@ -26,6 +26,7 @@ from .snapshot import Snapshot
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
 #: the "3-D updates" dropdown's choices [Hz]
 SCENE_HZ_CHOICES = (15.0, 10.0, 5.0, 2.0)
+MAX_OBSTACLE_FOLDERS = 40  # more obstacles (an imported map) get no folder each: the editor edits them
 
 
 @dataclass(frozen=True)
@@ -40,7 +41,7 @@ class ControlActions:
     set_speed: Callable[[float], None]
     set_scene_hz: Callable[[float], None]  # how often the 3-D view follows the robot
     set_param: Callable[[str, object], None]  # a name of playground.web.params.PARAMS, in the file's units
-    set_obstacle: Callable[..., None]  # (name, height= | size_x= | size_y= | scale=)
+    set_obstacle: Callable[..., None]  # (name, height= | size_x= | size_y= | radius= | scale=)
     load_scene: Callable[[Path], Scene]  # another scene file; the scene it loaded
     show_circles: Callable[[bool], None]  # the 3-D view's multi-circle model
     show_rays: Callable[[bool], None]  # the 3-D view's LRF rays
@@ -190,19 +191,31 @@ class Controls:
         self.obstacle_handles = []
         gui = self.server.gui
         with self.obstacles_folder:
+            if len(scene.obstacles) > MAX_OBSTACLE_FOLDERS:  # an imported map: hundreds of walls
+                self.obstacle_handles.append(gui.add_markdown(
+                    f"{len(scene.obstacles)} obstacles: pick one under **Edit ▸ Obstacle** (or click it in the "
+                    "view) to change it."))
+                return
             for o in scene.obstacles:
                 f = gui.add_folder(o.name, expand_by_default=False)
                 self.obstacle_handles.append(f)
                 with f:
+                    sliders = ()
                     if o.box is not None:
                         sx, sy, sz = o.box
-                        for key, label, v, hi in (("height", "height [m]", sz, 2.0), ("size_x", "size x [m]", sx, 3.0),
-                                                  ("size_y", "size y [m]", sy, 3.0)):
-                            h = gui.add_slider(label, min=0.05, max=max(hi, math.ceil(v)), step=0.05,
-                                               initial_value=v)
-                            h.on_update(lambda _, n=o.name, k=key, h=h: self._guard(
-                                lambda: self.actions.set_obstacle(n, **{k: h.value})))
-                    else:
+                        sliders = (("height", "height [m]", sz, 2.0), ("size_x", "size x [m]", sx, 3.0),
+                                   ("size_y", "size y [m]", sy, 3.0))
+                    elif o.cylinder is not None:
+                        r, h = o.cylinder
+                        sliders = (("height", "height [m]", h, 2.0), ("radius", "radius [m]", r, 1.5))
+                    elif o.polygon is not None:
+                        sliders = (("height", "height [m]", o.height_m, 2.0),)
+                    for key, label, v, hi in sliders:
+                        h = gui.add_slider(label, min=min(0.05, v), max=max(hi, math.ceil(v)), step=0.05,
+                                           initial_value=v)
+                        h.on_update(lambda _, n=o.name, k=key, h=h: self._guard(
+                            lambda: self.actions.set_obstacle(n, **{k: h.value})))
+                    if o.mesh is not None:
                         h = gui.add_slider("scale", min=0.1, max=max(3.0, o.scale), step=0.05, initial_value=o.scale)
                         h.on_update(lambda _, n=o.name, h=h: self._guard(
                             lambda: self.actions.set_obstacle(n, scale=h.value)))

@@ -1,5 +1,7 @@
 """The scene editor in the page (README.md, "Editing scenes in the page"): select, drag and turn obstacles,
 the start and the goal; edit fields; add, duplicate, delete; undo/redo; save, save as, download, upload.
+Every obstacle kind is edited: a box's size, a cylinder's radius and height, a polygon's height (its points
+stay as written: a move changes its x, y and yaw_deg, which place them), a mesh's scale, and z_min of any.
 
 :class:`Editor` puts an "Edit" folder in a viser server's GUI and editing handles in its 3-D scene. It edits a
 :class:`playground.editing.SceneDocument` (the core validates and writes the file) and, after every committed
@@ -16,11 +18,15 @@ import threading
 from collections.abc import Callable
 
 import numpy as np
+import shapely
 import viser
+from shapely.geometry import Polygon
 
 from ..editing import SceneDocument, describe_obstacle
 from ..resources import list_assets
 from ..scene import Scene, SceneError
+from ..world import PrismSolid
+from .scene3d import extrude, label_point
 
 SELECT_RGB = (255, 170, 0)
 BOX_RGB = (150, 150, 155)
@@ -54,6 +60,66 @@ def floor_point(event, z: float) -> tuple[float, float]:
     return float(q[0]), float(q[1])
 
 
+#: a polygon obstacle for picking: name, world footprint, z range
+Prism = tuple[str, Polygon, float, float]
+
+
+def ray_pick(prisms: list[Prism], origin, direction) -> str | None:
+    """The prism a click's ray (from ``origin`` along ``direction``) meets first; None if it meets none. Exact:
+    the ray's floor track cut with each footprint, each piece kept where the ray is within the prism's heights."""
+    o = np.asarray(origin, dtype=float)
+    d = np.asarray(direction, dtype=float)
+    d = d / max(float(np.linalg.norm(d)), 1e-12)
+    dxy = d[:2]
+    l2 = float(dxy @ dxy)
+    if l2 < 1e-12:  # straight down (or up): the footprint under the eye, hit on its top (bottom)
+        inside = [p for p in prisms if p[1].contains(shapely.Point(o[:2]))]
+        hits = [((p[3] if d[2] < 0 else p[2]) - o[2]) / d[2] for p in inside]
+        ok = [(t, p[0]) for t, p in zip(hits, inside) if t >= 0]
+        return min(ok)[1] if ok else None
+    track = shapely.LineString([o[:2], o[:2] + dxy * (1e4 / math.sqrt(l2))])
+    best, best_t = None, math.inf
+    tree = shapely.STRtree([p[1] for p in prisms]) if prisms else None
+    for i in (tree.query(track, predicate="intersects") if tree is not None else ()):
+        name, poly, z0, z1 = prisms[int(i)]
+        if abs(d[2]) > 1e-12:
+            za, zb = sorted(((z0 - o[2]) / d[2], (z1 - o[2]) / d[2]))
+        elif z0 <= o[2] <= z1:
+            za, zb = -math.inf, math.inf
+        else:
+            continue
+        for piece in shapely.get_parts(shapely.intersection(poly, track)):
+            t = (shapely.get_coordinates(piece) - o[:2]) @ dxy / l2
+            lo, hi = max(float(t.min()), za, 0.0), min(float(t.max()), zb)
+            if lo <= hi + 1e-9 and lo < best_t:
+                best, best_t = name, lo
+    return best
+
+
+def point_pick(prisms: list[Prism], point, tol: float = 0.05) -> str | None:
+    """The prism a point on a solid (a drag's grab point) lies on: the nearest footprint, within ``tol``, of the
+    prisms whose heights hold the point; None if there is none."""
+    x, y, z = (float(v) for v in point)
+    near = [p for p in prisms if p[2] - tol <= z <= p[3] + tol]
+    if not near:
+        return None
+    dist = shapely.distance(np.array([p[1] for p in near], dtype=object), shapely.Point(x, y))
+    i = int(np.argmin(dist))
+    return near[i][0] if dist[i] <= tol else None
+
+
+def _same(a, b) -> bool:
+    """A field's value equals the document's (to the decimals the file keeps)."""
+    if isinstance(a, (list, tuple)) or isinstance(b, (list, tuple)):
+        return b is not None and len(a) == len(b) and all(_same(u, v) for u, v in zip(a, b))
+    return b is not None and round(float(a), 4) == round(float(b), 4)
+
+
+def _rotate(x: float, y: float, a: float) -> tuple[float, float]:
+    c, s = math.cos(a), math.sin(a)
+    return c * x - s * y, s * x + c * y
+
+
 class Editor:
     """The "Edit" folder and the 3-D editing handles for one server and one document.
 
@@ -74,7 +140,10 @@ class Editor:
         self._syncing = False
         self._nodes: list = []  # the editor's obstacle solids (draw_obstacles)
         self._ghost = None
-        self._grab: tuple[float, float, float] | None = None  # a drag: obstacle origin − grab point, grab z
+        # a drag: obstacle origin − grab point (x, y), grab z, gizmo − obstacle origin (x, y)
+        self._grab: tuple[float, float, float, float, float] | None = None
+        self._grab_name: str | None = None  # which obstacle of a merged node a drag holds
+        self._footprints: dict = {}  # polygon obstacles' world footprints, by spec
         self._drag_lock = threading.Lock()
         self._drawn: Scene | None = None
         self._ghost_key = None
@@ -96,10 +165,12 @@ class Editor:
             self.yaw = gui.add_number("yaw (deg)", 0.0, step=1.0)
             self.size_x = gui.add_number("size x (m)", 0.5, min=0.0, step=0.05)
             self.size_y = gui.add_number("size y (m)", 0.5, min=0.0, step=0.05)
+            self.radius = gui.add_number("radius (m)", 0.25, min=0.0, step=0.05)
             self.height = gui.add_number("height (m)", 0.5, min=0.0, step=0.05)
             self.z_min = gui.add_number("z_min (m)", 0.0, min=0.0, step=0.05)
             self.scale = gui.add_number("mesh scale", 1.0, min=0.0, step=0.05)
             self.add_box_btn = gui.add_button("Add box")
+            self.add_cylinder_btn = gui.add_button("Add cylinder")
             assets = tuple(list_assets()) or (NONE,)
             self.asset = gui.add_dropdown("Mesh", options=assets, initial_value=assets[0])
             self.add_mesh_btn = gui.add_button("Add mesh")
@@ -115,9 +186,10 @@ class Editor:
 
         self.pick.on_update(lambda e: self._user(e) and self.select(None if self.pick.value == NONE else
                                                                      self.pick.value))
-        for h in (self.x, self.y, self.yaw, self.size_x, self.size_y, self.height, self.z_min, self.scale):
+        for h in self._fields:
             h.on_update(lambda e: self._user(e) and self._apply_fields())
         self.add_box_btn.on_click(lambda e: self._try(self._add_box))
+        self.add_cylinder_btn.on_click(lambda e: self._try(self._add_cylinder))
         self.add_mesh_btn.on_click(lambda e: self._try(self._add_mesh))
         self.duplicate_btn.on_click(lambda e: self.selected and self._try(
             lambda: self.select(self.doc.duplicate(self.selected))))
@@ -128,6 +200,10 @@ class Editor:
         self.save_as_btn.on_click(lambda e: self._try(lambda: self._saved(self.doc.save_as(self.save_name.value))))
         self.download_btn.on_click(self._download)
         self.upload_btn.on_upload(self._upload)
+
+    @property
+    def _fields(self) -> tuple:
+        return (self.x, self.y, self.yaw, self.size_x, self.size_y, self.radius, self.height, self.z_min, self.scale)
 
     def _user(self, event) -> bool:
         """A GUI change made by a person (not the editor showing the document's values)."""
@@ -148,9 +224,12 @@ class Editor:
         @self.gizmo.on_update
         def _(event) -> None:
             if event.phase == "end" and self.selected:
-                p = self.gizmo.position
-                self._try(lambda: self.doc.move_obstacle(self.selected, p[0], p[1],
-                                                         math.degrees(wxyz_yaw(self.gizmo.wxyz))))
+                p, yaw = self.gizmo.position, wxyz_yaw(self.gizmo.wxyz)
+                o = self._spec(self.selected)
+                if o is None:
+                    return
+                x, y = self._origin_for(o, p[0], p[1], yaw)
+                self._try(lambda: self.doc.move_obstacle(o.name, x, y, math.degrees(yaw)))
 
         @self.start.on_update
         def _(event) -> None:
@@ -170,21 +249,51 @@ class Editor:
             if self.on_document_changed in self.doc.on_change:
                 self.doc.on_change.remove(self.on_document_changed)
             self.doc, self.selected, self._drawn, self._grab = document, None, None, None
+            self._footprints.clear()
             document.on_change.append(self.on_document_changed)
             self.message.content = ""
             self.refresh()
 
-    def bind_obstacles(self, handles, prefix: str = "/world/obstacles/") -> int:
+    def bind_obstacles(self, handles, prefix: str = "/world/obstacles/",
+                       groups: dict[str, tuple[str, ...]] | None = None) -> int:
         """Bind every node named ``prefix + obstacle name`` among ``handles`` (an app's own obstacle nodes,
-        e.g. after each rebuild of its 3-D scene); the number bound."""
+        e.g. after each rebuild of its 3-D scene), and every node named in ``groups`` (node name -> the names of
+        the polygon obstacles merged into it, see :meth:`bind_group`); the number bound."""
         names = set(self.doc.obstacle_names())
+        groups = groups or {}
         n = 0
         for h in handles:
             name = getattr(h, "name", "")
-            if name.startswith(prefix) and name[len(prefix):] in names:
+            if name in groups:
+                self.bind_group(h, groups[name])
+                n += 1
+            elif name.startswith(prefix) and name[len(prefix):] in names:
                 self.bind_obstacle(h, name[len(prefix):])
                 n += 1
         return n
+
+    def bind_group(self, handle, names) -> None:
+        """Make a node that holds several polygon obstacles (one mesh of all prisms of a colour) clickable and
+        draggable: a click selects the obstacle its ray meets first, a drag moves the one it grabbed."""
+        names = tuple(names)
+        handle.on_click(lambda e: self._group_click(names, e))
+
+        @handle.on_drag
+        def _(event) -> None:
+            self._group_drag(names, event)
+
+    def _group_click(self, names: tuple[str, ...], event) -> None:
+        hit = ray_pick(self._prisms(names), event.ray_origin, event.ray_direction)
+        if hit is not None:
+            self.select(hit)
+
+    def _group_drag(self, names: tuple[str, ...], event) -> None:
+        with self._drag_lock:
+            if self._grab is None:  # a new drag: which of them was grabbed
+                self._grab_name = point_pick(self._prisms(names), event.start_position)
+            name = self._grab_name
+        if name is not None:
+            self._drag(name, event)
 
     def bind_obstacle(self, handle, name: str) -> None:
         """Make a scene node of obstacle ``name`` clickable (select) and draggable (move on the floor)."""
@@ -200,18 +309,21 @@ class Editor:
             if self._grab is None:  # the first event of this drag (its "start", or an update that overtook it)
                 if event.phase == "end":
                     return
-                o = describe_obstacle(self.doc.scene, name)
+                o = self._spec(name)
+                if o is None:
+                    return
                 sx, sy, sz = event.start_position  # the grabbed point on the solid, before anything moved
-                self._grab = (o["x"] - sx, o["y"] - sy, sz)
+                ax, ay = self._anchor(o)
+                self._grab = (o.x_m - sx, o.y_m - sy, sz, ax - o.x_m, ay - o.y_m)
                 if self.selected != name:
                     self.select(name)
                 if event.phase == "start":
                     return
-            dx, dy, z = self._grab
+            dx, dy, z, ox, oy = self._grab
             gx, gy = floor_point(event, z)
             x, y = gx + dx, gy + dy
             if event.phase != "end":
-                self.gizmo.position = (x, y, self.gizmo.position[2])  # the ghost rides on the gizmo
+                self.gizmo.position = (x + ox, y + oy, self.gizmo.position[2])  # the ghost rides on the gizmo
                 return
             self._grab = None
         if not self._try(lambda: self.doc.move_obstacle(name, x, y)):
@@ -232,6 +344,9 @@ class Editor:
     def _add_box(self) -> None:
         self.select(self.doc.add_box())
 
+    def _add_cylinder(self) -> None:
+        self.select(self.doc.add_cylinder())
+
     def _add_mesh(self) -> None:
         self.select(self.doc.add_mesh(self.asset.value))
 
@@ -248,14 +363,20 @@ class Editor:
         if name is None:
             return
         o = describe_obstacle(self.doc.scene, name)
-        fields = {"x": self.x.value, "y": self.y.value, "yaw_deg": self.yaw.value}
-        if o["kind"] == "box":
-            fields["box"] = [self.size_x.value, self.size_y.value, self.height.value]
+        shown = {"x": self.x.value, "y": self.y.value, "yaw_deg": self.yaw.value, "z_min": self.z_min.value}
+        kind = o["kind"]
+        if kind == "box":
+            shown["box"] = [self.size_x.value, self.size_y.value, self.height.value]
+        elif kind == "cylinder":
+            shown["cylinder"] = [self.radius.value, self.height.value]
+        elif kind == "polygon":
+            shown["height"] = self.height.value
         else:
-            fields["scale"] = self.scale.value
-        if self.z_min.value or o["z_min"]:
-            fields["z_min"] = self.z_min.value
-        self._try(lambda: self.doc.set_obstacle(name, **fields))
+            shown["scale"] = self.scale.value
+        # only what the user changed: the file keeps the fields it leaves out (a polygon's x and y, yaw_deg)
+        fields = {k: v for k, v in shown.items() if not _same(v, o[k])}
+        if fields:
+            self._try(lambda: self.doc.set_obstacle(name, **fields))
 
     def _download(self, event) -> None:
         name = self.doc.path.name if self.doc.path is not None else "scene.yaml"
@@ -312,20 +433,26 @@ class Editor:
             try:
                 self.pick.options = (NONE, *names)
                 self.pick.value = self.selected or NONE
-                for h in (self.x, self.y, self.yaw, self.size_x, self.size_y, self.height, self.z_min, self.scale,
-                          self.duplicate_btn, self.delete_btn):
+                for h in (*self._fields, self.duplicate_btn, self.delete_btn):
                     h.disabled = self.selected is None
                 self.undo_btn.disabled, self.redo_btn.disabled = not doc.can_undo, not doc.can_redo
                 if self.selected is not None:
                     o = describe_obstacle(scene, self.selected)
+                    kind = o["kind"]
                     self.x.value, self.y.value, self.yaw.value = o["x"], o["y"], round(o["yaw_deg"], 4)
                     self.z_min.value = o["z_min"]
-                    if o["box"] is not None:
-                        self.size_x.value, self.size_y.value, self.height.value = o["box"]
-                    else:
+                    if kind == "box":
+                        self.size_x.value, self.size_y.value, _ = o["box"]
+                    if kind == "cylinder":
+                        self.radius.value = o["radius"]
+                    if o["height"] is not None:
+                        self.height.value = o["height"]
+                    if kind == "mesh":
                         self.scale.value = o["scale"]
-                    self.size_x.disabled = self.size_y.disabled = self.height.disabled = o["box"] is None
-                    self.scale.disabled = o["box"] is not None
+                    self.size_x.disabled = self.size_y.disabled = kind != "box"
+                    self.radius.disabled = kind != "cylinder"
+                    self.height.disabled = o["height"] is None
+                    self.scale.disabled = kind != "mesh"
             finally:
                 self._syncing = False
             st = scene.robot.start
@@ -346,16 +473,36 @@ class Editor:
             self.bind_obstacle(h, o.name)
 
     def _solid(self, name: str, o, rgb, opacity: float, local: bool = False, dz: float = 0.0):
-        """An obstacle as a box or a mesh; ``local``: in the obstacle's frame shifted by ``dz`` (the ghost)."""
+        """An obstacle as a box, a cylinder, a prism or a mesh; ``local``: in the gizmo's frame (on the
+        obstacle's anchor, turned with it) shifted by ``dz``, a little larger (the ghost: what a click on the
+        selection hits)."""
         sc = self.server.scene
-        pose = {"position": (0.0, 0.0, dz)} if local else {"position": (o.x_m, o.y_m, 0.0),
-                                                           "wxyz": yaw_wxyz(o.yaw_rad)}
+        if local:
+            ax, ay = self._anchor(o)
+            ox, oy = _rotate(o.x_m - ax, o.y_m - ay, -o.yaw_rad)  # the obstacle's origin in the gizmo's frame
+            pose = {"position": (ox, oy, dz)}
+        else:
+            pose = {"position": (o.x_m, o.y_m, 0.0), "wxyz": yaw_wxyz(o.yaw_rad)}
+        g = 1.02 if local else 1.0
+        pos = pose["position"]
         if o.box is not None:
-            g = 1.02 if local else 1.0  # the ghost is a little larger: it is what a click on the selection hits
             sx, sy, sz = (v * g for v in o.box)
-            pos = pose.pop("position")
-            return sc.add_box(name, dimensions=(sx, sy, sz), color=rgb, opacity=opacity,
-                              position=(pos[0], pos[1], pos[2] + o.z_min_m + o.box[2] / 2), **pose)
+            pose["position"] = (pos[0], pos[1], pos[2] + o.z_min_m + o.box[2] / 2)
+            return sc.add_box(name, dimensions=(sx, sy, sz), color=rgb, opacity=opacity, **pose)
+        if o.cylinder is not None:
+            r, h = o.cylinder
+            pose["position"] = (pos[0], pos[1], pos[2] + o.z_min_m + h / 2)
+            return sc.add_cylinder(name, radius=r * g, height=h * g, color=rgb, opacity=opacity, **pose)
+        if o.polygon is not None:
+            shape = Polygon(o.polygon, o.holes)  # in the obstacle's frame
+            lift = 0.01 if local else 0.0
+            if local:
+                shape = shape.buffer(0.01, join_style="mitre")
+            parts = [extrude(p, o.z_min_m - lift, o.z_min_m + o.height_m + lift) for p in shapely.get_parts(shape)]
+            v = np.concatenate([p[0] for p in parts])
+            f = np.concatenate([p[1] + np.uint32(sum(len(q[0]) for q in parts[:i])) for i, p in enumerate(parts)])
+            return sc.add_mesh_simple(name, vertices=v, faces=f, color=rgb, opacity=opacity, flat_shading=True,
+                                      **pose)
         from ..world import load_mesh
 
         mesh = load_mesh(o.mesh, o.scale)
@@ -363,9 +510,47 @@ class Editor:
         return sc.add_mesh_simple(name, vertices=v, faces=np.asarray(mesh.faces, dtype=np.uint32), color=rgb,
                                   opacity=opacity, flat_shading=True, **pose)
 
+    def _spec(self, name: str):
+        return next((o for o in self.doc.scene.obstacles if o.name == name), None)
+
+    def _footprint(self, o) -> Polygon:
+        """A polygon obstacle's footprint in world coordinates (cached per spec)."""
+        poly = self._footprints.get(o)
+        if poly is None:
+            if len(self._footprints) > 4096:
+                self._footprints.clear()
+            poly = self._footprints[o] = PrismSolid.from_spec(o).polygon
+        return poly
+
+    def _prisms(self, names: tuple[str, ...]) -> list[Prism]:
+        """The polygon obstacles of these names as the document has them now, for picking."""
+        wanted = set(names)
+        return [(o.name, self._footprint(o), o.z_min_m, o.z_min_m + o.height_m) for o in self.doc.scene.obstacles
+                if o.name in wanted and o.polygon is not None]
+
+    def _anchor(self, o) -> tuple[float, float]:
+        """Where the gizmo of an obstacle sits on the floor: its origin; a polygon's is a point on its footprint
+        (its points may lie anywhere from its origin, which is (0, 0) for an imported map's)."""
+        if o.polygon is None:
+            return o.x_m, o.y_m
+        lx, ly = label_point(Polygon(o.polygon, o.holes))  # in the obstacle's frame: it turns with the polygon
+        dx, dy = _rotate(lx, ly, o.yaw_rad)
+        return o.x_m + dx, o.y_m + dy
+
+    def _origin_for(self, o, gx: float, gy: float, yaw: float) -> tuple[float, float]:
+        """The obstacle's new origin when its gizmo was moved to (gx, gy) and turned to ``yaw`` (a polygon
+        turns about its anchor)."""
+        ax, ay = self._anchor(o)
+        dx, dy = _rotate(o.x_m - ax, o.y_m - ay, yaw - o.yaw_rad)
+        return gx + dx, gy + dy
+
     def _top(self, o) -> float:
         if o.box is not None:
             return o.z_min_m + o.box[2]
+        if o.cylinder is not None:
+            return o.z_min_m + o.cylinder[1]
+        if o.polygon is not None:
+            return o.z_min_m + o.height_m
         key = (o.mesh, o.scale, o.z_min_m)
         if key not in self._tops:
             from ..world import load_mesh
@@ -378,10 +563,19 @@ class Editor:
         self.gizmo.visible = o is not None
         top = self._top(o) if o is not None else 0.0
         if o is not None:  # on top of the solid, so its handles are in front of it (and of the ghost)
-            self.gizmo.position, self.gizmo.wxyz = (o.x_m, o.y_m, top), yaw_wxyz(o.yaw_rad)
-            reach = 0.9 * max(o.box[:2]) if o.box is not None else 1.0
+            self.gizmo.position, self.gizmo.wxyz = (*self._anchor(o), top), yaw_wxyz(o.yaw_rad)
+            if o.box is not None:
+                reach = 0.9 * max(o.box[:2])
+            elif o.cylinder is not None:
+                reach = 1.8 * o.cylinder[0]
+            elif o.polygon is not None:
+                x0, y0, x1, y1 = Polygon(o.polygon).bounds
+                reach = 0.9 * max(x1 - x0, y1 - y0)
+            else:
+                reach = 1.0
             self.gizmo.scale = min(2.0, max(0.8, reach))  # the handles reach past the solid's edges
-        key = None if o is None else (o.name, o.box, o.mesh, o.scale, o.z_min_m)
+        key = None if o is None else (o.name, o.box, o.cylinder, o.polygon, o.holes, o.height_m, o.mesh, o.scale,
+                                      o.z_min_m)
         if key == self._ghost_key:
             return
         if self._ghost is not None:

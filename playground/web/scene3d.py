@@ -8,7 +8,13 @@ software, its page's main thread waits for every frame, and so it shows at most 
 the app docks its panels beside the view rather than over it) and per line segment, 15-70 us each whether a
 1-px ray or a 3-px trail piece, so: every RAY_STRIDE-th beam is a ray and every HIT_STRIDE-th a hit point, all
 sensors in one node each; the trail has TRAIL_MAX segments and the rotation arc ARC_N; the floor grid is
-plain lines rather than viser's grid plane, whose per-pixel shader costs more.
+plain lines rather than viser's grid plane, whose per-pixel shader costs more; a section outline of more than
+MAX_OUTLINE_SEGMENTS segments (an imported map's) is drawn with its prisms' rings simplified (section_outline).
+
+Obstacles: a box or a cylinder is a node of its own (one draw call each); every polygon prism of one colour
+goes into ONE mesh node, however many there are (an imported map: ~200 prisms, thousands of vertices, one draw
+call); the editor picks the obstacle under the pointer out of such a node (editor.ray_pick). A scene of more
+than MAX_LABELS obstacles gets no text label per obstacle (each is a page element laid out every frame).
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ import shapely
 
 from ..robot import RobotModel
 from ..sim import Simulator
-from ..world import BoxSolid, MeshSolid
+from ..world import BoxSolid, MeshSolid, PrismSolid
 from .panels import GOAL_RGB, H_RGB, MIX_RGB, sensor_rgb
 from .snapshot import Snapshot
 
@@ -29,6 +35,9 @@ RAY_STRIDE = 12  # draw every n-th beam as a ray (6 degrees apart at 0.5-degree 
 HIT_STRIDE = 2  # and every n-th beam's hit as a point (1 degree apart: the 5 cm points overlap out to 2.5 m)
 TRAIL_MAX = 80  # the trail's segments (the path resampled)
 ARC_N = 12  # the rotation arc's segments
+MAX_LABELS = 40  # a scene with more obstacles (an imported map) gets no text label per obstacle
+MAX_OUTLINE_SEGMENTS = 1000  # a longer section outline draws its prisms' rings simplified by OUTLINE_SIMPLIFY_M
+OUTLINE_SIMPLIFY_M = 0.05  # one cell of a typical ROS map: its walls' staircases become their slopes
 
 
 def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
@@ -54,6 +63,53 @@ def prism(shape, z0: float, z1: float) -> tuple[np.ndarray, np.ndarray]:
     return v.astype(np.float32), np.array(faces, dtype=np.uint32)
 
 
+def extrude(polygon, z0: float, z1: float) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices and faces of a shapely polygon (holes allowed, any shape) extruded from z0 to z1: a closed
+    prism whose faces point outward. The caps are the polygon's constrained Delaunay triangulation (GEOS,
+    through shapely: no triangulation package needed, which trimesh's ``extrude_polygon`` would want); trimesh
+    extrudes it."""
+    import trimesh
+
+    if hasattr(shapely, "constrained_delaunay_triangles"):  # shapely >= 2.1
+        tris = shapely.get_parts(shapely.constrained_delaunay_triangles(polygon))
+        corners = shapely.get_coordinates(tris).reshape(-1, 4, 2)[:, :3]  # each triangle's ring, closed
+        # the triangles share the polygon's own vertices (no new points): index them once each
+        xy, idx = np.unique(corners.reshape(-1, 2), axis=0, return_inverse=True)
+        mesh = trimesh.creation.extrude_triangulation(xy, idx.reshape(-1, 3), z1 - z0, process=False)
+    else:
+        mesh = trimesh.creation.extrude_polygon(polygon, z1 - z0, process=False)
+    v = np.asarray(mesh.vertices, dtype=np.float32)
+    v[:, 2] += np.float32(z0)
+    return v, np.asarray(mesh.faces, dtype=np.uint32)
+
+
+def merge_meshes(parts: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
+    """One mesh of several (vertices, faces) pairs."""
+    offsets = np.cumsum([0] + [len(v) for v, _ in parts[:-1]])
+    return (np.concatenate([v for v, _ in parts]).astype(np.float32),
+            np.concatenate([f + np.uint32(k) for (_, f), k in zip(parts, offsets)]).astype(np.uint32))
+
+
+def section_outline(solids, sec, limit: int = MAX_OUTLINE_SEGMENTS, tol: float = OUTLINE_SIMPLIFY_M
+                    ) -> np.ndarray:
+    """The segments (N, 4) that outline a section in the view: all of its segments; when there are more than
+    ``limit`` (an imported map: thousands, the steps of its cells, each a line the browser draws every frame),
+    the prisms' rings simplified by ``tol`` (about a third as many), the rest as they are. Only the drawing:
+    the sensors and the controller use the exact section."""
+    seg = sec.segments
+    if len(seg) <= limit:
+        return seg
+    prism = np.array([isinstance(s, PrismSolid) for s in solids])
+    own = prism[sec.owner]
+    parts = [seg[~own]]
+    for k in np.unique(sec.owner[own]):
+        poly = solids[int(k)].polygon.simplify(tol, preserve_topology=True)
+        for ring in (poly.exterior, *poly.interiors):
+            c = np.asarray(ring.coords)[:, :2]
+            parts.append(np.hstack([c[:-1], c[1:]]))
+    return np.vstack(parts)
+
+
 def floor_grid(cx: float, cy: float, w: float, h: float, cell: float = 0.5, major: float = 1.0
                ) -> tuple[np.ndarray, np.ndarray]:
     """Points (N, 2, 3) and colours (N, 2, 3) of a w x h floor grid centred on (cx, cy): a line every ``cell``
@@ -65,6 +121,14 @@ def floor_grid(cx: float, cy: float, w: float, h: float, cell: float = 0.5, majo
     on_major = [abs(v / major - round(v / major)) < 1e-6 for v in np.concatenate([xs, ys])]
     rgb = np.array([[(150, 150, 150)] * 2 if m else [(210, 210, 210)] * 2 for m in on_major], dtype=np.uint8)
     return np.array(segs, dtype=np.float32), rgb
+
+
+def label_point(polygon) -> tuple[float, float]:
+    """Where a polygon's label goes: its centroid when that is on the solid, else a point inside it."""
+    c = polygon.centroid
+    if not polygon.contains(c):
+        c = polygon.representative_point()
+    return float(c.x), float(c.y)
 
 
 def _mix(a: tuple[int, int, int], b: tuple[int, int, int], t: float) -> tuple[int, int, int]:
@@ -102,6 +166,9 @@ class Scene3D:
         self.show_rays = True
         self.geometry_version = -1
         self.scene_version = -1
+        #: the merged prism nodes: node name -> the names of the polygon obstacles in it (scene order)
+        self.prism_groups: dict[str, tuple[str, ...]] = {}
+        self._prism_cache: dict = {}  # (name, polygon WKB, z_min, z_max) -> extruded (vertices, faces)
 
     # ------------------------------------------------------------------ static geometry
     def _clear_static(self) -> None:
@@ -144,6 +211,8 @@ class Scene3D:
                                  thickness_units="screen"))
         n_s = len(scene.sensors)
         reach = obstacle_reach(sim)
+        labels = len(scene.obstacles) <= MAX_LABELS  # a label is a page element laid out every frame
+        prisms: dict[tuple, list[tuple[str, tuple[np.ndarray, np.ndarray]]]] = {}
         for solid, spec, r in zip(sim.world.solids, scene.obstacles, reach):
             rgb = obstacle_rgb(r, n_s)
             wall = "wall" in spec.name.lower()
@@ -158,17 +227,36 @@ class Scene3D:
                 add(sc.add_mesh_simple(name, vertices=np.asarray(solid.mesh.vertices, dtype=np.float32),
                                        faces=np.asarray(solid.mesh.faces, dtype=np.uint32), color=rgb, opacity=op,
                                        flat_shading=True, cast_shadow=False, receive_shadow=False))
-            if not wall:
+            elif spec.cylinder is not None:
+                radius, height = spec.cylinder
+                add(sc.add_cylinder(name, radius=radius, height=height, color=rgb, opacity=op, radial_segments=32,
+                                    cast_shadow=False, receive_shadow=False,
+                                    position=(spec.x_m, spec.y_m, spec.z_min_m + height / 2)))
+            elif isinstance(solid, PrismSolid):
+                # polygons: every prism of one colour goes into one mesh node, drawn in one call however many
+                # there are (an imported map has hundreds, thousands of vertices)
+                prisms.setdefault((rgb, op), []).append((spec.name, self._prism(solid)))
+            if labels and not wall:
                 seen = ", ".join(scene.sensors[i].name for i in r) or "NO sensor (invisible)"
+                at = (spec.x_m, spec.y_m) if spec.polygon is None else label_point(solid.polygon)
                 add(sc.add_label(f"/world/labels/{spec.name}",
                                  f"{spec.name} · top {solid.z_max_m:.2f} m · seen by {seen}",
-                                 position=(spec.x_m, spec.y_m, solid.z_max_m + 0.15), font_screen_scale=0.8))
+                                 position=(*at, solid.z_max_m + 0.15), font_screen_scale=0.8))
+        self.prism_groups = {}
+        for k, ((rgb, op), members) in enumerate(prisms.items()):
+            node = f"/world/prisms/{k}"
+            v, f = merge_meshes([m for _, m in members])
+            add(sc.add_mesh_simple(node, vertices=v, faces=f, color=rgb, opacity=op, flat_shading=True,
+                                   cast_shadow=False, receive_shadow=False))
+            self.prism_groups[node] = tuple(n for n, _ in members)
+        live = {(s.name, s.polygon.wkb, s.z_min_m, s.z_max_m) for s in sim.world.solids if isinstance(s, PrismSolid)}
+        self._prism_cache = {key: m for key, m in self._prism_cache.items() if key in live}
         # each sensor height's section of the world, outlined in that sensor's colour
         for i, (sec, sensor) in enumerate(zip(sim.sections, scene.sensors)):
             if len(sec.segments) == 0:
                 continue
             z = sensor.height_m
-            seg = sec.segments
+            seg = section_outline(sim.world.solids, sec)
             pts = np.stack([np.column_stack([seg[:, 0], seg[:, 1], np.full(len(seg), z)]),
                             np.column_stack([seg[:, 2], seg[:, 3], np.full(len(seg), z)])], axis=1)
             add(sc.add_line_segments(f"/world/sections/{sensor.name}", points=pts.astype(np.float32),
@@ -183,6 +271,15 @@ class Scene3D:
         self._build_robot(snap)
         self.geometry_version = snap.geometry_version
         self.scene_version = snap.scene_version
+
+    def _prism(self, solid: PrismSolid) -> tuple[np.ndarray, np.ndarray]:
+        """A polygon obstacle's extruded mesh, world coordinates; kept while its geometry stays (an edit of one
+        obstacle of a map re-extrudes that one only)."""
+        key = (solid.name, solid.polygon.wkb, solid.z_min_m, solid.z_max_m)
+        mesh = self._prism_cache.get(key)
+        if mesh is None:
+            mesh = self._prism_cache[key] = extrude(solid.polygon, solid.z_min_m, solid.z_max_m)
+        return mesh
 
     def _build_robot(self, snap: Snapshot) -> None:
         sc = self.server.scene

@@ -162,19 +162,26 @@ class Session:
         self.document.set_field(param.path, value)
 
     def set_obstacle(self, name: str, *, height: float | None = None, size_x: float | None = None,
-                     size_y: float | None = None, scale: float | None = None) -> None:
-        """One obstacle's box height or size (or a mesh's scale), the rest of it kept: an edit of the
-        document like :meth:`set_param`."""
+                     size_y: float | None = None, radius: float | None = None, scale: float | None = None) -> None:
+        """One obstacle's height (a box's, a cylinder's, a polygon's), a box's size, a cylinder's radius or a
+        mesh's scale, the rest of it kept: an edit of the document like :meth:`set_param`."""
         o = next((o for o in self.sim.scene.obstacles if o.name == name), None)
         if o is None:
             raise SceneError(self.sim.scene.source, f"obstacles.{name}", "no obstacle of that name")
+
+        def pick(new, old) -> float:
+            return round(float(new if new is not None else old), 4)
+
         if o.box is not None:
             sx, sy, sz = o.box
-            box = (size_x if size_x is not None else sx, size_y if size_y is not None else sy,
-                   height if height is not None else sz)
-            self.document.set_obstacle(name, box=[round(float(v), 4) for v in box])
+            self.document.set_obstacle(name, box=[pick(size_x, sx), pick(size_y, sy), pick(height, sz)])
+        elif o.cylinder is not None:
+            r, h = o.cylinder
+            self.document.set_obstacle(name, cylinder=[pick(radius, r), pick(height, h)])
+        elif o.polygon is not None:
+            self.document.set_obstacle(name, height=pick(height, o.height_m))
         else:
-            self.document.set_obstacle(name, scale=round(float(scale if scale is not None else o.scale), 4))
+            self.document.set_obstacle(name, scale=pick(scale, o.scale))
 
     def apply_scene(self, scene: Scene) -> None:
         """Apply an edited scene at once to the running episode; the robot keeps its pose
