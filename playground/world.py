@@ -19,6 +19,7 @@ from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 from shapely.geometry.polygon import orient
 
+from .angles import TWO_PI
 from .specs import ObstacleSpec, Scene, SceneError
 
 _EPS_Z = 1e-6
@@ -111,7 +112,7 @@ class PrismSolid(Solid):
         if spec.cylinder is not None:
             r, h = spec.cylinder
             n = cylinder_sides(r)
-            a = (np.arange(n) + 0.5) * (2 * math.pi / n)
+            a = (np.arange(n) + 0.5) * (TWO_PI / n)
             rc = r / math.cos(math.pi / n)  # circumscribed: the edges touch the circle at their middles
             poly = Polygon(np.column_stack([spec.x_m + rc * np.cos(a), spec.y_m + rc * np.sin(a)]))
             return cls(spec.name, poly, spec.z_min_m, spec.z_min_m + h)

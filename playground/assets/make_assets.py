@@ -1,4 +1,4 @@
-"""Make the mesh obstacles in ``assets/``: ``python assets/make_assets.py``.
+"""Make the bundled mesh obstacles (this folder): ``python playground/assets/make_assets.py``.
 
 Each asset is a few axis-aligned boxes concatenated into one mesh, standing on the floor (z from 0 up, z is
 up as trimesh reads the file; no Y-up conversion), centred on the origin in x and y, exported as GLB.
@@ -15,11 +15,12 @@ The scene places it with ``x``, ``y``, ``yaw_deg`` and ``scale``.
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
 import trimesh
+
+from playground.fileio import atomic_write
 
 HERE = Path(__file__).resolve().parent
 
@@ -62,10 +63,7 @@ def boxes_mesh(boxes) -> trimesh.Trimesh:
 
 
 def export_atomic(mesh: trimesh.Trimesh, path: Path) -> None:
-    data = mesh.export(file_type="glb")
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
+    atomic_write(path, mesh.export(file_type="glb"))
 
 
 ASSETS = {"table.glb": table_boxes, "shelf.glb": shelf_boxes}
