@@ -39,14 +39,18 @@ METRICS: tuple[Metric, ...] = (
            "end"),
     Metric("reached", "bool", bool, "status is `reached`"),
     Metric("collided", "bool", bool, "status is `collided`"),
-    Metric("collided_with", "", str, "name of the obstacle nearest the robot at the collision step; `null` "
-           "otherwise"),
+    Metric("collided_with", "", str, "name of the obstacle (or mover) nearest the robot at the collision step; "
+           "`null` otherwise"),
+    Metric("collided_by_mover", "bool", bool, "the collision was a mover's doing: it walked into the place where "
+           "the robot stood before that step's move (§9)"),
     Metric("time_s", "s", float, "the simulated duration: steps × dt, the time of the final pose (rounded to 1e-6 "
            "s); the time to the goal when reached"),
     Metric("path_length_m", "m", float, "sum of the straight distances between successive trajectory positions "
            "(start … final)"),
     Metric("min_clearance_m", "m", float, "smallest 3-D clearance (§2.4) over the clearances (start and after every "
            "move); `null` in JSON when it is +∞ (no obstacle shares a z-range with a part)"),
+    Metric("min_mover_clearance_m", "m", float, "smallest 3-D clearance to a mover after every move; `null` in JSON "
+           "in a scene without movers"),
     Metric("time_within_d_s", "fraction 0–1", float, "the fraction of steps whose 3-D clearance after the move is "
            "below d_s (strictly; the start pose is not counted); every step lasting dt, also the share of the "
            "simulated time; 0 for an episode without steps. Not seconds, despite the name"),
@@ -70,7 +74,8 @@ METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
 def episode_metrics(*, scene_name: str, status: str, collided_with: str | None, trajectory: np.ndarray,
                     clearances: Sequence[float], controller_s: Sequence[float],
                     goal_bearing_err_rad: Sequence[float], turn_limited_steps: int, steps: int, d_s: float,
-                    wall_time_s: float) -> dict[str, Any]:
+                    wall_time_s: float, min_mover_clearance_m: float = float("inf"),
+                    collided_by_mover: bool = False) -> dict[str, Any]:
     """Every metric of :data:`METRICS`, in its order, from what an episode recorded: ``trajectory`` (N+1, 4)
     as t, x, y, yaw; the clearances (start, then after every move); the controller's wall time per step (s);
     |φ_g| per step (rad)."""
@@ -85,9 +90,11 @@ def episode_metrics(*, scene_name: str, status: str, collided_with: str | None, 
         "reached": status == "reached",
         "collided": status == "collided",
         "collided_with": collided_with,
+        "collided_by_mover": bool(collided_by_mover),
         "time_s": round(float(trajectory[-1, 0]), 6),
         "path_length_m": float(np.sum(np.hypot(*np.diff(xy, axis=0).T))) if len(xy) > 1 else 0.0,
         "min_clearance_m": float(clear.min()),
+        "min_mover_clearance_m": float(min_mover_clearance_m),
         "time_within_d_s": float(np.mean(clear[1:] < d_s)) if steps else 0.0,
         "total_abs_dyaw_deg": float(np.degrees(dyaw.sum())),
         "max_abs_yaw_deg": float(np.degrees(np.max(np.abs(yaw)))),

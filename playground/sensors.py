@@ -124,7 +124,10 @@ class LrfArray:
         starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
         return dict(zip(keys[starts].tolist(), np.split(seg, starts[1:])))
 
-    def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None) -> tuple[Scan, ...]:
+    def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None,
+             movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> tuple[Scan, ...]:
+        """Every LRF's scan at a pose. ``movers``: (centres (M, 2), radii (M,), heights (M,)) of the people
+        walking now (``playground.movers``), seen by each LRF below their height."""
         x, y, yaw = pose
         ranges = np.full(self.n_total, np.inf)
         if self.cell_index is not None:
@@ -147,6 +150,15 @@ class LrfArray:
                     & ((cross * self.seg_side < 0) | self.seg_any_side)).nonzero()[0]
             if len(near):
                 self._cast(near, rel.take(near, axis=0), cross.take(near), yaw, ranges)
+        if movers is not None and len(movers[1]):
+            from .movers import cast_circles
+
+            centres, radii, heights = movers
+            for i, lrf in enumerate(self.lrfs):
+                seen = heights >= lrf.spec.height_m
+                if seen.any():
+                    r = ranges[self.offsets[i]: self.offsets[i + 1]]
+                    np.minimum(r, cast_circles((x, y), yaw + lrf.angles_rad, centres[seen], radii[seen]), out=r)
         if rng is not None and self.noisy:
             for i, lrf in enumerate(self.lrfs):
                 if lrf.spec.noise_std_m > 0:

@@ -16,6 +16,7 @@ import numpy as np
 from .angles import wrap_angle
 from .controller import Controller, ControlRecord
 from .metrics import episode_metrics
+from .movers import Movers
 from .robot import RobotModel
 from .sensors import Lrf, LrfArray, Scan
 from .specs import Scene
@@ -36,6 +37,9 @@ class StepRecord:
     nearest_obstacle: str | None
     status: str  # running | reached | collided | timeout
     goal_index: int = 0  # which of robot.goals the robot was heading for (waypoints first, then the goal)
+    mover_xy: np.ndarray | None = None  # (M, 2) where the movers were when the robot sensed
+    mover_clearance_m: float = math.inf  # 3-D clearance to the movers at next_pose (inf: no movers)
+    collided_by_mover: bool = False  # a mover walked into where the robot stood (docs/method.md §9)
 
     @property
     def goal_bearing_rad(self) -> float:
@@ -78,6 +82,7 @@ class Simulator:
         self.lrfs = [Lrf(s) for s in sc.sensors]
         self.sections = [self.world.section(s.height_m) for s in sc.sensors]
         self.lrf_array = LrfArray(self.lrfs, self.sections)
+        self.movers = Movers(sc.movers, horizon_s=sc.sim.max_time + 1.0)
         self.controller = Controller(sc.controller, self.robot, [s.height_m for s in sc.sensors],
                                      sc.robot.limits)
         if keep_state:
@@ -134,8 +139,14 @@ class Simulator:
         dx, dy = gx - x, gy - y
         return (c * dx + s * dy, -s * dx + c * dy)
 
+    def movers_at(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The movers at a time: (centres, radii, heights), or None in a scene without movers."""
+        if not len(self.movers):
+            return None
+        return self.movers.positions(t_s), self.movers.radius_m, self.movers.height_m
+
     def sense(self) -> tuple[Scan, ...]:
-        return self.lrf_array.scan(self.pose, self.rng)
+        return self.lrf_array.scan(self.pose, self.rng, self.movers_at(self.t_s))
 
     def step(self) -> StepRecord:
         if self.done:
@@ -151,6 +162,15 @@ class Simulator:
         self.steps += 1
         self.t_s = self.steps * sc.sim.dt
         self.clearance_m, self.nearest_part, self.nearest_obstacle = self.world.clearance(self.robot, new_pose)
+        mover_xy, mover_clear, by_mover = None, math.inf, False
+        if len(self.movers):
+            mover_xy = self.movers.positions((self.steps - 1) * sc.sim.dt)
+            moved_to = self.movers.positions(self.t_s)
+            mover_clear, part, name = self.movers.clearance(self.robot, new_pose, moved_to)
+            if mover_clear < self.clearance_m:
+                self.clearance_m, self.nearest_part, self.nearest_obstacle = mover_clear, part, name
+            # the mover's fault: it walked into where the robot stood before this move
+            by_mover = mover_clear <= 0.0 and self.movers.clearance(self.robot, pose, moved_to)[0] <= 0.0
         heading_for = self.goal_index
         gx, gy = self.goal
         last = self.goal_index == len(sc.robot.waypoints)
@@ -164,7 +184,8 @@ class Simulator:
         if not last and to_goal <= sc.sim.waypoint_tolerance:
             self.goal_index += 1  # a waypoint passed: head for the next goal from the next step on
         return StepRecord(self.steps - 1, (self.steps - 1) * sc.sim.dt, pose, scans, rec, ctrl_s, new_pose,
-                          self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status, heading_for)
+                          self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status, heading_for,
+                          mover_xy, mover_clear, by_mover)
 
     def run(self, keep_records: bool = False) -> Episode:
         """Run the episode to its end; the metrics are computed from the step records."""
@@ -192,6 +213,8 @@ class Episode:
     collided_part: str | None = None
     wall_time_s: float = 0.0
     _clearances: list[float] = field(default_factory=list)
+    min_mover_clearance_m: float = math.inf
+    collided_by_mover: bool = False
 
     CSV_HEADER = ("t", "x", "y", "yaw", "v", "phi_out", "omega", "min_clearance", "turn_limited")
 
@@ -209,8 +232,10 @@ class Episode:
         self.turn_limited_steps += int(c.turn_limited)
         self.status = r.status
         self._final = (r.t_s + self.scene.sim.dt, r.next_pose)
+        self.min_mover_clearance_m = min(self.min_mover_clearance_m, r.mover_clearance_m)
         if r.status == "collided":
             self.collided_with, self.collided_part = r.nearest_obstacle, r.nearest_part
+            self.collided_by_mover = r.collided_by_mover
         if keep:
             self.records.append(r)
 
@@ -241,7 +266,8 @@ class Episode:
             scene_name=self.scene.name, status=self.status, collided_with=self.collided_with,
             trajectory=self.trajectory, clearances=self._clearances, controller_s=self.controller_s,
             goal_bearing_err_rad=self.goal_bearing_err, turn_limited_steps=self.turn_limited_steps,
-            steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s)
+            steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s,
+            min_mover_clearance_m=self.min_mover_clearance_m, collided_by_mover=self.collided_by_mover)
 
 
 def run_scene(scene: Scene, keep_records: bool = False) -> Episode:

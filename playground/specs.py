@@ -174,6 +174,27 @@ class ObstacleSpec:
         return "mesh"
 
 
+MOVER_MODES = ("once", "loop", "back_and_forth")
+
+
+@dataclass(frozen=True)
+class MoverSpec:
+    """A person (a vertical cylinder) that walks: along ``path`` (a polyline of waypoints, walked ``once``,
+    in a ``loop`` or ``back_and_forth``) or, with ``region`` instead, a seeded random walk inside that box.
+    It stands at its first point until ``start_delay_s`` has passed."""
+
+    name: str
+    speed_mps: float = 1.0
+    radius_m: float = 0.25
+    height_m: float = 1.7
+    path: tuple[tuple[float, float], ...] = ()
+    mode: str = "once"
+    start_delay_s: float = 0.0
+    region: tuple[float, float, float, float] | None = None  # x_min, y_min, x_max, y_max of a random walk
+    seed: int = 0
+    turn_every_s: float = 2.0  # a random walk draws a new heading this often
+
+
 @dataclass(frozen=True)
 class Scene:
     name: str
@@ -185,6 +206,7 @@ class Scene:
     sim: SimParams = SimParams()
     expect: str | None = None
     source: Path | None = field(default=None, compare=False)
+    movers: tuple[MoverSpec, ...] = ()
     #: what the scene's check built from it (its World and RobotModel), for its first simulator to take over;
     #: not copied by ``dataclasses.replace``, not compared, not pickled
     _built: Any = field(default=None, init=False, compare=False, repr=False)

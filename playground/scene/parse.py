@@ -11,6 +11,7 @@ from ..specs import (
     DEFAULT_SENSORS,
     EXPECTED_OUTCOMES,
     OBSTACLE_KINDS,
+    MoverSpec,
     Arms,
     Baggage,
     Body,
@@ -168,6 +169,46 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
     return tuple(out)
 
 
+def _movers(raw: Any, ctx: Ctx, root: Any, taken: set[str]) -> tuple[MoverSpec, ...]:
+    if raw is None:
+        return ()
+    if not isinstance(raw, list):
+        ctx.fail("movers", f"expected a list of movers, got {show(raw)}", root, "movers")
+    out = []
+    for i, item in enumerate(raw):
+        p = f"movers[{i}]"
+        if not isinstance(item, dict):
+            ctx.fail(p, f"expected a mapping, got {show(item)}", raw, i)
+        for k in item:
+            if k not in S.MOVER and k not in S.MOVER_SHAPES:
+                ctx.fail(join(p, str(k)), "unknown field, expected one of: name, path, region, speed, radius, height, "
+                         "mode, start_delay, seed, turn_every", item, k)
+        m = section({k: v for k, v in item.items() if k not in S.MOVER_SHAPES}, p, S.MOVER, ctx, raw, i)
+        if m["name"] in taken:
+            ctx.fail(p + ".name", f"expected a name no obstacle or other mover has, got {m['name']!r} again", item,
+                     "name")
+        taken.add(m["name"])
+        has_path, has_region = item.get("path") is not None, item.get("region") is not None
+        if has_path == has_region:
+            ctx.fail(p, "expected exactly one of path: [[x, y], ...] (waypoints) or region: [x_min, y_min, x_max, "
+                     "y_max] (a random walk)", raw, i)
+        path: tuple = ()
+        region = None
+        if has_path:
+            pts = item["path"]
+            if not isinstance(pts, list) or not pts:
+                ctx.fail(p + ".path", f"expected a list of at least one point [x, y], got {show(pts)}", item, "path")
+            path = tuple(number_list(v, join(p + ".path", j), 2, ctx, pts, j, None) for j, v in enumerate(pts))
+        else:
+            region = number_list(item["region"], p + ".region", 4, ctx, item, "region", None)
+            if not (region[0] < region[2] and region[1] < region[3]):
+                ctx.fail(p + ".region", f"expected x_min < x_max and y_min < y_max, got {list(region)}", item, "region")
+        out.append(MoverSpec(name=m["name"], speed_mps=m["speed"], radius_m=m["radius"], height_m=m["height"],
+                             path=path, mode=m["mode"], start_delay_s=m["start_delay"], region=region,
+                             seed=m["seed"], turn_every_s=m["turn_every"]))
+    return tuple(out)
+
+
 def _ring(raw: Any, path: str, ctx: Ctx, parent: Any, key: Any) -> tuple[tuple[float, float], ...]:
     if not isinstance(raw, list) or len(raw) < 3:
         got = f"a list of {len(raw)}" if isinstance(raw, list) else show(raw)
@@ -260,8 +301,9 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
     )
     sim = SimParams(**section(raw.get("sim"), "sim", S.SIM, ctx, raw, "sim"))
     obstacles = _obstacles(raw["obstacles"], ctx, raw, base_dir)
+    movers = _movers(raw.get("movers"), ctx, raw, {o.name for o in obstacles})
     expect = raw.get("expect")
     if expect is not None and expect not in EXPECTED_OUTCOMES:
         ctx.fail("expect", f"expected one of {', '.join(EXPECTED_OUTCOMES)}, got {expect!r}", raw, "expect")
     return Scene(name=name, description=description, robot=robot, obstacles=obstacles, sensors=sensors,
-                 controller=controller, sim=sim, expect=expect, source=Path(file) if file else None)
+                 controller=controller, sim=sim, expect=expect, source=Path(file) if file else None, movers=movers)

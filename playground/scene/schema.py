@@ -7,7 +7,7 @@ These tables are the one statement of the file's defaults in file units (degrees
 
 from __future__ import annotations
 
-from ..specs import MODEL_MODES
+from ..specs import MODEL_MODES, MOVER_MODES
 from .fields import Field as F
 from .fields import in_range, non_negative, one_of, positive
 
@@ -89,5 +89,17 @@ OBSTACLE = {
 #: the keys whose value is a list (checked by the obstacle parser, not by the table): each kind's shape
 OBSTACLE_SHAPES = {"box": "[sx, sy, sz]", "cylinder": "[radius, height]", "polygon": "[[x, y], ...]",
                    "holes": "[[[x, y], ...], ...]"}
-TOP_ORDER = ("name", "description", "expect", "robot", "sensors", "controller", "sim", "obstacles")
+MOVER = {
+    "name": F("str", required=True),
+    "speed": F("number", 1.0, non_negative),
+    "radius": F("number", 0.25, positive),
+    "height": F("number", 1.7, positive),
+    "mode": F("str", "once", one_of(*MOVER_MODES)),
+    "start_delay": F("number", 0.0, non_negative),
+    "seed": F("int", 0, non_negative),
+    "turn_every": F("number", 2.0, positive),
+}
+#: a mover's lists (checked by the mover parser): its waypoints, or the box of a random walk
+MOVER_SHAPES = {"path": "[[x, y], ...]", "region": "[x_min, y_min, x_max, y_max]"}
+TOP_ORDER = ("name", "description", "expect", "robot", "sensors", "controller", "sim", "obstacles", "movers")
 TOP_KEYS = set(TOP_ORDER)
