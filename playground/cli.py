@@ -95,6 +95,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     _generate.add_parser(sub)
     mapscene.add_parser(sub)
+    from .web import export as _export
+
+    _export.add_parser(sub)
     _sweep.add_parser(sub)
     _report.add_parser(sub)
     return ap

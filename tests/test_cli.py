@@ -96,3 +96,14 @@ def test_sweep_takes_bundled_scene_and_folder_names(tmp_path):
     assert p.returncode == 0, p.stderr
     rows = (tmp_path / "s.csv").read_text().splitlines()
     assert len(rows) == 1 + 1 + len(list((SCENES / "suite").glob("*.yaml")))
+
+
+def test_export_writes_a_replay_and_the_trajectory(tmp_path):
+    p = scenes_cmd("export", "paper_situation_d", "--html", tmp_path / "r.html", "--csv", tmp_path / "r.csv",
+                   cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    html = (tmp_path / "r.html").read_text()
+    assert html.lstrip().lower().startswith("<!doctype html") or "<html" in html[:2000].lower()
+    assert len(html) > 100_000  # the viewer and the recorded scene are in the file itself
+    rows = list(csv.reader((tmp_path / "r.csv").open()))
+    assert rows[0][:3] == ["t", "x", "y"] and abs(float(rows[-1][1]) - 10.0) <= 0.1

@@ -49,7 +49,10 @@ class App(Session):
             play=self.play, pause=self.pause, step_once=self.step_once, reset=self.reset, set_speed=self.set_speed,
             set_scene_hz=self.set_scene_hz, set_param=self.set_param, set_obstacle=self.set_obstacle,
             load_scene=self.load_scene, show_circles=self.scene3d.set_show_circles,
-            show_rays=self.scene3d.set_show_rays)
+            show_rays=self.scene3d.set_show_rays, seek=self.seek, step_back=self.step_back,
+            step_forward=self.step_forward, run_from_here=self.run_from_here, set_compare=self.set_compare,
+            show_pmf_rings=self.show_pmf_rings, export_replay=self.export_replay, download_csv=self.download_csv,
+            follow_robot=self.follow_robot, view=self.scene3d.set_view)
         self.controls = Controls(self.server, actions, self.snapshot(), scene_path=self.scene_path,
                                  scene_hz=self.scene_hz)
         # the scene editor (README.md, "Editing scenes in the page") edits the session's document, the one
@@ -117,6 +120,37 @@ class App(Session):
         scene = super().load_scene(path)
         self.editor.set_document(self.document)
         return scene
+
+    def show_pmf_rings(self, show: bool) -> None:
+        """The PMFs drawn where they act (Scene3D.set_show_rings), shown at once even when paused."""
+        self.scene3d.set_show_rings(show)
+        with self.lock:
+            self.version += 1
+
+    def follow_robot(self, on: bool) -> None:
+        self.scene3d.follow = bool(on)
+        with self.lock:
+            self.version += 1
+
+    def export_replay(self, client=None) -> bytes:
+        """The episode so far as one self-contained HTML file (playground.web.export), sent to ``client``."""
+        from .export import replay_html
+
+        with self.lock:
+            html = replay_html(self).encode("utf-8")
+        if client is not None:
+            client.send_file_download(f"{self.scene_path.stem}_replay.html", html, save_immediately=True)
+        return html
+
+    def download_csv(self, client=None) -> bytes:
+        """The trajectory so far as CSV (the columns of playground.sim.Episode.CSV_HEADER)."""
+        from .export import trajectory_csv
+
+        with self.lock:
+            data = trajectory_csv(self.history, self.sim.scene.sim.dt).encode("utf-8")
+        if client is not None:
+            client.send_file_download(f"{self.scene_path.stem}_trajectory.csv", data, save_immediately=True)
+        return data
 
     def set_scene_hz(self, hz: float) -> None:
         if not hz > 0:

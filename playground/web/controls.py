@@ -45,6 +45,17 @@ class ControlActions:
     load_scene: Callable[[Path], Scene]  # another scene file; the scene it loaded
     show_circles: Callable[[bool], None]  # the 3-D view's multi-circle model
     show_rays: Callable[[bool], None]  # the 3-D view's LRF rays
+    # the timeline (README.md): show the episode after k steps, one step back / on, restart from the step on show
+    seek: Callable[[int], None] | None = None
+    step_back: Callable[[], object] | None = None
+    step_forward: Callable[[], object] | None = None
+    run_from_here: Callable[[], object] | None = None
+    set_compare: Callable[[bool], None] | None = None  # Compare models on / off
+    show_pmf_rings: Callable[[bool], None] | None = None  # the PMFs drawn around the robot at their heights
+    export_replay: Callable[[object], None] | None = None  # (the client asking) -> sends the replay HTML
+    download_csv: Callable[[object], None] | None = None  # (the client asking) -> sends the trajectory CSV
+    follow_robot: Callable[[bool], None] | None = None  # the camera follows the robot
+    view: Callable[[str, object], None] | None = None  # ("start" | "top", the client asking) camera presets
 
 
 def speed_label(s: float) -> str:
@@ -78,6 +89,41 @@ class Controls:
                                                               snap.min_clearance_m, None, None, False, snap.speed))
         self.run = gui.add_button_group("Run", ("Play", "Pause", "Step", "Reset"))
         self.run.on_click(self._on_run)
+        # the timeline: every step of the episode so far; Play goes on from the live end
+        with gui.add_folder("Timeline"):
+            self.timeline = gui.add_slider("Step", min=0, max=1, step=1, initial_value=0,
+                                           hint="the episode after this many steps: the robot, the rays, the "
+                                                "trail, every panel as they were then (the live end: now)")
+            self.timeline.on_update(lambda _: self._guard(
+                lambda: actions.seek(int(self.timeline.value))) if actions.seek else None)
+            self.timeline_buttons = gui.add_button_group("Go", ("◀ Back", "Forward ▶", "Live end"))
+            self.timeline_buttons.on_click(self._on_timeline)
+            self.run_here = gui.add_button("Run from here", hint="restart the episode from the step on show "
+                                                                 "(the steps after it are dropped)")
+            self.run_here.on_click(lambda _: self._guard(actions.run_from_here) if actions.run_from_here else None)
+            self.timeline_text = gui.add_markdown("_live_")
+        self.compare = gui.add_checkbox("Compare models", False,
+                                        hint="run circle, footprint and by_height from the same start, side by "
+                                             "side: a translucent robot and a trail per run, the yaw of each")
+        self.compare.on_update(lambda _: self._guard(lambda: actions.set_compare(self.compare.value))
+                               if actions.set_compare else None)
+        with gui.add_folder("View & share", expand_by_default=False):
+            self.follow = gui.add_checkbox("Follow robot", False)
+            self.follow.on_update(lambda _: actions.follow_robot(self.follow.value) if actions.follow_robot else None)
+            self.views = gui.add_button_group("Camera", ("Frame scene", "Top-down"))
+            self.views.on_click(lambda e: actions.view("start" if e.target.value == "Frame scene" else "top",
+                                                       e.client) if actions.view else None)
+            self.show_rings = gui.add_checkbox("PMFs around the robot", False,
+                                               hint="each height's tμo as a ring at its LRF's height (grade as "
+                                                    "radius), tμmix with φout, rμmix with ψori")
+            self.show_rings.on_update(lambda _: actions.show_pmf_rings(self.show_rings.value)
+                                      if actions.show_pmf_rings else None)
+            self.export = gui.add_button("Export replay", hint="one HTML file of the episode that plays offline")
+            self.export.on_click(lambda e: self._guard(lambda: actions.export_replay(e.client), e.client)
+                                 if actions.export_replay else None)
+            self.csv = gui.add_button("Download CSV", hint="the trajectory: t, x, y, yaw, v, φout, ω, clearance")
+            self.csv.on_click(lambda e: self._guard(lambda: actions.download_csv(e.client), e.client)
+                              if actions.download_csv else None)
         self.speed = gui.add_dropdown("Speed", tuple(speed_label(s) for s in SPEEDS),
                                       initial_value=speed_label(snap.speed))
         self.speed.on_update(lambda _: self._guard(lambda: actions.set_speed(float(self.speed.value[1:]))))
@@ -121,6 +167,10 @@ class Controls:
         self.panel.set_width(440)
         self.plots: dict[str, viser.GuiUplotHandle] = {}
         self.readout = None
+        self.compare_table = None
+        self.top_view = None
+        self.plot_runs: tuple[str, ...] = ()
+        self._steps = 0
         self.plot_scene_version = -1
         self.updates = 0
         self._text_t = -1e9
@@ -147,6 +197,13 @@ class Controls:
 
     def _set(self, name: str, value) -> None:
         self._guard(lambda: self.actions.set_param(name, value))
+
+    def _on_timeline(self, event) -> None:
+        a = self.actions
+        fn = {"◀ Back": a.step_back, "Forward ▶": a.step_forward,
+              "Live end": (lambda: a.seek(self._steps)) if a.seek else None}[event.target.value]
+        if fn is not None:
+            self._guard(fn)
 
     def _on_run(self, event) -> None:
         a = self.actions
@@ -224,8 +281,11 @@ class Controls:
     def _build_plots(self, snap: Snapshot) -> None:
         for h in self.plots.values():
             h.remove()
-        if self.readout is not None:
-            self.readout.remove()
+        self.plots = {}
+        for h in (self.readout, self.compare_table, self.top_view):
+            if h is not None:
+                h.remove()
+        self.compare_table = self.top_view = None
         gui = self.server.gui
         rec = snap.control
         labels = panels.sensor_names(rec, [s.name for s in snap.scene.sensors])
@@ -244,22 +304,68 @@ class Controls:
                 legend={"show": True, "live": False}, aspect=1.9, order=2.0)
             self.readout = gui.add_markdown(panels.readout_markdown(rec, [s.name for s in snap.scene.sensors]),
                                             order=3.0)
+            runs = [r.model for r in snap.runs]
+            if runs:
+                self.compare_table = gui.add_markdown(panels.compare_markdown(snap.runs), order=0.5)
             self.plots["yaw"] = gui.add_uplot(
-                panels.yaw_data(list(snap.yaw_t), list(snap.yaw), list(snap.bearing)), panels.yaw_series(),
-                title="Yaw angle (cf. paper Fig. 7)", scales=panels.yaw_scales(), axes=panels.yaw_axes(),
+                self._yaw_data(snap), panels.yaw_series(runs or None),
+                title="Yaw angle per run (cf. paper Fig. 7)" if runs else "Yaw angle (cf. paper Fig. 7)",
+                scales=panels.yaw_scales(), axes=panels.yaw_axes(),
                 legend={"show": True, "live": False}, aspect=2.4, order=4.0,
                 padding=(12, 16, 0, 0))
+            if runs:
+                from .topview import top_view
+
+                self.top_view = gui.add_image(top_view(snap), label="Top view: every trail (cf. paper Fig. 6)",
+                                              format="png", order=5.0)
         self.plot_scene_version = snap.scene_version
+        self.plot_runs = tuple(runs)
+
+    @staticmethod
+    def _yaw_data(snap: Snapshot) -> tuple:
+        k = max(0, snap.step - 1)  # the record of the step that led to the step on show
+        if snap.runs:
+            return panels.compare_yaw_data(snap.runs, snap.scene.sim.dt, k)
+        return panels.yaw_data(list(snap.yaw_t), list(snap.yaw), list(snap.bearing), k)
+
+    def _show_timeline(self, snap: Snapshot) -> None:
+        self._syncing = True
+        try:
+            hi = max(1, snap.steps)
+            if self.timeline.max != hi:
+                self.timeline.max = hi
+            if self.timeline.value != snap.step:
+                self.timeline.value = snap.step
+            if bool(snap.runs) != self.compare.value:
+                self.compare.value = bool(snap.runs)
+        finally:
+            self._syncing = False
+        where = "live end" if snap.live else "replayed by the core from its checkpoint"
+        text = f"step **{snap.step}** / {snap.steps} · t = {snap.step * snap.scene.sim.dt:.2f} s · {where}"
+        if text != self.timeline_text.content:
+            self.timeline_text.content = text
 
     def update(self, snap: Snapshot) -> None:
-        if snap.scene_version != self.plot_scene_version or not self.plots:
+        if (snap.scene_version != self.plot_scene_version or not self.plots
+                or tuple(r.model for r in snap.runs) != self.plot_runs):
             self._build_plots(snap)
         rec = snap.control
         self.plots["translational"].data = panels.translational_data(rec)
         self.plots["rotational"].data = panels.rotational_data(rec, snap.scene.controller.zeta_rad)
-        self.plots["yaw"].data = panels.yaw_data(list(snap.yaw_t), list(snap.yaw), list(snap.bearing))
+        self.plots["yaw"].data = self._yaw_data(snap)
         now = time.perf_counter()
         text_due = now - self._text_t >= 1.0 / self.TEXT_HZ or not snap.playing
+        self._steps = snap.steps
+        if text_due:
+            self._show_timeline(snap)
+            if self.compare_table is not None:
+                table = panels.compare_markdown(snap.runs)
+                if table != self.compare_table.content:
+                    self.compare_table.content = table
+            if self.top_view is not None:
+                from .topview import top_view
+
+                self.top_view.image = top_view(snap)
         text = panels.readout_markdown(rec, [s.name for s in snap.scene.sensors])
         if text_due and text != self.readout.content:  # unchanged text: send nothing
             self.readout.content = text

@@ -121,17 +121,72 @@ def pmf_scales() -> dict:
 # ---- the yaw history (paper Fig. 7)
 
 
-def yaw_data(t_s: list[float], yaw_rad: list[float], bearing_rad: list[float]) -> tuple[np.ndarray, ...]:
-    """(t [s], yaw [deg], goal bearing [deg]); a single point at t = 0 if the episode has not started."""
+#: the cursor series of the yaw panel: far below the visible range but at the step on show, far above it
+CURSOR_LOW, CURSOR_HIGH = -1000.0, 1000.0
+CURSOR_RGB = (90, 90, 90)
+
+
+def cursor(n: int, index: int | None) -> np.ndarray:
+    """A series that is a vertical line at ``index`` (the step on show) on an axis of n points."""
+    c = np.full(n, CURSOR_LOW)
+    if index is not None and n:
+        c[max(0, min(index, n - 1))] = CURSOR_HIGH
+    return c
+
+
+def yaw_data(t_s: list[float], yaw_rad: list[float], bearing_rad: list[float],
+             cursor_index: int | None = None) -> tuple[np.ndarray, ...]:
+    """(t [s], yaw [deg], goal bearing [deg], the step-on-show cursor); a single point at t = 0 if the episode
+    has not started. The cursor stands at the record of the step that led to the step on show."""
     if not t_s:
-        return (np.zeros(1), np.zeros(1), np.zeros(1))
+        return (np.zeros(1), np.zeros(1), np.zeros(1), cursor(1, None))
     return (np.asarray(t_s, dtype=float), np.degrees(np.asarray(yaw_rad, dtype=float)),
-            np.degrees(np.asarray(bearing_rad, dtype=float)))
+            np.degrees(np.asarray(bearing_rad, dtype=float)), cursor(len(t_s), cursor_index))
 
 
-def yaw_series() -> tuple[dict, ...]:
+def yaw_series(runs: list[str] | None = None) -> tuple[dict, ...]:
+    """One yaw series (and the goal bearing), or with ``runs`` (Compare models) one per run in its colour."""
+    cur = {"label": "shown step", "stroke": css(CURSOR_RGB), "width": 1.0, "dash": (3.0, 3.0)}
+    if runs:
+        return ({"label": "t [s]"}, *[{"label": f"yaw {m} [deg]", "stroke": css(run_rgb(m)), "width": 2.0}
+                                      for m in runs], cur)
     return ({"label": "t [s]"}, {"label": "yaw [deg]", "stroke": css(MIX_RGB), "width": 2.0},
-            {"label": "goal bearing [deg]", "stroke": css(GOAL_RGB), "width": 1.0, "dash": (4.0, 3.0)})
+            {"label": "goal bearing [deg]", "stroke": css(GOAL_RGB), "width": 1.0, "dash": (4.0, 3.0)}, cur)
+
+
+def compare_yaw_data(runs, dt: float, cursor_index: int | None) -> tuple[np.ndarray, ...]:
+    """(t [s], yaw of every run [deg], the cursor) over the longest run; a run that ended earlier keeps its
+    last yaw (it stands still)."""
+    n = max([len(r.yaw) for r in runs] + [1])
+    t = np.arange(n, dtype=float) * dt
+    cols = []
+    for r in runs:
+        y = np.degrees(np.asarray(r.yaw, dtype=float)) if r.yaw else np.degrees(np.array([r.pose[2]]))
+        cols.append(np.concatenate([y, np.full(n - len(y), y[-1])]) if len(y) < n else y[:n])
+    return (t, *cols, cursor(n, cursor_index))
+
+
+# ---- Compare models
+
+RUN_RGB = {"circle": (200, 40, 140), "footprint": (0, 150, 160), "by_height": (150, 90, 30)}
+RUN_COLOUR_NAMES = {"circle": "magenta", "footprint": "teal", "by_height": "brown"}
+
+
+def run_rgb(model: str) -> tuple[int, int, int]:
+    return RUN_RGB.get(model, (90, 90, 90))
+
+
+def compare_markdown(runs) -> str:
+    """The live table of Compare models: per run its colour, status, time, path length, min clearance and
+    total |Δyaw| (playground.metrics, up to the step on show)."""
+    rows = ["| run | status | t [s] | path [m] | min clear. [m] | Σ&#124;Δyaw&#124; [°] |",
+            "|---|---|---:|---:|---:|---:|"]
+    for r in runs:
+        m = r.metrics
+        status = m["status"] + (f" ({m['collided_with']})" if m.get("collided_with") else "")
+        rows.append(f"| **{r.model}** ({RUN_COLOUR_NAMES.get(r.model, 'grey')}) | {status} | {m['time_s']:.2f} | "
+                    f"{m['path_length_m']:.2f} | {m['min_clearance_m']:.3f} | {m['total_abs_dyaw_deg']:.0f} |")
+    return "\n".join(rows)
 
 
 def yaw_axes() -> tuple[dict, ...]:

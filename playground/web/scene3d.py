@@ -27,7 +27,7 @@ import shapely
 from ..robot import RobotModel
 from ..sim import Simulator
 from ..world import BoxSolid, MeshSolid, PrismSolid
-from .panels import GOAL_RGB, H_RGB, MIX_RGB, sensor_rgb
+from .panels import GOAL_RGB, H_RGB, MIX_RGB, run_rgb, sensor_rgb
 from .snapshot import Snapshot
 
 TOP_Z = 1.32  # height of the velocity arrow and the rotation marker (just above the 1.2 m body)
@@ -38,6 +38,9 @@ ARC_N = 12  # the rotation arc's segments
 MAX_LABELS = 40  # a scene with more obstacles (an imported map) gets no text label per obstacle
 MAX_OUTLINE_SEGMENTS = 1000  # a longer section outline draws its prisms' rings simplified by OUTLINE_SIMPLIFY_M
 OUTLINE_SIMPLIFY_M = 0.05  # one cell of a typical ROS map: its walls' staircases become their slopes
+RING_N = 90  # segments per PMF ring (a line segment costs a software renderer per frame: see above)
+RING_GAIN_M = 0.8  # a PMF ring's radius: the model's reach + RING_GAIN_M x grade
+MIX_Z = 0.04  # the tμ_mix ring lies on the floor; rμ_mix floats just above the rotation arc
 
 
 def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
@@ -164,6 +167,11 @@ class Scene3D:
         self._dyn_handles: list = []
         self.show_circles = True
         self.show_rays = True
+        self.show_rings = False
+        self.follow = False
+        self._rings: list = []  # one line-segments node per PMF ring, and the φ_out arrow
+        self._runs: tuple[str, ...] = ()  # the Compare models runs drawn
+        self._ghosts: dict[str, tuple] = {}  # model -> (robot frame, trail node)
         self.geometry_version = -1
         self.scene_version = -1
         #: the merged prism nodes: node name -> the names of the polygon obstacles in it (scene order)
@@ -185,6 +193,7 @@ class Scene3D:
         sim = snap.sim
         scene = snap.scene
         self._clear_static()
+        self._runs, self._ghosts = (), {}
         add = self._static.append
         x0, y0, x1, y1 = sim.world.bounds
         gx, gy = scene.robot.goal
@@ -193,13 +202,17 @@ class Scene3D:
         ys = [y0, y1, gy, st.y_m]
         cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
         w, h = max(xs) - min(xs) + 4, max(ys) - min(ys) + 4
+        self.frame_box = (cx, cy, w, h)
         if self.scene_version != snap.scene_version:
             # from behind the start, a little to its right, looking at the middle of the way to the goal: the
             # way runs up the view, which is taller than wide between the docked panels
             d = max(4.0, math.hypot(gx - st.x_m, gy - st.y_m))
             ux, uy = (gx - st.x_m) / d, (gy - st.y_m) / d
-            lx, ly = st.x_m + 0.5 * d * ux, st.y_m + 0.5 * d * uy
-            pos = (lx - 0.55 * d * ux + 0.25 * d * uy, ly - 0.55 * d * uy - 0.25 * d * ux, 0.5 * d)
+            # (framed for the view between the docked panels of a 1280x720 laptop screen: the robot at its
+            # start in the lower part of the view, the goal in the upper part)
+            lx, ly = st.x_m + 0.42 * d * ux, st.y_m + 0.42 * d * uy
+            pos = (lx - 0.8 * d * ux + 0.15 * d * uy, ly - 0.8 * d * uy - 0.15 * d * ux, 0.62 * d)
+            self.start_view = (pos, (lx, ly, 0.0))
             self.server.initial_camera.position = pos
             self.server.initial_camera.look_at = (lx, ly, 0.0)
             for client in self.server.get_clients().values():
@@ -318,6 +331,32 @@ class Scene3D:
                                     color=sensor_rgb(i), opacity=0.3, position=(float(x), float(y), sensor.height_m),
                                     cast_shadow=False, receive_shadow=False))
 
+    def _robot_meshes(self, sim: Simulator) -> list[tuple[np.ndarray, np.ndarray]]:
+        return [prism(part.shape, part.z_min_m, part.z_max_m) for part in sim.robot.parts]
+
+    def _build_ghosts(self, snap: Snapshot) -> None:
+        """Compare models: a translucent robot and a trail per run, in the run's colour."""
+        sc = self.server.scene
+        for frame, trail in self._ghosts.values():
+            for h in (frame, trail):
+                try:
+                    h.remove()
+                except Exception:  # noqa: BLE001 - already gone
+                    pass
+        self._ghosts = {}
+        meshes = self._robot_meshes(snap.sim)
+        v, f = merge_meshes(meshes)
+        for r in snap.runs:
+            rgb = run_rgb(r.model)
+            frame = sc.add_frame(f"/runs/{r.model}", show_axes=False)
+            sc.add_mesh_simple(f"/runs/{r.model}/body", vertices=v, faces=f, color=rgb, opacity=0.4,
+                               flat_shading=True, cast_shadow=False, receive_shadow=False)
+            trail = sc.add_line_segments(f"/run_trails/{r.model}", points=np.zeros((TRAIL_MAX, 2, 3), np.float32),
+                                         colors=np.tile(np.array(rgb, np.uint8), (TRAIL_MAX, 2, 1)), thickness=3.0,
+                                         thickness_units="screen")
+            self._ghosts[r.model] = (frame, trail)
+        self._runs = tuple(r.model for r in snap.runs)
+
     def set_show_circles(self, show: bool) -> None:
         self.show_circles = bool(show)
         if self._circles is not None:
@@ -359,6 +398,65 @@ class Scene3D:
                                       receive_shadow=False)
         self._dyn_handles += [self._trail, self._arrow, self._arc, self._ball]
         self._dyn_shape = tuple(len(s.angles_rad) for s in snap.scans)
+
+    def set_show_rings(self, show: bool) -> None:
+        self.show_rings = bool(show)
+        for h in self._rings:
+            h.visible = self.show_rings
+
+    def _ring_nodes(self, snap: Snapshot) -> None:
+        """One line-segments node per PMF ring: tμ_o per height (its sensor's colour, at its height), tμ_mix on
+        the floor, rμ_mix above the robot; and the φ_out arrow."""
+        sc = self.server.scene
+        for h in self._rings:
+            try:
+                h.remove()
+            except Exception:  # noqa: BLE001 - already gone
+                pass
+        c = snap.control
+        colours = [sensor_rgb(i) for i in range(len(c.heights_m))] + [MIX_RGB, H_RGB]
+        names = [f"tmu_o_{s.name}" for s in snap.scene.sensors][: len(c.heights_m)] + ["tmu_mix", "rmu_mix"]
+        self._rings = [sc.add_line_segments(f"/pmf_rings/{n}", points=np.zeros((RING_N, 2, 3), np.float32),
+                                            colors=np.tile(np.array(rgb, np.uint8), (RING_N, 2, 1)), thickness=2.0,
+                                            thickness_units="screen", visible=self.show_rings)
+                       for n, rgb in zip(names, colours)]
+        self._rings.append(sc.add_arrows("/pmf_rings/phi_out", points=np.zeros((1, 2, 3), np.float32),
+                                         colors=np.array([MIX_RGB], np.uint8), shaft_radius=0.015, head_radius=0.04,
+                                         head_length=0.08, visible=self.show_rings))
+        self._ring_shape = (len(c.heights_m), len(c.phi_rad))
+
+    @staticmethod
+    def ring_points(phi: np.ndarray, grade: np.ndarray, centre: tuple[float, float, float], z: float,
+                    r0: float) -> np.ndarray:
+        """(RING_N, 2, 3): a PMF over the direction grid as a closed ring around ``centre`` (x, y, yaw) at
+        height z, radius r0 + RING_GAIN_M x grade (the grid resampled to RING_N directions, the PMF's least
+        grade in each: a narrow gap in it stays visible)."""
+        k = len(phi)
+        edges = np.linspace(0, k, RING_N + 1).round().astype(int)
+        g = np.minimum.reduceat(np.asarray(grade, dtype=float), edges[:-1])
+        a = phi[edges[:-1]] + centre[2]
+        rr = r0 + RING_GAIN_M * g
+        p = np.column_stack([centre[0] + rr * np.cos(a), centre[1] + rr * np.sin(a), np.full(RING_N, z)])
+        return np.stack([p, np.roll(p, -1, axis=0)], axis=1).astype(np.float32)
+
+    def _update_rings(self, snap: Snapshot) -> None:
+        c = snap.control
+        if getattr(self, "_ring_shape", None) != (len(c.heights_m), len(c.phi_rad)):
+            self._ring_nodes(snap)
+        if not self.show_rings:
+            return
+        sx, sy, syaw = snap.sensed_pose
+        r0 = float(getattr(snap.sim.controller, "_model_reach", 0.5)) + 0.05
+        for i, z in enumerate(c.heights_m):
+            self._rings[i].points = self.ring_points(c.phi_rad, c.mu_obstacle_h[i], snap.sensed_pose, z, r0)
+        n = len(c.heights_m)
+        self._rings[n].points = self.ring_points(c.phi_rad, c.mu_mix, snap.sensed_pose, MIX_Z, r0)
+        self._rings[n + 1].points = self.ring_points(c.phi_rad, c.rot_mu_mix, snap.sensed_pose, TOP_Z + 0.08, r0)
+        k = int(np.abs(np.angle(np.exp(1j * (c.phi_rad - c.phi_out_rad)))).argmin())
+        a = syaw + c.phi_out_rad
+        rr = r0 + RING_GAIN_M * float(c.mu_mix[k])
+        self._rings[n + 2].points = np.array([[[sx, sy, MIX_Z], [sx + rr * math.cos(a), sy + rr * math.sin(a),
+                                                                 MIX_Z]]], dtype=np.float32)
 
     def set_show_rays(self, show: bool) -> None:
         self.show_rays = bool(show)
@@ -408,3 +506,45 @@ class Scene3D:
         self._arc.points = np.stack([arc[:-1], arc[1:]], axis=1)
         self._arc.visible = abs(psi) > 1e-6
         self._ball.position = tuple(float(v) for v in arc[-1])
+        self._update_rings(snap)
+        # Compare models: every run's translucent robot and trail (the red trail is this run's own)
+        if tuple(r.model for r in snap.runs) != self._runs:
+            self._build_ghosts(snap)
+        for r in snap.runs:
+            frame, trail = self._ghosts[r.model]
+            frame.position = (r.pose[0], r.pose[1], 0.0)
+            frame.wxyz = yaw_wxyz(r.pose[2])
+            tr = r.trail
+            idx = np.linspace(0, len(tr) - 1, TRAIL_MAX + 1).round().astype(int)
+            p = np.column_stack([tr[idx], np.full(len(idx), 0.03)]).astype(np.float32)
+            trail.points = np.stack([p[:-1], p[1:]], axis=1)
+        if self.follow:
+            self.follow_robot(snap.pose)
+
+    # ------------------------------------------------------------------ the camera
+    def follow_robot(self, pose) -> None:
+        """Every tab's camera looks at the robot, from where it stood relative to what it looked at."""
+        x, y = pose[0], pose[1]
+        for client in self.server.get_clients().values():
+            cam = client.camera
+            off = np.asarray(cam.position) - np.asarray(cam.look_at)
+            if not np.all(np.isfinite(off)) or np.linalg.norm(off) < 1e-6:
+                off = np.array([-3.0, -3.0, 3.0])
+            with client.atomic():
+                cam.look_at = (x, y, 0.5)
+                cam.position = tuple(float(v) for v in (np.array([x, y, 0.5]) + off))
+
+    def set_view(self, which: str, client) -> None:
+        """Camera presets for one tab (or all): ``start`` frames the scene and the robot at its start, ``top``
+        looks straight down on the whole scene."""
+        clients = [client] if client is not None else list(self.server.get_clients().values())
+        cx, cy, w, h = getattr(self, "frame_box", (0.0, 0.0, 10.0, 10.0))
+        for c in clients:
+            with c.atomic():
+                if which == "top":
+                    c.camera.position = (cx, cy - 0.05, 1.0 * max(w, h))
+                    c.camera.look_at = (cx, cy, 0.0)
+                else:
+                    pos, look = getattr(self, "start_view", ((cx - 5, cy - 5, 5), (cx, cy, 0)))
+                    c.camera.look_at = look
+                    c.camera.position = pos

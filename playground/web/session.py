@@ -9,6 +9,12 @@ scene editor all edit the document, which validates each edit, and every committ
 parameter change, applied at once). Every action takes the lock; one background thread steps the simulator
 at real time (dt × speed), and a consumer (the viser app) gets an immutable :class:`Snapshot` at a bounded
 rate through ``on_snapshot``.
+
+The timeline (README.md, "The playground in the browser"): :meth:`Session.seek` shows any earlier step of the
+episode, as the core Simulator gives it when run again from the history's checkpoint before it
+(:mod:`playground.web.timeline`); Play goes on from the live end, :meth:`Session.run_from_here` restarts the
+episode from the step on show. Compare models (:meth:`Session.set_compare`) runs the scene once per model
+mode, side by side in time; the timeline scrubs them together.
 """
 
 from __future__ import annotations
@@ -25,9 +31,23 @@ from ..editing import SceneDocument
 from ..resources import default_scene_path
 from ..scene import load_scene
 from ..sim import Simulator, StepRecord
-from ..specs import Scene, SceneError
+from ..specs import MODEL_MODES, Scene, SceneError
 from .params import PARAMS
 from .snapshot import EpisodeHistory, Snapshot
+from .timeline import freeze
+
+
+class Run:
+    """One more run of Compare models: the scene with another model mode, its simulator and history."""
+
+    def __init__(self, model: str, scene: Scene):
+        self.model = model
+        self.sim = Simulator(model_scene(scene, model))
+        self.history = EpisodeHistory(self.sim)
+
+
+def model_scene(scene: Scene, model: str) -> Scene:
+    return scene if scene.controller.model == model else scene.with_params(controller={"model": model})
 
 
 def open_document(path: str | Path | None) -> SceneDocument:
@@ -69,6 +89,9 @@ class Session:
         self._debt = 0.0
         self._last_tick: float | None = None
         self.history = EpisodeHistory(self.sim)
+        self.view_step: int | None = None  # the timeline's step on show; None: the live end
+        self.compare = False
+        self.others: list[Run] = []  # Compare models: the runs of the other model modes
         self._refresh_preview()
 
     # ------------------------------------------------------------------ the document
@@ -92,9 +115,30 @@ class Session:
         self.version += 1
 
     def _take(self, rec: StepRecord) -> None:
-        self.history.take(rec)
+        self.history.take(rec, self.sim)
         self.steps_taken += 1
         self.version += 1
+
+    @property
+    def done(self) -> bool:
+        """Every run has ended."""
+        return self.sim.done and all(r.sim.done for r in self.others)
+
+    def _step_all(self) -> StepRecord | None:
+        rec = None
+        if not self.sim.done:
+            rec = self.sim.step()
+            self._take(rec)
+        for r in self.others:
+            if not r.sim.done:
+                r.history.take(r.sim.step(), r.sim)
+                self.version += 1
+        return rec
+
+    @property
+    def steps(self) -> int:
+        """The timeline's length: the steps taken (Compare models: by the longest run)."""
+        return max([self.history.steps] + [r.history.steps for r in self.others])
 
     def _apply(self, scene: Scene) -> None:
         old = self.sim.scene
@@ -103,15 +147,25 @@ class Session:
         self.sim.set_scene(scene)
         if geometry:
             self.geometry_version += 1
-        self.history.note_clearance(self.sim.clearance_m)
+        self.history.edited(self.sim)
+        if self.compare:
+            if scene.controller.model != old.controller.model:
+                self._start_compare()  # other models to compare with: start them all again
+            else:
+                for r in self.others:
+                    r.sim.set_scene(model_scene(scene, r.model))
+                    r.history.edited(r.sim)
         if not self.playing:
             self._refresh_preview()
         self.version += 1
 
     # ------------------------------------------------------------------ the GUI's actions
     def play(self) -> None:
+        """Play on from the live end (the timeline follows it again)."""
         with self.lock:
-            if self.sim.done:
+            self.view_step = None
+            if self.done:
+                self.version += 1
                 return
             self.playing = True
             self._debt = 0.0
@@ -131,19 +185,96 @@ class Session:
         """One simulation step (pauses first); None when the episode has ended."""
         with self.lock:
             self.playing = False
-            if self.sim.done:
+            self.view_step = None
+            if self.done:
                 self.version += 1
                 return None
-            rec = self.sim.step()
-            self._take(rec)
-            return rec
+            return self._step_all()
+
+    # ------------------------------------------------------------------ the timeline
+    def seek(self, k: int) -> None:
+        """Show the episode after k steps (0 … :attr:`steps`; the end: live again); pauses."""
+        with self.lock:
+            self.playing = False
+            k = int(k)
+            n = self.steps
+            if not 0 <= k <= n:
+                raise ValueError(f"no step {k}: the episode has {n} steps so far")
+            self.view_step = None if k == n else k
+            self.version += 1
+
+    @property
+    def shown_step(self) -> int:
+        return self.steps if self.view_step is None else self.view_step
+
+    def step_back(self) -> None:
+        with self.lock:
+            self.seek(max(0, self.shown_step - 1))
+
+    def step_forward(self) -> None:
+        """One step on along the timeline; at its live end, one new simulation step."""
+        with self.lock:
+            if self.view_step is None:
+                self.step_once()
+            else:
+                self.seek(self.view_step + 1)
+
+    def run_from_here(self) -> None:
+        """Restart the episode from the step on show: its state (run again by the core), the steps after
+        it forgotten, the parameters as they are now."""
+        with self.lock:
+            if self.view_step is None:
+                return
+            k = self.view_step
+            self.playing = False
+            for owner in [self] + self.others:
+                kk = min(k, owner.history.steps)
+                cp = owner.history.timeline.checkpoints.get(kk)
+                sim = freeze(cp) if cp is not None else freeze(owner.history.state_at(kk)[0])
+                scene = self.sim.scene if owner is self else model_scene(self.sim.scene, owner.model)
+                if sim.scene is not scene:
+                    sim.set_scene(scene)
+                owner.history.truncate(kk)
+                owner.sim = sim
+                owner.history.edited(sim)
+            self.view_step = None
+            self.geometry_version += 1  # the world may be another object now
+            self._refresh_preview()
+
+    # ------------------------------------------------------------------ compare models
+    def set_compare(self, on: bool) -> None:
+        """Compare models on: every model mode runs the scene from its start, side by side; off: this run
+        alone (restarted)."""
+        with self.lock:
+            self.compare = bool(on)
+            self._start_compare()
+
+    def _start_compare(self) -> None:
+        self.playing = False
+        self.view_step = None
+        scene = self.sim.scene
+        self.others = [Run(m, scene) for m in MODEL_MODES if m != scene.controller.model] if self.compare else []
+        self.sim.reset()
+        self.history.restart(self.sim)
+        self.geometry_version += 1
+        self._refresh_preview()
+
+    @property
+    def runs(self) -> list:
+        """(model, simulator, history) of every run, this one first."""
+        return [(self.sim.scene.controller.model, self.sim, self.history)] + [
+            (r.model, r.sim, r.history) for r in self.others]
 
     def reset(self) -> None:
         """Restart the episode at the start pose (parameters as they are now)."""
         with self.lock:
             self.playing = False
+            self.view_step = None
             self.sim.reset()
             self.history.restart(self.sim)
+            for r in self.others:
+                r.sim.reset()
+                r.history.restart(r.sim)
             self._refresh_preview()
 
     def set_speed(self, speed: float) -> None:
@@ -202,15 +333,22 @@ class Session:
             self.scene_version += 1
             self.geometry_version += 1
             self.history.restart(self.sim)
+            self.view_step = None
+            if self.compare:
+                self._start_compare()
             self._refresh_preview()
             return scene
 
     # ------------------------------------------------------------------ views
     def snapshot(self) -> Snapshot:
         with self.lock:
+            n, k = self.steps, self.shown_step
+            runs = ()
+            if self.compare:
+                runs = tuple(h.run_view(m, sim.scene, k) for m, sim, h in self.runs)
             return self.history.snapshot(self.sim, version=self.version, scene_version=self.scene_version,
                                          geometry_version=self.geometry_version, playing=self.playing,
-                                         speed=self.speed)
+                                         speed=self.speed, at=self.view_step, steps=n, runs=runs)
 
     # ------------------------------------------------------------------ the stepping thread
     def tick(self, now: float | None = None) -> int:
@@ -224,14 +362,14 @@ class Session:
                 return 0
             dt = self.sim.scene.sim.dt
             self._debt += (now - last) * self.speed
-            while self._debt >= dt - 1e-12 and not self.sim.done and n < self.MAX_STEPS_PER_TICK:
-                self._take(self.sim.step())
+            while self._debt >= dt - 1e-12 and not self.done and n < self.MAX_STEPS_PER_TICK:
+                self._step_all()
                 self._debt -= dt
                 self.play_sim_s += dt
                 n += 1
             if n == self.MAX_STEPS_PER_TICK:  # too slow for this speed: drop the backlog, do not spiral
                 self._debt = min(self._debt, dt)
-            if self.sim.done:
+            if self.done:
                 self.playing = False
                 self.version += 1
         return n
@@ -253,7 +391,7 @@ class Session:
         """Wall seconds until the step that ends the next ``min_interval`` of wall time is due: the next step,
         or, when steps come faster than that, the k-th next one (None when not playing)."""
         with self.lock:
-            if not self.playing or self.sim.done:
+            if not self.playing or self.done:
                 return None
             interval = self.sim.scene.sim.dt / self.speed  # wall seconds between steps
             k = max(1, math.ceil(min_interval / interval - 1e-9))
