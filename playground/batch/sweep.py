@@ -131,6 +131,25 @@ def add_parser(sub: Any) -> None:
     parser.set_defaults(func=cmd_sweep)
 
 
+def _feasible_route_jobs(jobs: list[Job]) -> list[Job]:
+    """The route edges this robot can be put on: an edge whose start or goal node is inside an obstacle for
+    the scene's robot (nodes placed for a smaller robot, too close to a wall) is left out, and said so."""
+    keep, left_out = [], {}
+    for job in jobs:
+        try:
+            job_scene(job)
+            keep.append(job)
+        except SceneError as e:
+            if e.field_path not in ("robot.start", "robot.goal"):
+                raise
+            left_out[job.overrides_text] = e.field_path
+    if left_out:
+        starts = sum(1 for f in left_out.values() if f == "robot.start")
+        print(f"{len(left_out)} route edge(s) left out: the robot does not fit at the start ({starts}) or goal "
+              f"({len(left_out) - starts}) node", file=sys.stderr)
+    return keep
+
+
 def cmd_sweep(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise SceneError(None, "--workers", f"expected at least 1, got {args.workers}")
@@ -143,6 +162,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
         routes = [overrides for _, overrides in route_overrides(args.routes)]
     jobs = make_jobs(args.scenes, grid, args.set, args.seeds, routes=routes)
+    if routes is not None:
+        jobs = _feasible_route_jobs(jobs)
     result = sweep(jobs, args.out, workers=args.workers, scheduler=args.scheduler, progress=not args.no_progress)
     rows = [r for r in read_rows(args.out) if row_key(r) in result.keys]
     by = args.by or [f for f, _ in grid] or ["scene"]
