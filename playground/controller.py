@@ -8,6 +8,7 @@ controller on the side. Model modes (docs/method.md §3.5): ``circle`` (one encl
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,6 +58,10 @@ class ControlRecord:
     turn_factor: float  # 1 = the turning limit did not act
     omega: float
     model: str
+    # travel hysteresis and stuck recovery (docs/method.md, "Chatter")
+    travel_weight: np.ndarray | None = None  # (K,) the weight φ_out was chosen with (None: plain argmax)
+    stuck: bool = False  # less than stuck_progress_m net motion over the last stuck_window_s
+    recovery: str = ""  # "" | "switch": travelling away from where it got stuck
 
     @property
     def turn_limited(self) -> bool:
@@ -111,6 +116,10 @@ class Controller:
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
         self._travel_yaw: float | None = None  # world direction of the previous step's travel
         self._turn_side: float | None = None  # +1: front turned left of the goal, -1: right, for this turn
+        self._hold_yaw: float | None = None  # world direction of the last travel (v > 0), for the hysteresis
+        self._trail: deque = deque()  # (t, x, y) over the stuck window
+        self._recovery_until = -math.inf
+        self._stuck_yaw: float | None = None  # world direction it travelled when it got stuck
 
     # -----------------------------------------------------------------------------------------
     def step(self, scans: list[Scan], goal_robot_m: tuple[float, float],
@@ -129,17 +138,24 @@ class Controller:
         if self._outside_fov is None:
             self._outside_fov = np.array([fpm.fov_mask(phi, s.fov_rad) for s in scans])
             self._range_h = np.array([s.range_m for s in scans])
+            taper = np.array([fpm.fov_taper(phi, s.fov_rad, p.fov_margin_rad) for s in scans])
+            self._fov_taper = taper if (taper < 1.0).any() and p.fov_margin_rad > 0 else None
         stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
         mu_o_h = fpm.mu_obstacle_heights(fpm.near_points(stacked, p.influence + self._model_reach),
                                          self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
+        if self._fov_taper is not None:
+            mu_o_h *= self._fov_taper  # travel along the FOV edge sweeps the model through the unseen
         mu_o = mu_o_h.min(axis=0)  # eq. (3), fpm.integrate
         mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
         mu_mix = np.minimum(mu_g, mu_o)
+        stuck, recovery, weight = self._travel_hysteresis(mu_mix, pose, t_s, dist)
         prev = None if (self._travel_yaw is None or p.travel_tie_tolerance <= 0) else float(
             fpm.wrap(self._travel_yaw - yaw_rad))
         phi_out, v, _ = fpm.defuzzify_translation(mu_mix, phi, phi_g, lim.v_max, lim.v_min, p.travel_tie_tolerance,
-                                                  prev)
+                                                  prev, weight)
         self._travel_yaw = yaw_rad + phi_out if v > 0 else None
+        if v > 0:
+            self._hold_yaw = yaw_rad + phi_out
 
         # --- rotation: L_a, L_r, eq. (5), eq. (6) per height (footprint: one group for all scans)
         if p.model == "footprint":
@@ -195,7 +211,50 @@ class Controller:
             movable_width_h=la_h, robot_width_h=lr_h, rotation_needed_h=need_h, rot_mu_obstacle_h=rmu_o_h,
             rot_mu_obstacle=rmu_o, rot_mu_goal=rmu_g, rot_mu_mix=rmu_mix, h=h, psi_ori_rad=psi_ori,
             omega_unlimited=omega0, turn_factor=factor, omega=omega, model=p.model,
+            travel_weight=weight, stuck=stuck, recovery=recovery,
         )
+
+    def _travel_hysteresis(self, mu_mix: np.ndarray, pose: tuple[float, float, float], t_s: float,
+                           dist: float) -> tuple[bool, str, np.ndarray | None]:
+        """The travel hysteresis and the stuck recovery (docs/method.md, "Chatter"). Returns (stuck, recovery,
+        the weight for φ_out or None).
+
+        Moving along φ_out lowers tμ_mix there (sideways motion turns the goal bearing away from it, nearing
+        the obstacles on that side deepens their notches), so a plain argmax between two near-equal ways
+        alternates every step. The weight favours the previous travel direction and penalises reversing.
+        Stuck (less than ``stuck_progress_m`` net motion over ``stuck_window_s``): for ``recovery_s`` the
+        robot deliberately takes the best way more than 90° from the one it got stuck on ("switch")."""
+        p = self.p
+        yaw = pose[2]
+        stuck = False
+        if p.stuck_window_s > 0:
+            trail = self._trail
+            trail.append((t_s, pose[0], pose[1]))
+            while len(trail) > 1 and trail[1][0] <= t_s - p.stuck_window_s + 1e-9:
+                trail.popleft()
+            t0, x0, y0 = trail[0]
+            stuck = (t_s - t0 >= p.stuck_window_s - 1e-9 and dist > 0.05
+                     and math.hypot(pose[0] - x0, pose[1] - y0) < p.stuck_progress_m)
+        recovery = ""
+        if stuck and t_s >= self._recovery_until and self._hold_yaw is not None:
+            away = fpm.angular_distance(self.phi, float(fpm.wrap(self._hold_yaw - yaw))) > 0.5 * math.pi
+            cand = np.where(away, mu_mix, 0.0)
+            k = int(cand.argmax())
+            if cand[k] > 0:  # a way out on the other side: take it
+                self._stuck_yaw = self._hold_yaw
+                self._hold_yaw = yaw + float(self.phi[k])
+                self._recovery_until = t_s + p.recovery_s
+                self._trail.clear()
+        if t_s < self._recovery_until:
+            recovery = "switch"
+        if self._hold_yaw is None or (p.travel_hold <= 0 and p.reverse_penalty <= 0):
+            return stuck, recovery, None
+        prev = float(fpm.wrap(self._hold_yaw - yaw))
+        weight = fpm.travel_weight(self.phi, prev, p.travel_hold, p.travel_hold_rad, p.reverse_penalty)
+        if recovery and self._stuck_yaw is not None:  # keep away from the way it got stuck on
+            back = fpm.angular_distance(self.phi, float(fpm.wrap(self._stuck_yaw - yaw))) < 0.5 * math.pi
+            weight[back] *= 0.5
+        return stuck, recovery, weight
 
     def _choose_orientation(self, h: np.ndarray, phi_g: float, need_h: np.ndarray, la_h: np.ndarray,
                             lr_h: np.ndarray, sides: tuple[np.ndarray, np.ndarray], yaw_rad: float) -> int:

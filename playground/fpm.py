@@ -260,17 +260,44 @@ def integrate(pmfs) -> np.ndarray:
 
 def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad: float, v_max: float,
                           v_min: float, tie_tolerance: float = 0.0,
-                          phi_prev_rad: float | None = None) -> tuple[float, float, int]:
+                          phi_prev_rad: float | None = None,
+                          weight: np.ndarray | None = None) -> tuple[float, float, int]:
     """φ_out = argmax tμ_mix and eq. (4) v_out = tμ_mix(φ_out)(v_max − v_min) + v_min.
 
-    Ties — grades within ``tie_tolerance`` (relative) of the best — go to the direction closest to the
-    previous step's ``phi_prev_rad`` when given (no chatter between two equal ways round an obstacle),
-    else to the one closest to φ_g (docs/method.md §5.5)."""
-    best = np.maximum.reduce(mu_mix)
-    cand = (mu_mix >= best * (1.0 - tie_tolerance) - 1e-12).nonzero()[0]
+    ``weight`` (the travel hysteresis, :func:`travel_weight`): φ_out = argmax tμ_mix·weight instead; v is
+    still eq. (4) of the unweighted grade. Ties — grades within ``tie_tolerance`` (relative) of the best — go
+    to the direction closest to the previous step's ``phi_prev_rad`` when given (no chatter between two equal
+    ways round an obstacle), else to the one closest to φ_g (docs/method.md §5.5)."""
+    score = mu_mix if weight is None else mu_mix * weight
+    best = np.maximum.reduce(score)
+    cand = (score >= best * (1.0 - tie_tolerance) - 1e-12).nonzero()[0]
     ref = phi_goal_rad if phi_prev_rad is None else phi_prev_rad
     k = int(cand[np.abs(wrap(phi_rad[cand] - ref)).argmin()])
     return float(phi_rad[k]), float(mu_mix[k] * (v_max - v_min) + v_min), k
+
+
+def fov_taper(phi_rad: np.ndarray, fov_rad: float, margin_rad: float) -> np.ndarray:
+    """A weight over directions: 1 inside ±(fov/2 − margin), falling linearly to 0 at the FOV edge, 0 beyond.
+    Travelling along the very edge of the view sweeps the model's far side through what the sensor cannot
+    see; the margin keeps the way the robot goes inside what it sees (or remembers)."""
+    if fov_rad >= TWO_PI - 1e-9 or margin_rad <= 0:
+        return (~fov_mask(phi_rad, fov_rad)).astype(float)
+    return np.clip((fov_rad / 2 - np.abs(phi_rad)) / margin_rad, 0.0, 1.0)
+
+
+def travel_weight(phi_rad: np.ndarray, phi_prev_rad: float, hold: float, hold_half_width_rad: float,
+                  reverse_penalty: float) -> np.ndarray:
+    """The travel hysteresis (docs/method.md, "Chatter"): 1 + hold·max(0, 1 − d/half_width) − reverse_penalty
+    where d = |φ − φ_prev| > 90°, d the angle to the previous step's travel direction. Multiplied into tμ_mix
+    only to choose φ_out: a direction the obstacles close (grade 0) stays 0, the speed of eq. (4) stays
+    the unweighted grade's."""
+    d = angular_distance(phi_rad, phi_prev_rad)
+    w = np.maximum(0.0, 1.0 - d / hold_half_width_rad)
+    w *= hold
+    w += 1.0
+    if reverse_penalty > 0:
+        w -= reverse_penalty * (d > 0.5 * math.pi)
+    return w
 
 
 # ---------------------------------------------------------------------------------------------

@@ -57,6 +57,14 @@ METRICS: tuple[Metric, ...] = (
     Metric("max_goal_bearing_err_deg", "deg", float, "largest |φ_g| over the steps: the angle between the robot's "
            "front and the direction to the goal when it sensed"),
     Metric("turn_limited_steps", "steps", int, "number of steps where the turning limit (§7.4) scaled ω down"),
+    Metric("stuck_s", "s", float, "simulated time the controller reported itself stuck (less than "
+           "`stuck_progress` net motion over the last `stuck_window`, §7.9): stuck steps × dt"),
+    Metric("recoveries", "", int, "number of stuck recoveries (§7.9) started; one recovery spans consecutive "
+           "steps whose record names one"),
+    Metric("direction_reversals", "steps", int, "number of steps whose φ_out (world frame) turned by more than "
+           "90° since the step before"),
+    Metric("chatter_max_s", "s", float, "longest run of consecutive direction reversals × dt: how long φ_out "
+           "chattered at most"),
     Metric("steps", "steps", int, "number of control steps"),
     Metric("wall_time_s", "s", float, "wall-clock time of `Simulator.run()`'s loop (sense, control, move, truth, "
            "recording); not deterministic", deterministic=False),
@@ -70,15 +78,17 @@ METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
 def episode_metrics(*, scene_name: str, status: str, collided_with: str | None, trajectory: np.ndarray,
                     clearances: Sequence[float], controller_s: Sequence[float],
                     goal_bearing_err_rad: Sequence[float], turn_limited_steps: int, steps: int, d_s: float,
-                    wall_time_s: float) -> dict[str, Any]:
+                    wall_time_s: float, dt: float = 0.0, stuck_steps: int = 0, recoveries: int = 0,
+                    phi_out_rad: Sequence[float] = ()) -> dict[str, Any]:
     """Every metric of :data:`METRICS`, in its order, from what an episode recorded: ``trajectory`` (N+1, 4)
     as t, x, y, yaw; the clearances (start, then after every move); the controller's wall time per step (s);
-    |φ_g| per step (rad)."""
+    |φ_g| per step (rad); φ_out per step (rad, robot frame), turned into the world frame with the yaw."""
     xy = trajectory[:, 1:3]
     yaw = trajectory[:, 3]
     dyaw = np.abs(wrap(np.diff(yaw)))
     clear = np.array(clearances)
     ctrl_ms = np.array(controller_s) * 1e3 if controller_s else np.zeros(1)
+    rev = direction_reversals(np.asarray(phi_out_rad, dtype=float) + yaw[:len(phi_out_rad)])
     values = {
         "scene": scene_name,
         "status": status,
@@ -93,6 +103,10 @@ def episode_metrics(*, scene_name: str, status: str, collided_with: str | None, 
         "max_abs_yaw_deg": float(np.degrees(np.max(np.abs(yaw)))),
         "max_goal_bearing_err_deg": float(np.degrees(max(goal_bearing_err_rad))) if steps else 0.0,
         "turn_limited_steps": turn_limited_steps,
+        "stuck_s": stuck_steps * dt,
+        "recoveries": recoveries,
+        "direction_reversals": int(rev.sum()),
+        "chatter_max_s": longest_run(rev) * dt,
         "steps": steps,
         "wall_time_s": wall_time_s,
         "controller_ms_median": float(np.median(ctrl_ms)),
@@ -102,3 +116,15 @@ def episode_metrics(*, scene_name: str, status: str, collided_with: str | None, 
     if values.keys() != set(METRIC_NAMES):
         raise AssertionError(f"metrics computed {sorted(values)} differ from the table {sorted(METRIC_NAMES)}")
     return {name: values[name] for name in METRIC_NAMES}
+
+
+def direction_reversals(phi_out_rad: np.ndarray) -> np.ndarray:
+    """Per step after the first: the travel direction turned by more than 90° since the step before."""
+    return np.abs(wrap(np.diff(np.asarray(phi_out_rad, dtype=float)))) > 0.5 * np.pi
+
+
+def longest_run(flags: np.ndarray) -> int:
+    """The length of the longest run of consecutive True values."""
+    f = np.concatenate(([0], np.asarray(flags, dtype=np.int8), [0]))
+    edges = np.flatnonzero(np.diff(f))
+    return int((edges[1::2] - edges[::2]).max()) if len(edges) else 0

@@ -15,7 +15,7 @@ import numpy as np
 
 from .angles import wrap_angle
 from .controller import Controller, ControlRecord
-from .metrics import episode_metrics
+from .metrics import direction_reversals, episode_metrics  # noqa: F401 (direction_reversals: re-exported)
 from .robot import RobotModel
 from .sensors import Lrf, LrfArray, Scan
 from .specs import Scene
@@ -186,12 +186,15 @@ class Episode:
     controller_s: list[float] = field(default_factory=list)
     goal_bearing_err: list[float] = field(default_factory=list)
     turn_limited_steps: int = 0
+    stuck_steps: int = 0
+    recoveries: int = 0
     records: list[StepRecord] = field(default_factory=list)
     status: str = "running"
     collided_with: str | None = None
     collided_part: str | None = None
     wall_time_s: float = 0.0
     _clearances: list[float] = field(default_factory=list)
+    _in_recovery: bool = False
 
     CSV_HEADER = ("t", "x", "y", "yaw", "v", "phi_out", "omega", "min_clearance", "turn_limited")
 
@@ -207,6 +210,9 @@ class Episode:
         self.controller_s.append(r.controller_s)
         self.goal_bearing_err.append(abs(float(wrap_angle(c.phi_goal_rad))))
         self.turn_limited_steps += int(c.turn_limited)
+        self.stuck_steps += int(c.stuck)
+        self.recoveries += int(bool(c.recovery) and not self._in_recovery)  # a recovery counts once, when it starts
+        self._in_recovery = bool(c.recovery)
         self.status = r.status
         self._final = (r.t_s + self.scene.sim.dt, r.next_pose)
         if r.status == "collided":
@@ -241,7 +247,9 @@ class Episode:
             scene_name=self.scene.name, status=self.status, collided_with=self.collided_with,
             trajectory=self.trajectory, clearances=self._clearances, controller_s=self.controller_s,
             goal_bearing_err_rad=self.goal_bearing_err, turn_limited_steps=self.turn_limited_steps,
-            steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s)
+            steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s,
+            dt=self.scene.sim.dt, stuck_steps=self.stuck_steps, recoveries=self.recoveries,
+            phi_out_rad=[row[5] for row in self.rows])
 
 
 def run_scene(scene: Scene, keep_records: bool = False) -> Episode:

@@ -134,6 +134,16 @@ class ControllerParams:
     tie_tolerance: float = 0.05  # near-ties of h(ψ), relative
     travel_tie_tolerance: float = 0.0  # near-ties of tμ_mix, relative (0: the exact argmax, docs/method.md §5.5)
     memory_s: float = 2.0  # keep what left the field of view this long (0: the paper's purely reactive FPM)
+    # travel hysteresis (docs/method.md, "Chatter"): φ_out = argmax of tμ_mix weighted by
+    # 1 + travel_hold·max(0, 1 − |φ − φ_prev|/travel_hold_rad) − reverse_penalty·[|φ − φ_prev| > 90°]
+    travel_hold: float = 0.15  # relative bonus at the previous travel direction (0: the plain argmax)
+    travel_hold_rad: float = math.radians(45.0)  # half-width of the bonus
+    reverse_penalty: float = 0.3  # relative penalty on reversing the travel direction (> 90°)
+    fov_margin_rad: float = math.radians(20.0)  # tμ_o falls linearly to 0 over this margin inside each FOV edge
+    # stuck → recovery: less than stuck_progress_m net motion over stuck_window_s (0: never)
+    stuck_window_s: float = 4.0
+    stuck_progress_m: float = 0.25
+    recovery_s: float = 6.0  # how long a recovery lasts
 
 
 @dataclass(frozen=True)

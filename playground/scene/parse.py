@@ -256,7 +256,10 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
         zeta_rad=math.radians(c["zeta_deg"]), influence=c["influence"], lookahead=c["lookahead"],
         grid_rad=math.radians(c["grid_deg"]), rot_goal=c["rot_goal"], turn_horizon_s=c["turn_horizon"],
         turn_clearance_m=c["turn_clearance"], tie_tolerance=c["tie_tolerance"], memory_s=c["memory"],
-        travel_tie_tolerance=c["travel_tie_tolerance"],
+        travel_tie_tolerance=c["travel_tie_tolerance"], travel_hold=c["travel_hold"],
+        travel_hold_rad=math.radians(c["travel_hold_deg"]), reverse_penalty=c["reverse_penalty"],
+        fov_margin_rad=math.radians(c["fov_margin_deg"]), stuck_window_s=c["stuck_window"],
+        stuck_progress_m=c["stuck_progress"], recovery_s=c["recovery"],
     )
     sim = SimParams(**section(raw.get("sim"), "sim", S.SIM, ctx, raw, "sim"))
     obstacles = _obstacles(raw["obstacles"], ctx, raw, base_dir)

@@ -68,6 +68,13 @@ CONTROLLER = {
     "tie_tolerance": F("number", 0.05, in_range(0.0, 1.0)),
     "travel_tie_tolerance": F("number", 0.0, in_range(0.0, 1.0)),
     "memory": F("number", 2.0, in_range(0.0, 60.0)),
+    "travel_hold": F("number", 0.15, in_range(0.0, 1.0)),
+    "travel_hold_deg": F("number", 45.0, in_range(1.0, 90.0)),
+    "reverse_penalty": F("number", 0.3, in_range(0.0, 1.0)),
+    "fov_margin_deg": F("number", 20.0, in_range(0.0, 90.0)),
+    "stuck_window": F("number", 4.0, in_range(0.0, 60.0)),
+    "stuck_progress": F("number", 0.25, non_negative),
+    "recovery": F("number", 6.0, in_range(0.0, 60.0)),
 }
 SIM = {
     "dt": F("number", 0.05, in_range(1e-4, 1.0)),

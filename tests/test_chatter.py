@@ -1,0 +1,115 @@
+"""Travel hysteresis, the FOV margin and the stuck recovery (docs/method.md, "Chatter").
+
+A plain argmax of tμ_mix alternates every step between two near-equal ways round a row of posts: moving along
+φ_out turns the goal bearing away from it (and nears the obstacles on that side), so the other way wins the
+next step. ``OFF`` switches the additions off, which is the controller as it was before them."""
+
+import math
+
+import numpy as np
+import pytest
+
+from playground import Simulator
+from playground import fpm
+from playground.clutter import PAPER_ROBOT
+from playground.scene import SceneError, scene_from_mapping
+from playground.sim import direction_reversals
+
+OFF = {"travel_hold": 0.0, "reverse_penalty": 0.0, "fov_margin_deg": 0.0, "stuck_window": 0.0}
+
+
+def longest_reversal_run_s(phi_out, dt=0.05) -> float:
+    best = run = 0
+    for r in direction_reversals(phi_out):
+        run = run + 1 if r else 0
+        best = max(best, run)
+    return best * dt
+
+
+def posts_row(controller: dict, model: str = "by_height") -> dict:
+    """A row of 0.25 m posts across the way (x = 2, y = −1.8 … 1.8), the goal beyond and a little left."""
+    obstacles = [
+        {"name": "wall_left", "box": [12, 0.1, 1.5], "x": 4, "y": 4.05},
+        {"name": "wall_right", "box": [12, 0.1, 1.5], "x": 4, "y": -4.05},
+        {"name": "wall_back", "box": [0.1, 8, 1.5], "x": -1.05, "y": 0},
+    ]
+    for k, y in enumerate(np.arange(-1.8, 1.8 + 1e-9, 0.3)):
+        obstacles.append({"name": f"post_{k}", "box": [0.25, 0.25, 1.0], "x": 2.0, "y": round(float(y), 3)})
+    return {"name": "posts row", "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0}, "goal": {"x": 7.0, "y": 0.3},
+                                           **PAPER_ROBOT},
+            "controller": {"model": model, **controller}, "sim": {"max_time": 40.0}, "obstacles": obstacles}
+
+
+@pytest.mark.parametrize("model", ["by_height", "circle"])
+def test_a_row_of_posts_made_the_plain_argmax_chatter_and_the_hysteresis_passes_it(model):
+    before = Simulator(scene_from_mapping(posts_row(OFF, model), "x")).run(keep_records=True)
+    m = before.metrics()
+    assert m["status"] == "timeout"
+    phi = [r[5] for r in before.rows]
+    assert longest_reversal_run_s(phi) > 10.0 and m["direction_reversals"] > 500
+    # the mechanism: during the chatter the two ways' grades are within 1 % of each other
+    rec = before.records[-1].control
+    far = fpm.angular_distance(rec.phi_rad, rec.phi_out_rad) > math.radians(90)
+    best, other = rec.mu_mix.max(), rec.mu_mix[far].max()
+    assert other > 0.99 * best
+
+    after = Simulator(scene_from_mapping(posts_row({}, model), "x")).run()
+    m = after.metrics()
+    assert m["reached"] and not m["collided"]
+    assert longest_reversal_run_s([r[5] for r in after.rows]) <= 2.0
+    assert m["direction_reversals"] < 10
+
+
+def blind_sector(controller: dict) -> dict:
+    """The goal 140° to the left (outside the ±120° view), a box 0.9 m behind the robot it has never seen."""
+    g, b = math.radians(140.0), math.radians(170.0)
+    return {"name": "blind sector", "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0},
+                                              "goal": {"x": 6 * math.cos(g), "y": 6 * math.sin(g)}, **PAPER_ROBOT},
+            "controller": {"model": "by_height", **controller}, "sim": {"max_time": 20.0},
+            "obstacles": [{"name": "box_behind", "box": [0.3, 0.3, 1.0], "x": 0.9 * math.cos(b), "y": 0.9 * math.sin(b)},
+                          {"name": "post_front", "box": [0.3, 0.3, 1.0], "x": 1.2, "y": 0.0}]}
+
+
+def test_travel_along_the_view_edge_backed_into_an_unseen_box_and_the_margin_keeps_off_it():
+    before = Simulator(scene_from_mapping(blind_sector(OFF), "x")).run().metrics()
+    assert before["collided"] and before["collided_with"] == "box_behind"
+    after = Simulator(scene_from_mapping(blind_sector({}), "x")).run().metrics()
+    assert not after["collided"] and after["reached"]
+
+
+def test_travel_weight_favours_the_previous_direction_and_penalises_reversing():
+    phi = fpm.direction_grid(math.radians(1.0))
+    w = fpm.travel_weight(phi, 0.5, 0.15, math.radians(45.0), 0.3)
+    k_prev = int(np.abs(phi - 0.5).argmin())
+    assert w[k_prev] == pytest.approx(1.15, abs=0.01)
+    assert np.all(w[fpm.angular_distance(phi, 0.5) > math.pi / 2] == pytest.approx(0.7))
+    # it only reorders directions: a closed direction (grade 0) stays closed, and v is the plain eq. (4)
+    mu = np.where(np.abs(phi - 0.5) < 0.05, 0.0, 0.5)
+    phi_out, v, k = fpm.defuzzify_translation(mu, phi, 0.0, 0.5, 0.0, weight=w)
+    assert mu[k] > 0 and v == pytest.approx(0.25)
+
+
+def test_fov_taper_falls_to_zero_at_the_view_edge():
+    phi = fpm.direction_grid(math.radians(1.0))
+    t = fpm.fov_taper(phi, math.radians(240.0), math.radians(20.0))
+    assert t[np.abs(phi) <= math.radians(99.5)].min() == 1.0
+    assert t[np.abs(phi) >= math.radians(120)].max() == 0.0
+    assert t[int(np.abs(phi - math.radians(110)).argmin())] == pytest.approx(0.5, abs=0.06)
+
+
+def test_the_stuck_recovery_is_recorded():
+    # the paper's situation A robot cannot pass anywhere: it gets stuck, and says so
+    from playground import load_scene
+    scene = load_scene("paper_situation_a")
+    ep = Simulator(scene).run(keep_records=True)
+    m = ep.metrics()
+    assert m["stuck_s"] > 0 and m["recoveries"] >= 1
+    assert any(r.control.recovery == "switch" for r in ep.records)
+
+
+@pytest.mark.parametrize("key,value", [("travel_hold", 1.5), ("reverse_penalty", -0.1), ("fov_margin_deg", 120),
+                                       ("stuck_window", -1), ("recovery", 100), ("travel_hold_deg", 0)])
+def test_new_parameters_are_validated(key, value):
+    mp = posts_row({key: value})
+    with pytest.raises(SceneError, match=key):
+        scene_from_mapping(mp, "x")
