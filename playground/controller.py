@@ -58,10 +58,14 @@ class ControlRecord:
     turn_factor: float  # 1 = the turning limit did not act
     omega: float
     model: str
-    # travel hysteresis and stuck recovery (docs/method.md, "Chatter")
+    # travel hysteresis, stuck recovery, acceleration limits (docs/method.md §7.9)
     travel_weight: np.ndarray | None = None  # (K,) the weight φ_out was chosen with (None: plain argmax)
     stuck: bool = False  # less than stuck_progress_m net motion over the last stuck_window_s
-    recovery: str = ""  # "" | "switch": travelling away from where it got stuck
+    recovery: str = ""  # "" | "switch": travelling to the other side, away from where it got stuck
+    recovery_started: bool = False  # a recovery started at this step
+    v_cmd: float = 0.0  # the commanded speed: v and φ_out after the acceleration limit (§7.9)
+    phi_cmd_rad: float = 0.0  # the commanded travel direction, robot frame
+
 
     @property
     def turn_limited(self) -> bool:
@@ -69,15 +73,17 @@ class ControlRecord:
 
     @property
     def command(self) -> Command:
-        return Command(self.v, self.phi_out_rad, self.omega)
+        return Command(self.v_cmd, self.phi_cmd_rad, self.omega)
 
 
 class Controller:
     """FPM with translational and rotational motion by heights. Holds only the orientation memory."""
 
-    def __init__(self, params: ControllerParams, robot: RobotModel, heights_m: list[float], limits: Limits):
+    def __init__(self, params: ControllerParams, robot: RobotModel, heights_m: list[float], limits: Limits,
+                 dt_s: float | None = None):
         self.p = params
         self.limits = limits
+        self.dt_s = dt_s  # the control period, for the acceleration limits (None: from the step times)
         self.heights_m = tuple(heights_m)
         self.phi = fpm.direction_grid(params.grid_rad)
         self.step_rad = TWO_PI / len(self.phi)
@@ -120,6 +126,9 @@ class Controller:
         self._trail: deque = deque()  # (t, x, y) over the stuck window
         self._recovery_until = -math.inf
         self._stuck_yaw: float | None = None  # world direction it travelled when it got stuck
+        self._vel = (0.0, 0.0)  # the last commanded velocity, world frame
+        self._omega = 0.0  # the last commanded ω
+        self._t_prev: float | None = None
 
     # -----------------------------------------------------------------------------------------
     def step(self, scans: list[Scan], goal_robot_m: tuple[float, float],
@@ -148,7 +157,7 @@ class Controller:
         mu_o = mu_o_h.min(axis=0)  # eq. (3), fpm.integrate
         mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
         mu_mix = np.minimum(mu_g, mu_o)
-        stuck, recovery, weight = self._travel_hysteresis(mu_mix, pose, t_s, dist)
+        stuck, recovery, started, weight = self._travel_hysteresis(mu_mix, phi_g, pose, t_s, dist)
         prev = None if (self._travel_yaw is None or p.travel_tie_tolerance <= 0) else float(
             fpm.wrap(self._travel_yaw - yaw_rad))
         phi_out, v, _ = fpm.defuzzify_translation(mu_mix, phi, phi_g, lim.v_max, lim.v_min, p.travel_tie_tolerance,
@@ -205,19 +214,60 @@ class Controller:
                     continue
                 factor = min(factor, fpm.turn_limit_factor(circ.xy, circ.r, pts, sweep, keep))
         omega = omega0 * factor
+        v_cmd, phi_cmd, omega = self._accelerate(v, phi_out, omega, factor < 1.0, mu_o, yaw_rad, t_s)
         return ControlRecord(
             phi_rad=phi, heights_m=self.heights_m, points_h=points_h, phi_goal_rad=phi_g, goal_distance_m=dist,
             mu_obstacle_h=mu_o_h, mu_obstacle=mu_o, mu_goal=mu_g, mu_mix=mu_mix, phi_out_rad=phi_out, v=v,
             movable_width_h=la_h, robot_width_h=lr_h, rotation_needed_h=need_h, rot_mu_obstacle_h=rmu_o_h,
             rot_mu_obstacle=rmu_o, rot_mu_goal=rmu_g, rot_mu_mix=rmu_mix, h=h, psi_ori_rad=psi_ori,
             omega_unlimited=omega0, turn_factor=factor, omega=omega, model=p.model,
-            travel_weight=weight, stuck=stuck, recovery=recovery,
+            travel_weight=weight, stuck=stuck, recovery=recovery, recovery_started=started, v_cmd=v_cmd,
+            phi_cmd_rad=phi_cmd,
         )
 
-    def _travel_hysteresis(self, mu_mix: np.ndarray, pose: tuple[float, float, float], t_s: float,
-                           dist: float) -> tuple[bool, str, np.ndarray | None]:
-        """The travel hysteresis and the stuck recovery (docs/method.md, "Chatter"). Returns (stuck, recovery,
-        the weight for φ_out or None).
+    def _accelerate(self, v: float, phi_out: float, omega: float, turn_limited: bool, mu_o: np.ndarray,
+                    yaw: float, t_s: float) -> tuple[float, float, float]:
+        """The acceleration limits of the base (docs/method.md §7.9): the commanded velocity vector moves toward
+        the FPM's (v, φ_out) by at most ``accel_max``·dt, ω toward its target by at most ``alpha_max``·dt.
+        Braking for safety is never limited: the command's speed stays within eq. (4) of the obstacle grade
+        in the direction it actually goes, v ≤ tμ_o(φ_cmd)(v_max − v_min) + v_min, 0 where tμ_o is 0 (so nothing moves where the sensors and the
+        memory do not see: tμ_o is 0 there), and a turn the turning limit cut is never faster than the cut ω."""
+        lim = self.limits
+        dt = self.dt_s if self.dt_s is not None else (t_s - self._t_prev if self._t_prev is not None else 0.0)
+        self._t_prev = t_s
+        ax, ay = v * math.cos(yaw + phi_out), v * math.sin(yaw + phi_out)
+        if lim.accel_max > 0 and dt > 0:
+            px, py = self._vel
+            dx, dy = ax - px, ay - py
+            step = math.hypot(dx, dy)
+            room = lim.accel_max * dt
+            if step > room:
+                ax, ay = px + dx * room / step, py + dy * room / step
+        speed = math.hypot(ax, ay)
+        if speed > 1e-9:
+            phi_cmd = float(fpm.wrap(math.atan2(ay, ax) - yaw))
+            k = int(round((phi_cmd - float(self.phi[0])) / self.step_rad)) % len(self.phi)
+            grade = float(mu_o[k])
+            cap = grade * (lim.v_max - lim.v_min) + lim.v_min if grade > 0 else 0.0
+            if speed > cap:  # brake at once: toward an obstacle, or toward the unseen
+                ax, ay = ax * cap / speed, ay * cap / speed
+                speed = cap
+        else:
+            phi_cmd, speed, ax, ay = phi_out, 0.0, 0.0, 0.0
+        self._vel = (ax, ay)
+        w = omega
+        if lim.alpha_max > 0 and dt > 0:
+            room = lim.alpha_max * dt
+            w = min(max(omega, self._omega - room), self._omega + room)
+            if turn_limited and (w * omega < 0 or abs(w) > abs(omega)):
+                w = omega  # the turning limit cut ω for clearance: that binds over the acceleration
+        self._omega = w
+        return speed, phi_cmd, w
+
+    def _travel_hysteresis(self, mu_mix: np.ndarray, phi_g: float, pose: tuple[float, float, float], t_s: float,
+                           dist: float) -> tuple[bool, str, bool, np.ndarray | None]:
+        """The travel hysteresis and the stuck recovery (docs/method.md §7.9). Returns (stuck, recovery,
+        recovery started, the weight for φ_out or None).
 
         Moving along φ_out lowers tμ_mix there (sideways motion turns the goal bearing away from it, nearing
         the obstacles on that side deepens their notches), so a plain argmax between two near-equal ways
@@ -235,26 +285,27 @@ class Controller:
             t0, x0, y0 = trail[0]
             stuck = (t_s - t0 >= p.stuck_window_s - 1e-9 and dist > 0.05
                      and math.hypot(pose[0] - x0, pose[1] - y0) < p.stuck_progress_m)
-        recovery = ""
+        recovery, started = "", False
         if stuck and t_s >= self._recovery_until and self._hold_yaw is not None:
             away = fpm.angular_distance(self.phi, float(fpm.wrap(self._hold_yaw - yaw))) > 0.5 * math.pi
             cand = np.where(away, mu_mix, 0.0)
-            k = int(cand.argmax())
+            k = fpm.best_direction(cand, self.phi, phi_g)
             if cand[k] > 0:  # a way out on the other side: take it
                 self._stuck_yaw = self._hold_yaw
                 self._hold_yaw = yaw + float(self.phi[k])
                 self._recovery_until = t_s + p.recovery_s
                 self._trail.clear()
+                started = True
         if t_s < self._recovery_until:
             recovery = "switch"
         if self._hold_yaw is None or (p.travel_hold <= 0 and p.reverse_penalty <= 0):
-            return stuck, recovery, None
+            return stuck, recovery, started, None
         prev = float(fpm.wrap(self._hold_yaw - yaw))
         weight = fpm.travel_weight(self.phi, prev, p.travel_hold, p.travel_hold_rad, p.reverse_penalty)
         if recovery and self._stuck_yaw is not None:  # keep away from the way it got stuck on
             back = fpm.angular_distance(self.phi, float(fpm.wrap(self._stuck_yaw - yaw))) < 0.5 * math.pi
             weight[back] *= 0.5
-        return stuck, recovery, weight
+        return stuck, recovery, started, weight
 
     def _choose_orientation(self, h: np.ndarray, phi_g: float, need_h: np.ndarray, la_h: np.ndarray,
                             lr_h: np.ndarray, sides: tuple[np.ndarray, np.ndarray], yaw_rad: float) -> int:

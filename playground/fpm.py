@@ -269,11 +269,33 @@ def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad:
     to the direction closest to the previous step's ``phi_prev_rad`` when given (no chatter between two equal
     ways round an obstacle), else to the one closest to φ_g (docs/method.md §5.5)."""
     score = mu_mix if weight is None else mu_mix * weight
-    best = np.maximum.reduce(score)
-    cand = (score >= best * (1.0 - tie_tolerance) - 1e-12).nonzero()[0]
     ref = phi_goal_rad if phi_prev_rad is None else phi_prev_rad
-    k = int(cand[np.abs(wrap(phi_rad[cand] - ref)).argmin()])
+    k = best_direction(score, phi_rad, ref, tie_tolerance, phi_goal_rad)
     return float(phi_rad[k]), float(mu_mix[k] * (v_max - v_min) + v_min), k
+
+
+def best_direction(score: np.ndarray, phi_rad: np.ndarray, ref_rad: float, tie_tolerance: float = 0.0,
+                   goal_rad: float | None = None) -> int:
+    """The index of the best ``score``, mirror-symmetrically: ties (within ``tie_tolerance``, relative) go to
+    the direction closest to ``ref_rad``; two equally close (one each side of it) to the one on the goal's side
+    of it (``goal_rad``, default ``ref_rad``), then to the side whose scores sum higher (more open), and only
+    in an exactly symmetric field to the left. A mirrored field thus gives the mirrored choice (§1.6)."""
+    best = np.maximum.reduce(score)
+    cand = (score >= best * (1.0 - max(tie_tolerance, 1e-9)) - 1e-12).nonzero()[0]  # 1e-9: rounding is a tie
+    if len(cand) == 1:
+        return int(cand[0])
+    off = wrap(phi_rad[cand] - ref_rad)
+    d = np.abs(off)
+    near = cand[d <= d.min() + 1e-9]
+    if len(near) == 1:
+        return int(near[0])
+    side = np.sign(wrap(phi_rad[near] - ref_rad))
+    g = 0.0 if goal_rad is None else float(wrap(goal_rad - ref_rad))
+    if abs(g) < 1e-9:
+        rel = wrap(phi_rad - ref_rad)
+        g = float(score[rel > 1e-9].sum() - score[rel < -1e-9].sum())
+    pick = near[side == (1.0 if g >= 0 else -1.0)] if abs(g) > 1e-12 else near[side > 0]
+    return int((pick if len(pick) else near)[0])
 
 
 def fov_taper(phi_rad: np.ndarray, fov_rad: float, margin_rad: float) -> np.ndarray:

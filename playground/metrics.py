@@ -79,16 +79,16 @@ def episode_metrics(*, scene_name: str, status: str, collided_with: str | None, 
                     clearances: Sequence[float], controller_s: Sequence[float],
                     goal_bearing_err_rad: Sequence[float], turn_limited_steps: int, steps: int, d_s: float,
                     wall_time_s: float, dt: float = 0.0, stuck_steps: int = 0, recoveries: int = 0,
-                    phi_out_rad: Sequence[float] = ()) -> dict[str, Any]:
+                    phi_out_rad: Sequence[float] = (), yaw_rad: Sequence[float] = ()) -> dict[str, Any]:
     """Every metric of :data:`METRICS`, in its order, from what an episode recorded: ``trajectory`` (N+1, 4)
     as t, x, y, yaw; the clearances (start, then after every move); the controller's wall time per step (s);
-    |φ_g| per step (rad); φ_out per step (rad, robot frame), turned into the world frame with the yaw."""
+    |φ_g| per step (rad); the FPM's φ_out per step (rad, robot frame) and the yaw it was chosen at."""
     xy = trajectory[:, 1:3]
     yaw = trajectory[:, 3]
     dyaw = np.abs(wrap(np.diff(yaw)))
     clear = np.array(clearances)
     ctrl_ms = np.array(controller_s) * 1e3 if controller_s else np.zeros(1)
-    rev = direction_reversals(np.asarray(phi_out_rad, dtype=float) + yaw[:len(phi_out_rad)])
+    rev = direction_reversals(np.asarray(phi_out_rad, dtype=float) + np.asarray(yaw_rad, dtype=float))
     values = {
         "scene": scene_name,
         "status": status,

@@ -79,7 +79,7 @@ class Simulator:
         self.sections = [self.world.section(s.height_m) for s in sc.sensors]
         self.lrf_array = LrfArray(self.lrfs, self.sections)
         self.controller = Controller(sc.controller, self.robot, [s.height_m for s in sc.sensors],
-                                     sc.robot.limits)
+                                     sc.robot.limits, dt_s=sc.sim.dt)
         if keep_state:
             self._update_ground_truth()
         else:
@@ -146,7 +146,7 @@ class Simulator:
         t0 = time.perf_counter()
         rec = self.controller.step(list(scans), self.goal_in_robot_frame(pose), pose, self.t_s)
         ctrl_s = time.perf_counter() - t0
-        new_pose = integrate_se2(pose, rec.v, rec.phi_out_rad, rec.omega, sc.sim.dt)
+        new_pose = integrate_se2(pose, rec.v_cmd, rec.phi_cmd_rad, rec.omega, sc.sim.dt)
         self.pose = new_pose
         self.steps += 1
         self.t_s = self.steps * sc.sim.dt
@@ -194,7 +194,7 @@ class Episode:
     collided_part: str | None = None
     wall_time_s: float = 0.0
     _clearances: list[float] = field(default_factory=list)
-    _in_recovery: bool = False
+    phi_out: list[float] = field(default_factory=list)  # the FPM's φ_out per step (before the acceleration limit)
 
     CSV_HEADER = ("t", "x", "y", "yaw", "v", "phi_out", "omega", "min_clearance", "turn_limited")
 
@@ -205,14 +205,15 @@ class Episode:
 
     def add(self, r: StepRecord, keep: bool = False) -> None:
         c = r.control
-        self.rows.append((r.t_s, *r.pose, c.v, c.phi_out_rad, c.omega, self._clearances[-1], int(c.turn_limited)))
+        self.rows.append((r.t_s, *r.pose, c.v_cmd, c.phi_cmd_rad, c.omega, self._clearances[-1],
+                          int(c.turn_limited)))
+        self.phi_out.append(c.phi_out_rad)
         self._clearances.append(r.clearance_m)
         self.controller_s.append(r.controller_s)
         self.goal_bearing_err.append(abs(float(wrap_angle(c.phi_goal_rad))))
         self.turn_limited_steps += int(c.turn_limited)
         self.stuck_steps += int(c.stuck)
-        self.recoveries += int(bool(c.recovery) and not self._in_recovery)  # a recovery counts once, when it starts
-        self._in_recovery = bool(c.recovery)
+        self.recoveries += int(c.recovery_started)
         self.status = r.status
         self._final = (r.t_s + self.scene.sim.dt, r.next_pose)
         if r.status == "collided":
@@ -249,7 +250,7 @@ class Episode:
             goal_bearing_err_rad=self.goal_bearing_err, turn_limited_steps=self.turn_limited_steps,
             steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s,
             dt=self.scene.sim.dt, stuck_steps=self.stuck_steps, recoveries=self.recoveries,
-            phi_out_rad=[row[5] for row in self.rows])
+            phi_out_rad=self.phi_out, yaw_rad=[row[3] for row in self.rows])
 
 
 def run_scene(scene: Scene, keep_records: bool = False) -> Episode:

@@ -87,6 +87,10 @@ class Limits:
     v_min: float = 0.0
     omega_max: float = 1.0
     omega_min: float = 0.0
+    # acceleration limits of the base (docs/method.md §7.9; 0: none). accel_max bounds the change of the
+    # velocity vector (v and φ together: turning the travel direction is an acceleration of an omni base)
+    accel_max: float = 1.0  # m/s²
+    alpha_max: float = 2.0  # rad/s², the change of ω
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,13 @@ from playground.scene import SceneError, scene_from_mapping
 from playground.sim import direction_reversals
 
 OFF = {"travel_hold": 0.0, "reverse_penalty": 0.0, "fov_margin_deg": 0.0, "stuck_window": 0.0}
+NO_ACCEL = {"accel_max": 0.0, "alpha_max": 0.0}  # the base without acceleration limits, as before them
+
+
+def robot(controller: dict) -> dict:
+    """The paper's robot; with the additions off (``OFF``), also without the acceleration limits."""
+    limits = {**PAPER_ROBOT.get("limits", {}), **(NO_ACCEL if controller is OFF else {})}
+    return {**PAPER_ROBOT, "limits": limits}
 
 
 def longest_reversal_run_s(phi_out, dt=0.05) -> float:
@@ -36,7 +43,7 @@ def posts_row(controller: dict, model: str = "by_height") -> dict:
     for k, y in enumerate(np.arange(-1.8, 1.8 + 1e-9, 0.3)):
         obstacles.append({"name": f"post_{k}", "box": [0.25, 0.25, 1.0], "x": 2.0, "y": round(float(y), 3)})
     return {"name": "posts row", "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0}, "goal": {"x": 7.0, "y": 0.3},
-                                           **PAPER_ROBOT},
+                                           **robot(controller)},
             "controller": {"model": model, **controller}, "sim": {"max_time": 40.0}, "obstacles": obstacles}
 
 
@@ -64,7 +71,7 @@ def blind_sector(controller: dict) -> dict:
     """The goal 140° to the left (outside the ±120° view), a box 0.9 m behind the robot it has never seen."""
     g, b = math.radians(140.0), math.radians(170.0)
     return {"name": "blind sector", "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0},
-                                              "goal": {"x": 6 * math.cos(g), "y": 6 * math.sin(g)}, **PAPER_ROBOT},
+                                              "goal": {"x": 6 * math.cos(g), "y": 6 * math.sin(g)}, **robot(controller)},
             "controller": {"model": "by_height", **controller}, "sim": {"max_time": 20.0},
             "obstacles": [{"name": "box_behind", "box": [0.3, 0.3, 1.0], "x": 0.9 * math.cos(b), "y": 0.9 * math.sin(b)},
                           {"name": "post_front", "box": [0.3, 0.3, 1.0], "x": 1.2, "y": 0.0}]}

@@ -32,10 +32,23 @@ VARIANTS = ["", "_mirror"]
 
 @pytest.mark.parametrize("v", VARIANTS)
 def test_a_one_circle_cannot_pass_and_does_not_collide(v):
+    """Paper §4.1/4.2: "In situation A, the robot determines the translational motion with one circle robot
+    model" and "did not get to the goal because the robot model is larger than the movable area next to the
+    obstacle 1". The one circle never needs a rotation for an obstacle (eq. (5) is not evaluated: L_r is the
+    same in every orientation), and the rotational goal PMF rμ_g (§3.2.1) peaks at the goal direction, so the
+    robot's rotation follows the goal bearing. The yaw bound is therefore on the yaw's difference from the goal
+    bearing (< 1°), not on |yaw| itself: the travel hysteresis (docs/method.md §7.9) takes the stuck robot
+    sideways to the mouth of the gap, 0.37 m off the axis, where the goal lies 2.1-2.7° off +x; |yaw| stays
+    below 5°. No rotation for obstacles ever: rotation_needed_h is False at every step."""
     ep, m = episode(f"paper_situation_a{v}")
     assert m["status"] == "timeout" and not m["reached"] and not m["collided"]
     assert m["min_clearance_m"] > 0.2
-    assert m["max_abs_yaw_deg"] < 1.0  # translation only
+    traj = ep.trajectory
+    goal = ep.scene.robot.goal
+    bearing = np.arctan2(goal[1] - traj[:, 2], goal[0] - traj[:, 1])
+    assert np.degrees(np.abs(np.angle(np.exp(1j * (traj[:, 3] - bearing))))).max() < 1.0  # follows the goal
+    assert m["max_abs_yaw_deg"] < 5.0
+    assert not any(r.control.rotation_needed_h.any() for r in ep.records)  # never rotates for an obstacle
     assert ep.trajectory[:, 1].max() < 3.0  # it stops before the 1.45 m gap at obstacle 1
 
 

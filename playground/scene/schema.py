@@ -40,6 +40,8 @@ LIMITS = {
     "v_min": F("number", 0.0, non_negative),
     "omega_max": F("number", 1.0, positive),
     "omega_min": F("number", 0.0, non_negative),
+    "accel_max": F("number", 1.0, non_negative),
+    "alpha_max": F("number", 2.0, non_negative),
 }
 ROBOT_ORDER = ("start", "goal", "waypoints", "body", "arms", "baggage", "circles", "limits")
 ROBOT_KEYS = set(ROBOT_ORDER)

@@ -1,0 +1,37 @@
+# field_057.yaml: made by playground.batch.cylinder_fields.cylinder_suite (world 57, seed 57, robot 'long':
+# fill 0.25, 1 smoothing iterations, passage 2.00 x the robot's width, length_m 9.9), a BARN-style cellular-
+# automaton field with a carved passage, checked by the clearance map.
+# Do not edit: regenerate with  python -m playground.batch.cylinder_fields
+expect: reached
+name: cylinder field 057
+description: >-
+  BARN-style cylinder field, seed 57: 10 x 13 cells of 0.60 m, fill 0.25, 1 smoothing iterations -> 21
+  occupied, 9 cylinders (r 0.05-0.15 m, 1.00 m tall) after carving a 2.40 m passage (2.00 x the robot's 1.20
+  m); the widest route across the field is 2.59 m wide at its narrowest, the robot needs 1.25 m (r_needed
+  0.623 m = half its narrowest width 0.845 m + d_s 0.20 m); robot: long baggage (1.2 m wide at 0.60 m)
+robot:
+  start: {x: 0.0, y: 0.572, yaw_deg: 0.0}
+  goal: {x: 10.2, y: 0.681}
+  body: {radius: 0.3, height: 1.2}
+  arms: {angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}
+  baggage: {length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}
+  limits: {v_max: 0.5, v_min: 0.0, omega_max: 1.0, omega_min: 0.0}
+sensors:
+  - {name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+  - {name: arms, height: 0.6, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+controller: {model: by_height, d_s: 0.2, d_r: 0.2}
+sim: {dt: 0.05, max_time: 52.0, goal_tolerance: 0.1, seed: 0}
+obstacles:
+  - {name: wall_left, box: [12.8, 0.1, 1.5], x: 5.1, y: 3.05}
+  - {name: wall_right, box: [12.8, 0.1, 1.5], x: 5.1, y: -3.05}
+  - {name: wall_back, box: [0.1, 6.0, 1.5], x: -1.25, y: 0.0}
+  - {name: wall_front, box: [0.1, 6.0, 1.5], x: 11.45, y: 0.0}
+  - {name: cyl_00_04, cylinder: [0.098, 1.0], x: 3.9, y: -2.7}
+  - {name: cyl_00_05, cylinder: [0.08, 1.0], x: 4.5, y: -2.7}
+  - {name: cyl_00_10, cylinder: [0.146, 1.0], x: 7.5, y: -2.7}
+  - {name: cyl_02_04, cylinder: [0.11, 1.0], x: 3.9, y: -1.5}
+  - {name: cyl_03_08, cylinder: [0.13, 1.0], x: 6.3, y: -0.9}
+  - {name: cyl_04_06, cylinder: [0.064, 1.0], x: 5.1, y: -0.3}
+  - {name: cyl_04_12, cylinder: [0.057, 1.0], x: 8.7, y: -0.3}
+  - {name: cyl_05_07, cylinder: [0.05, 1.0], x: 5.7, y: 0.3}
+  - {name: cyl_09_11, cylinder: [0.07, 1.0], x: 8.1, y: 2.7}

@@ -1,0 +1,42 @@
+# field_061.yaml: made by playground.batch.cylinder_fields.cylinder_suite (world 61, seed 61, robot 'long':
+# fill 0.25, 2 smoothing iterations, passage 1.40 x the robot's width, length_m 8.3), a BARN-style cellular-
+# automaton field with a carved passage, checked by the clearance map.
+# Do not edit: regenerate with  python -m playground.batch.cylinder_fields
+expect: reached
+name: cylinder field 061
+description: >-
+  BARN-style cylinder field, seed 61: 10 x 10 cells of 0.60 m, fill 0.25, 2 smoothing iterations -> 19
+  occupied, 14 cylinders (r 0.05-0.15 m, 1.00 m tall) after carving a 1.68 m passage (1.40 x the robot's 1.20
+  m); the widest route across the field is 3.99 m wide at its narrowest, the robot needs 1.25 m (r_needed
+  0.623 m = half its narrowest width 0.845 m + d_s 0.20 m); robot: long baggage (1.2 m wide at 0.60 m)
+robot:
+  start: {x: 0.0, y: 0.531, yaw_deg: 0.0}
+  goal: {x: 8.4, y: 0.036}
+  body: {radius: 0.3, height: 1.2}
+  arms: {angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}
+  baggage: {length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}
+  limits: {v_max: 0.5, v_min: 0.0, omega_max: 1.0, omega_min: 0.0}
+sensors:
+  - {name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+  - {name: arms, height: 0.6, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+controller: {model: by_height, d_s: 0.2, d_r: 0.2}
+sim: {dt: 0.05, max_time: 43.0, goal_tolerance: 0.1, seed: 0}
+obstacles:
+  - {name: wall_left, box: [11.0, 0.1, 1.5], x: 4.2, y: 3.05}
+  - {name: wall_right, box: [11.0, 0.1, 1.5], x: 4.2, y: -3.05}
+  - {name: wall_back, box: [0.1, 6.0, 1.5], x: -1.25, y: 0.0}
+  - {name: wall_front, box: [0.1, 6.0, 1.5], x: 9.65, y: 0.0}
+  - {name: cyl_00_05, cylinder: [0.13, 1.0], x: 4.5, y: -2.7}
+  - {name: cyl_00_06, cylinder: [0.066, 1.0], x: 5.1, y: -2.7}
+  - {name: cyl_00_07, cylinder: [0.099, 1.0], x: 5.7, y: -2.7}
+  - {name: cyl_00_08, cylinder: [0.111, 1.0], x: 6.3, y: -2.7}
+  - {name: cyl_00_09, cylinder: [0.124, 1.0], x: 6.9, y: -2.7}
+  - {name: cyl_01_07, cylinder: [0.073, 1.0], x: 5.7, y: -2.1}
+  - {name: cyl_01_08, cylinder: [0.116, 1.0], x: 6.3, y: -2.1}
+  - {name: cyl_01_09, cylinder: [0.148, 1.0], x: 6.9, y: -2.1}
+  - {name: cyl_02_09, cylinder: [0.068, 1.0], x: 6.9, y: -1.5}
+  - {name: cyl_07_00, cylinder: [0.065, 1.0], x: 1.5, y: 1.5}
+  - {name: cyl_07_01, cylinder: [0.083, 1.0], x: 2.1, y: 1.5}
+  - {name: cyl_09_03, cylinder: [0.076, 1.0], x: 3.3, y: 2.7}
+  - {name: cyl_09_07, cylinder: [0.128, 1.0], x: 5.7, y: 2.7}
+  - {name: cyl_09_08, cylinder: [0.057, 1.0], x: 6.3, y: 2.7}

@@ -1,0 +1,87 @@
+# field_067.yaml: made by playground.batch.cylinder_fields.cylinder_suite (world 67, seed 67, robot 'long':
+# fill 0.45, 2 smoothing iterations, passage 1.55 x the robot's width, length_m 11.2), a BARN-style cellular-
+# automaton field with a carved passage, checked by the clearance map.
+# Do not edit: regenerate with  python -m playground.batch.cylinder_fields
+expect: reached
+name: cylinder field 067
+description: >-
+  BARN-style cylinder field, seed 67: 10 x 15 cells of 0.60 m, fill 0.45, 2 smoothing iterations -> 107
+  occupied, 59 cylinders (r 0.05-0.15 m, 1.00 m tall) after carving a 1.86 m passage (1.55 x the robot's 1.20
+  m); the widest route across the field is 2.21 m wide at its narrowest, the robot needs 1.25 m (r_needed
+  0.623 m = half its narrowest width 0.845 m + d_s 0.20 m); robot: long baggage (1.2 m wide at 0.60 m)
+robot:
+  start: {x: 0.0, y: 0.58, yaw_deg: 0.0}
+  goal: {x: 11.4, y: -0.081}
+  body: {radius: 0.3, height: 1.2}
+  arms: {angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}
+  baggage: {length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}
+  limits: {v_max: 0.5, v_min: 0.0, omega_max: 1.0, omega_min: 0.0}
+sensors:
+  - {name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+  - {name: arms, height: 0.6, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+controller: {model: by_height, d_s: 0.2, d_r: 0.2}
+sim: {dt: 0.05, max_time: 58.0, goal_tolerance: 0.1, seed: 0}
+obstacles:
+  - {name: wall_left, box: [14.0, 0.1, 1.5], x: 5.7, y: 3.05}
+  - {name: wall_right, box: [14.0, 0.1, 1.5], x: 5.7, y: -3.05}
+  - {name: wall_back, box: [0.1, 6.0, 1.5], x: -1.25, y: 0.0}
+  - {name: wall_front, box: [0.1, 6.0, 1.5], x: 12.65, y: 0.0}
+  - {name: cyl_00_00, cylinder: [0.127, 1.0], x: 1.5, y: -2.7}
+  - {name: cyl_00_01, cylinder: [0.116, 1.0], x: 2.1, y: -2.7}
+  - {name: cyl_00_02, cylinder: [0.124, 1.0], x: 2.7, y: -2.7}
+  - {name: cyl_00_03, cylinder: [0.101, 1.0], x: 3.3, y: -2.7}
+  - {name: cyl_00_04, cylinder: [0.129, 1.0], x: 3.9, y: -2.7}
+  - {name: cyl_00_05, cylinder: [0.145, 1.0], x: 4.5, y: -2.7}
+  - {name: cyl_00_06, cylinder: [0.053, 1.0], x: 5.1, y: -2.7}
+  - {name: cyl_00_07, cylinder: [0.099, 1.0], x: 5.7, y: -2.7}
+  - {name: cyl_00_08, cylinder: [0.126, 1.0], x: 6.3, y: -2.7}
+  - {name: cyl_00_09, cylinder: [0.059, 1.0], x: 6.9, y: -2.7}
+  - {name: cyl_00_13, cylinder: [0.077, 1.0], x: 9.3, y: -2.7}
+  - {name: cyl_01_00, cylinder: [0.067, 1.0], x: 1.5, y: -2.1}
+  - {name: cyl_01_01, cylinder: [0.077, 1.0], x: 2.1, y: -2.1}
+  - {name: cyl_01_02, cylinder: [0.133, 1.0], x: 2.7, y: -2.1}
+  - {name: cyl_01_03, cylinder: [0.139, 1.0], x: 3.3, y: -2.1}
+  - {name: cyl_01_04, cylinder: [0.128, 1.0], x: 3.9, y: -2.1}
+  - {name: cyl_01_05, cylinder: [0.129, 1.0], x: 4.5, y: -2.1}
+  - {name: cyl_01_06, cylinder: [0.059, 1.0], x: 5.1, y: -2.1}
+  - {name: cyl_01_07, cylinder: [0.094, 1.0], x: 5.7, y: -2.1}
+  - {name: cyl_02_00, cylinder: [0.12, 1.0], x: 1.5, y: -1.5}
+  - {name: cyl_02_01, cylinder: [0.147, 1.0], x: 2.1, y: -1.5}
+  - {name: cyl_02_02, cylinder: [0.112, 1.0], x: 2.7, y: -1.5}
+  - {name: cyl_02_03, cylinder: [0.123, 1.0], x: 3.3, y: -1.5}
+  - {name: cyl_02_04, cylinder: [0.061, 1.0], x: 3.9, y: -1.5}
+  - {name: cyl_03_00, cylinder: [0.093, 1.0], x: 1.5, y: -0.9}
+  - {name: cyl_03_01, cylinder: [0.093, 1.0], x: 2.1, y: -0.9}
+  - {name: cyl_04_11, cylinder: [0.071, 1.0], x: 8.1, y: -0.3}
+  - {name: cyl_04_12, cylinder: [0.082, 1.0], x: 8.7, y: -0.3}
+  - {name: cyl_05_07, cylinder: [0.089, 1.0], x: 5.7, y: 0.3}
+  - {name: cyl_05_08, cylinder: [0.098, 1.0], x: 6.3, y: 0.3}
+  - {name: cyl_05_11, cylinder: [0.06, 1.0], x: 8.1, y: 0.3}
+  - {name: cyl_05_12, cylinder: [0.074, 1.0], x: 8.7, y: 0.3}
+  - {name: cyl_06_06, cylinder: [0.089, 1.0], x: 5.1, y: 0.9}
+  - {name: cyl_06_07, cylinder: [0.121, 1.0], x: 5.7, y: 0.9}
+  - {name: cyl_06_08, cylinder: [0.091, 1.0], x: 6.3, y: 0.9}
+  - {name: cyl_07_02, cylinder: [0.103, 1.0], x: 2.7, y: 1.5}
+  - {name: cyl_07_03, cylinder: [0.12, 1.0], x: 3.3, y: 1.5}
+  - {name: cyl_07_04, cylinder: [0.067, 1.0], x: 3.9, y: 1.5}
+  - {name: cyl_07_06, cylinder: [0.12, 1.0], x: 5.1, y: 1.5}
+  - {name: cyl_07_07, cylinder: [0.146, 1.0], x: 5.7, y: 1.5}
+  - {name: cyl_07_08, cylinder: [0.102, 1.0], x: 6.3, y: 1.5}
+  - {name: cyl_07_09, cylinder: [0.093, 1.0], x: 6.9, y: 1.5}
+  - {name: cyl_07_10, cylinder: [0.071, 1.0], x: 7.5, y: 1.5}
+  - {name: cyl_08_01, cylinder: [0.142, 1.0], x: 2.1, y: 2.1}
+  - {name: cyl_08_02, cylinder: [0.14, 1.0], x: 2.7, y: 2.1}
+  - {name: cyl_08_03, cylinder: [0.132, 1.0], x: 3.3, y: 2.1}
+  - {name: cyl_08_06, cylinder: [0.086, 1.0], x: 5.1, y: 2.1}
+  - {name: cyl_08_07, cylinder: [0.086, 1.0], x: 5.7, y: 2.1}
+  - {name: cyl_08_08, cylinder: [0.077, 1.0], x: 6.3, y: 2.1}
+  - {name: cyl_08_09, cylinder: [0.099, 1.0], x: 6.9, y: 2.1}
+  - {name: cyl_09_01, cylinder: [0.081, 1.0], x: 2.1, y: 2.7}
+  - {name: cyl_09_02, cylinder: [0.076, 1.0], x: 2.7, y: 2.7}
+  - {name: cyl_09_03, cylinder: [0.137, 1.0], x: 3.3, y: 2.7}
+  - {name: cyl_09_04, cylinder: [0.068, 1.0], x: 3.9, y: 2.7}
+  - {name: cyl_09_05, cylinder: [0.064, 1.0], x: 4.5, y: 2.7}
+  - {name: cyl_09_06, cylinder: [0.135, 1.0], x: 5.1, y: 2.7}
+  - {name: cyl_09_07, cylinder: [0.111, 1.0], x: 5.7, y: 2.7}
+  - {name: cyl_09_08, cylinder: [0.052, 1.0], x: 6.3, y: 2.7}
+  - {name: cyl_09_09, cylinder: [0.08, 1.0], x: 6.9, y: 2.7}

@@ -1,0 +1,75 @@
+# field_083.yaml: made by playground.batch.cylinder_fields.cylinder_suite (world 83, seed 83, robot 'long':
+# fill 0.45, 3 smoothing iterations, passage 1.40 x the robot's width, length_m 8.4), a BARN-style cellular-
+# automaton field with a carved passage, checked by the clearance map.
+# Do not edit: regenerate with  python -m playground.batch.cylinder_fields
+expect: reached
+name: cylinder field 083
+description: >-
+  BARN-style cylinder field, seed 83: 10 x 10 cells of 0.60 m, fill 0.45, 3 smoothing iterations -> 71
+  occupied, 47 cylinders (r 0.05-0.15 m, 1.00 m tall) after carving a 1.68 m passage (1.40 x the robot's 1.20
+  m); the widest route across the field is 1.67 m wide at its narrowest, the robot needs 1.25 m (r_needed
+  0.623 m = half its narrowest width 0.845 m + d_s 0.20 m); robot: long baggage (1.2 m wide at 0.60 m)
+robot:
+  start: {x: 0.0, y: 0.902, yaw_deg: 0.0}
+  goal: {x: 8.4, y: -0.57}
+  body: {radius: 0.3, height: 1.2}
+  arms: {angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}
+  baggage: {length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}
+  limits: {v_max: 0.5, v_min: 0.0, omega_max: 1.0, omega_min: 0.0}
+sensors:
+  - {name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+  - {name: arms, height: 0.6, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.0}
+controller: {model: by_height, d_s: 0.2, d_r: 0.2}
+sim: {dt: 0.05, max_time: 43.0, goal_tolerance: 0.1, seed: 0}
+obstacles:
+  - {name: wall_left, box: [11.0, 0.1, 1.5], x: 4.2, y: 3.05}
+  - {name: wall_right, box: [11.0, 0.1, 1.5], x: 4.2, y: -3.05}
+  - {name: wall_back, box: [0.1, 6.0, 1.5], x: -1.25, y: 0.0}
+  - {name: wall_front, box: [0.1, 6.0, 1.5], x: 9.65, y: 0.0}
+  - {name: cyl_00_00, cylinder: [0.138, 1.0], x: 1.5, y: -2.7}
+  - {name: cyl_00_01, cylinder: [0.103, 1.0], x: 2.1, y: -2.7}
+  - {name: cyl_00_02, cylinder: [0.072, 1.0], x: 2.7, y: -2.7}
+  - {name: cyl_00_03, cylinder: [0.111, 1.0], x: 3.3, y: -2.7}
+  - {name: cyl_00_04, cylinder: [0.061, 1.0], x: 3.9, y: -2.7}
+  - {name: cyl_00_05, cylinder: [0.074, 1.0], x: 4.5, y: -2.7}
+  - {name: cyl_00_06, cylinder: [0.105, 1.0], x: 5.1, y: -2.7}
+  - {name: cyl_00_07, cylinder: [0.069, 1.0], x: 5.7, y: -2.7}
+  - {name: cyl_00_08, cylinder: [0.138, 1.0], x: 6.3, y: -2.7}
+  - {name: cyl_01_01, cylinder: [0.122, 1.0], x: 2.1, y: -2.1}
+  - {name: cyl_01_02, cylinder: [0.099, 1.0], x: 2.7, y: -2.1}
+  - {name: cyl_01_03, cylinder: [0.094, 1.0], x: 3.3, y: -2.1}
+  - {name: cyl_01_04, cylinder: [0.083, 1.0], x: 3.9, y: -2.1}
+  - {name: cyl_01_05, cylinder: [0.099, 1.0], x: 4.5, y: -2.1}
+  - {name: cyl_01_06, cylinder: [0.089, 1.0], x: 5.1, y: -2.1}
+  - {name: cyl_01_07, cylinder: [0.085, 1.0], x: 5.7, y: -2.1}
+  - {name: cyl_02_02, cylinder: [0.129, 1.0], x: 2.7, y: -1.5}
+  - {name: cyl_02_03, cylinder: [0.139, 1.0], x: 3.3, y: -1.5}
+  - {name: cyl_02_04, cylinder: [0.052, 1.0], x: 3.9, y: -1.5}
+  - {name: cyl_02_05, cylinder: [0.083, 1.0], x: 4.5, y: -1.5}
+  - {name: cyl_02_06, cylinder: [0.135, 1.0], x: 5.1, y: -1.5}
+  - {name: cyl_02_07, cylinder: [0.107, 1.0], x: 5.7, y: -1.5}
+  - {name: cyl_02_09, cylinder: [0.085, 1.0], x: 6.9, y: -1.5}
+  - {name: cyl_03_03, cylinder: [0.121, 1.0], x: 3.3, y: -0.9}
+  - {name: cyl_03_04, cylinder: [0.084, 1.0], x: 3.9, y: -0.9}
+  - {name: cyl_03_05, cylinder: [0.114, 1.0], x: 4.5, y: -0.9}
+  - {name: cyl_03_06, cylinder: [0.125, 1.0], x: 5.1, y: -0.9}
+  - {name: cyl_03_07, cylinder: [0.098, 1.0], x: 5.7, y: -0.9}
+  - {name: cyl_04_04, cylinder: [0.071, 1.0], x: 3.9, y: -0.3}
+  - {name: cyl_06_08, cylinder: [0.064, 1.0], x: 6.3, y: 0.9}
+  - {name: cyl_07_06, cylinder: [0.148, 1.0], x: 5.1, y: 1.5}
+  - {name: cyl_07_07, cylinder: [0.059, 1.0], x: 5.7, y: 1.5}
+  - {name: cyl_07_08, cylinder: [0.085, 1.0], x: 6.3, y: 1.5}
+  - {name: cyl_08_01, cylinder: [0.071, 1.0], x: 2.1, y: 2.1}
+  - {name: cyl_08_04, cylinder: [0.069, 1.0], x: 3.9, y: 2.1}
+  - {name: cyl_08_05, cylinder: [0.095, 1.0], x: 4.5, y: 2.1}
+  - {name: cyl_08_06, cylinder: [0.141, 1.0], x: 5.1, y: 2.1}
+  - {name: cyl_08_07, cylinder: [0.101, 1.0], x: 5.7, y: 2.1}
+  - {name: cyl_08_08, cylinder: [0.071, 1.0], x: 6.3, y: 2.1}
+  - {name: cyl_08_09, cylinder: [0.089, 1.0], x: 6.9, y: 2.1}
+  - {name: cyl_09_03, cylinder: [0.1, 1.0], x: 3.3, y: 2.7}
+  - {name: cyl_09_04, cylinder: [0.077, 1.0], x: 3.9, y: 2.7}
+  - {name: cyl_09_05, cylinder: [0.132, 1.0], x: 4.5, y: 2.7}
+  - {name: cyl_09_06, cylinder: [0.053, 1.0], x: 5.1, y: 2.7}
+  - {name: cyl_09_07, cylinder: [0.086, 1.0], x: 5.7, y: 2.7}
+  - {name: cyl_09_08, cylinder: [0.122, 1.0], x: 6.3, y: 2.7}
+  - {name: cyl_09_09, cylinder: [0.052, 1.0], x: 6.9, y: 2.7}
