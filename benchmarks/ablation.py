@@ -1,9 +1,12 @@
 """What each of the project's additions to the paper's FPM does (docs/method.md, "Measured effect").
 
     python benchmarks/ablation.py [--seeds 48] [--workers 2]
+    python benchmarks/ablation.py --cylinder-fields [--count 100] [--model by_height] [--workers 2]
 
 Runs seeded clutter at two densities, the turn-swing scene and the paper's situations with the default
-controller and with each addition switched off, and prints one row per variant.
+controller and with each addition switched off, and prints one row per variant. ``--cylinder-fields``: the
+anti-chatter additions (docs/method.md §7.9) one at a time off, on the cylinder-field suite
+(playground/scenes/cylinder_fields/), split into the tuning (even) and held-out (odd) worlds.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ import argparse
 import collections
 import multiprocessing as mp
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -27,6 +31,19 @@ VARIANTS = {
     "turn_clearance = 0.02 m (positive only)": {"turn_clearance_m": 0.02},
     "memory = 0 and turn_clearance = 0.02 m (closest to the paper)": {"memory_s": 0.0, "turn_clearance_m": 0.02},
 }
+NO_HYSTERESIS = {"travel_hold": 0.0, "reverse_penalty": 0.0}
+NO_TAPER = {"fov_margin_rad": 0.0}
+NO_RECOVERY = {"stuck_window_s": 0.0}
+NO_ACCEL = {"accel_max": 0.0, "alpha_max": 0.0}
+#: the anti-chatter additions (docs/method.md §7.9): (controller changes, robot.limits changes)
+CHATTER_VARIANTS = {
+    "default": ({}, {}),
+    "no travel hysteresis / reversing penalty": (NO_HYSTERESIS, {}),
+    "no view-edge taper": (NO_TAPER, {}),
+    "no stuck recovery": (NO_RECOVERY, {}),
+    "no acceleration limits": ({}, NO_ACCEL),
+    "all four off (the controller before §7.9)": ({**NO_HYSTERESIS, **NO_TAPER, **NO_RECOVERY}, NO_ACCEL),
+}
 DENSITIES = {"8 boxes, 6 m": dict(n_boxes=8, width_m=6.0), "12 boxes, 5 m": dict(n_boxes=12, width_m=5.0)}
 
 
@@ -37,11 +54,46 @@ def one(job):
     return variant, density, m["status"]
 
 
+def one_field(job):
+    variant, model, index = job
+    ctrl, limits = CHATTER_VARIANTS[variant]
+    scene = load_scene(ROOT / "playground" / "scenes" / "cylinder_fields" / f"field_{index:03d}.yaml")
+    scene = scene.with_params(controller={"model": model, **ctrl})
+    if limits:
+        scene = replace(scene, robot=replace(scene.robot, limits=replace(scene.robot.limits, **limits)))
+    ep = Simulator(scene).run()
+    m = ep.metrics()
+    return variant, index, m["status"], m["chatter_max_s"], m["recoveries"]
+
+
+def cylinder_fields(a) -> int:
+    jobs = [(v, a.model, k) for v in CHATTER_VARIANTS for k in range(a.count)]
+    with mp.Pool(a.workers) as pool:
+        results = pool.map(one_field, jobs, chunksize=2)
+    print(f"| variant ({a.model}, {a.count} worlds) | tuning (even): reached / timeout / collided | held-out (odd): "
+          f"reached / timeout / collided | longest chatter run | worlds with a run > 2 s | recoveries |")
+    print("|---|---|---|---|---|---|")
+    for v in CHATTER_VARIANTS:
+        rs = [r for r in results if r[0] == v]
+        cells = []
+        for half in (0, 1):
+            c = collections.Counter(r[2] for r in rs if r[1] % 2 == half)
+            cells.append(f"{c['reached']} / {c['timeout']} / {c['collided']}")
+        print(f"| {v} | {' | '.join(cells)} | {max(r[3] for r in rs):.2f} s | {sum(r[3] > 2.0 for r in rs)} | "
+              f"{sum(r[4] for r in rs)} |", flush=True)
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=48)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--cylinder-fields", action="store_true")
+    ap.add_argument("--count", type=int, default=100)
+    ap.add_argument("--model", default="by_height")
     a = ap.parse_args()
+    if a.cylinder_fields:
+        return cylinder_fields(a)
     jobs = [(v, d, s) for v in VARIANTS for d in DENSITIES for s in range(a.seeds)]
     with mp.Pool(a.workers) as pool:
         results = pool.map(one, jobs, chunksize=4)
@@ -53,10 +105,10 @@ def main() -> int:
     print("|---|" + "---|" * (len(DENSITIES) + 2))
     for v, ch in VARIANTS.items():
         cells = [f"{tally[(v, d)]['reached']}/{a.seeds} / {tally[(v, d)]['collided']}" for d in DENSITIES]
-        ts = Simulator(load_scene(ROOT / "scenes" / "turn_swing.yaml").with_params(controller=ch)).run().metrics()
+        ts = Simulator(load_scene("turn_swing").with_params(controller=ch)).run().metrics()
         paper = []
         for s in "abcd":
-            m = Simulator(load_scene(ROOT / "scenes" / f"paper_situation_{s}.yaml").with_params(controller=ch)).run()
+            m = Simulator(load_scene(f"paper_situation_{s}").with_params(controller=ch)).run()
             mm = m.metrics()
             paper.append(f"{mm['status']} {mm['min_clearance_m']:.2f}")
         print(f"| {v} | {' | '.join(cells)} | {ts['status']} | {', '.join(paper)} |", flush=True)

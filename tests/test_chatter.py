@@ -114,9 +114,46 @@ def test_the_stuck_recovery_is_recorded():
     assert any(r.control.recovery == "switch" for r in ep.records)
 
 
-@pytest.mark.parametrize("key,value", [("travel_hold", 1.5), ("reverse_penalty", -0.1), ("fov_margin_deg", 120),
+@pytest.mark.parametrize("key,value", [("travel_hold", 1.5), ("accel_max", -1.0), ("reverse_penalty", -0.1), ("fov_margin_deg", 120),
                                        ("stuck_window", -1), ("recovery", 100), ("travel_hold_deg", 0)])
 def test_new_parameters_are_validated(key, value):
-    mp = posts_row({key: value})
+    mp = posts_row({} if key == "accel_max" else {key: value})
+    if key == "accel_max":
+        mp["robot"]["limits"] = {key: value}
     with pytest.raises(SceneError, match=key):
         scene_from_mapping(mp, "x")
+
+
+def test_the_command_keeps_the_acceleration_limits_of_the_base():
+    """docs/method.md §7.9: the velocity vector grows by at most accel_max·dt a step (braking is never limited)
+    and ω changes by at most alpha_max·dt unless the turning limit cuts it; the record keeps the FPM's φ_out."""
+    scene = scene_from_mapping(posts_row({}, "footprint"), "x")
+    lim, dt = scene.robot.limits, scene.sim.dt
+    ep = Simulator(scene).run(keep_records=True)
+    rows = np.array([r[:8] for r in ep.rows])
+    vel = rows[:, 4:5] * np.column_stack([np.cos(rows[:, 3] + rows[:, 5]), np.sin(rows[:, 3] + rows[:, 5])])
+    speed = np.hypot(*vel.T)
+    assert np.all(np.diff(speed) <= lim.accel_max * dt + 1e-9)
+    dw = np.abs(np.diff(rows[:, 6]))
+    free = np.array([not r.control.turn_limited for r in ep.records[1:]])
+    assert np.all(dw[free] <= lim.alpha_max * dt + 1e-9)
+    assert any(r.control.phi_out_rad != r.control.phi_cmd_rad for r in ep.records)  # the limit did act
+
+
+def test_the_command_never_goes_where_the_obstacle_grade_is_zero():
+    """Any motion stays in what the sensors see or the memory holds: v_cmd ≤ eq. (4) of tμ_o(φ_cmd)."""
+    scene = scene_from_mapping(blind_sector({}), "x")
+    lim = scene.robot.limits
+    ep = Simulator(scene).run(keep_records=True)
+    for r in ep.records:
+        c = r.control
+        k = int(np.abs(fpm.wrap(c.phi_rad - c.phi_cmd_rad)).argmin())
+        assert c.v_cmd <= c.mu_obstacle[k] * (lim.v_max - lim.v_min) + lim.v_min + 1e-9
+
+
+def test_mirror_ties_go_to_the_goal_side():
+    phi = fpm.direction_grid(math.radians(1.0))
+    score = np.where(np.abs(np.abs(phi) - math.radians(40)) < 1e-9, 1.0, 0.5)  # two equal peaks at ±40°
+    left = fpm.best_direction(score, phi, 0.0, goal_rad=math.radians(5))
+    right = fpm.best_direction(score, phi, 0.0, goal_rad=math.radians(-5))
+    assert phi[left] == pytest.approx(math.radians(40)) and phi[right] == pytest.approx(math.radians(-40))
