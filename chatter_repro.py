@@ -1,6 +1,7 @@
 """Reproduce the period-2 chatter of φ_out in fields of thin posts (BARN-like cellular-automaton clutter).
 
-Thin cylinders are approximated by small square boxes (0.2–0.3 m; 70 % 1.0 m tall, 30 % 0.4 m, below the arms) on the occupied cells of a
+Thin cylinders are approximated by small square boxes (0.2–0.3 m; 70 % 1.0 m tall, 30 % 0.4 m, below the
+arms) on the occupied cells of a
 seeded cellular automaton inside a walled 10 × 8 m field. Every world keeps a passage wider than the robot
 model + 2·d_s from start to goal (checked on a 5 cm grid; worlds without one are regenerated), start and goal
 on opposite sides. The robot is the paper's long-baggage robot with the paper's two LRFs.
@@ -76,7 +77,7 @@ def posts_mapping(seed: int, model: str = "by_height", max_time_s: float = 60.0,
     rng = np.random.default_rng(seed)
     nx = int(round(6.0 / CELL_M))  # posts for x in [2.0, 8.0]
     ny = int(round((FIELD_Y[1] - FIELD_Y[0] - 0.4) / CELL_M))
-    for attempt in range(200):
+    for _attempt in range(200):
         ys, yg = rng.uniform(-2.5, 2.5, 2)
         start, goal = (1.0, float(ys)), (9.0, float(yg))
         g = _ca_grid(rng, nx, ny, fill, 1)

@@ -230,8 +230,9 @@ class Controller:
         """The acceleration limits of the base (docs/method.md §7.9): the commanded velocity vector moves toward
         the FPM's (v, φ_out) by at most ``accel_max``·dt, ω toward its target by at most ``alpha_max``·dt.
         Braking for safety is never limited: the command's speed stays within eq. (4) of the obstacle grade
-        in the direction it actually goes, v ≤ tμ_o(φ_cmd)(v_max − v_min) + v_min, 0 where tμ_o is 0 (so nothing moves where the sensors and the
-        memory do not see: tμ_o is 0 there), and a turn the turning limit cut is never faster than the cut ω."""
+        in the direction it actually goes, v ≤ tμ_o(φ_cmd)(v_max − v_min) + v_min, and 0 where tμ_o is 0 (so
+        nothing moves where the sensors and the memory do not see: tμ_o is 0 there), and a turn the turning
+        limit cut is never faster than the cut ω."""
         lim = self.limits
         dt = self.dt_s if self.dt_s is not None else (t_s - self._t_prev if self._t_prev is not None else 0.0)
         self._t_prev = t_s

@@ -9,8 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from playground import Simulator
-from playground import fpm
+from playground import Simulator, fpm
 from playground.clutter import PAPER_ROBOT
 from playground.scene import SceneError, scene_from_mapping
 from playground.sim import direction_reversals
@@ -70,11 +69,12 @@ def test_a_row_of_posts_made_the_plain_argmax_chatter_and_the_hysteresis_passes_
 def blind_sector(controller: dict) -> dict:
     """The goal 140° to the left (outside the ±120° view), a box 0.9 m behind the robot it has never seen."""
     g, b = math.radians(140.0), math.radians(170.0)
-    return {"name": "blind sector", "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0},
-                                              "goal": {"x": 6 * math.cos(g), "y": 6 * math.sin(g)}, **robot(controller)},
+    goal = {"x": 6 * math.cos(g), "y": 6 * math.sin(g)}
+    behind = {"name": "box_behind", "box": [0.3, 0.3, 1.0], "x": 0.9 * math.cos(b), "y": 0.9 * math.sin(b)}
+    return {"name": "blind sector", "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0}, "goal": goal,
+                                              **robot(controller)},
             "controller": {"model": "by_height", **controller}, "sim": {"max_time": 20.0},
-            "obstacles": [{"name": "box_behind", "box": [0.3, 0.3, 1.0], "x": 0.9 * math.cos(b), "y": 0.9 * math.sin(b)},
-                          {"name": "post_front", "box": [0.3, 0.3, 1.0], "x": 1.2, "y": 0.0}]}
+            "obstacles": [behind, {"name": "post_front", "box": [0.3, 0.3, 1.0], "x": 1.2, "y": 0.0}]}
 
 
 def test_travel_along_the_view_edge_backed_into_an_unseen_box_and_the_margin_keeps_off_it():
@@ -114,8 +114,9 @@ def test_the_stuck_recovery_is_recorded():
     assert any(r.control.recovery == "switch" for r in ep.records)
 
 
-@pytest.mark.parametrize("key,value", [("travel_hold", 1.5), ("accel_max", -1.0), ("reverse_penalty", -0.1), ("fov_margin_deg", 120),
-                                       ("stuck_window", -1), ("recovery", 100), ("travel_hold_deg", 0)])
+@pytest.mark.parametrize("key,value", [("travel_hold", 1.5), ("accel_max", -1.0), ("reverse_penalty", -0.1),
+                                       ("fov_margin_deg", 120), ("stuck_window", -1), ("recovery", 100),
+                                       ("travel_hold_deg", 0)])
 def test_new_parameters_are_validated(key, value):
     mp = posts_row({} if key == "accel_max" else {key: value})
     if key == "accel_max":
