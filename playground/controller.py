@@ -274,7 +274,8 @@ class Controller:
         the obstacles on that side deepens their notches), so a plain argmax between two near-equal ways
         alternates every step. The weight favours the previous travel direction and penalises reversing.
         Stuck (less than ``stuck_progress_m`` net motion over ``stuck_window_s``): for ``recovery_s`` the
-        robot deliberately takes the best way more than 90° from the one it got stuck on ("switch")."""
+        robot deliberately takes the best way more than 90° from the one it got stuck on ("switch"). The 90°
+        boundaries carry a 1e-9 rad margin: a direction exactly 90° off must count the same in a mirrored scene."""
         p = self.p
         yaw = pose[2]
         stuck = False
@@ -288,7 +289,7 @@ class Controller:
                      and math.hypot(pose[0] - x0, pose[1] - y0) < p.stuck_progress_m)
         recovery, started = "", False
         if stuck and t_s >= self._recovery_until and self._hold_yaw is not None:
-            away = fpm.angular_distance(self.phi, float(fpm.wrap(self._hold_yaw - yaw))) > 0.5 * math.pi
+            away = fpm.angular_distance(self.phi, float(fpm.wrap(self._hold_yaw - yaw))) > 0.5 * math.pi + 1e-9
             cand = np.where(away, mu_mix, 0.0)
             k = fpm.best_direction(cand, self.phi, phi_g)
             if cand[k] > 0:  # a way out on the other side: take it
@@ -304,7 +305,7 @@ class Controller:
         prev = float(fpm.wrap(self._hold_yaw - yaw))
         weight = fpm.travel_weight(self.phi, prev, p.travel_hold, p.travel_hold_rad, p.reverse_penalty)
         if recovery and self._stuck_yaw is not None:  # keep away from the way it got stuck on
-            back = fpm.angular_distance(self.phi, float(fpm.wrap(self._stuck_yaw - yaw))) < 0.5 * math.pi
+            back = fpm.angular_distance(self.phi, float(fpm.wrap(self._stuck_yaw - yaw))) < 0.5 * math.pi - 1e-9
             weight[back] *= 0.5
         return stuck, recovery, started, weight
 

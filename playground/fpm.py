@@ -318,7 +318,7 @@ def travel_weight(phi_rad: np.ndarray, phi_prev_rad: float, hold: float, hold_ha
     w *= hold
     w += 1.0
     if reverse_penalty > 0:
-        w -= reverse_penalty * (d > 0.5 * math.pi)
+        w -= reverse_penalty * (d > 0.5 * math.pi + 1e-9)  # the margin: exactly 90° counts alike when mirrored
     return w
 
 
