@@ -260,17 +260,66 @@ def integrate(pmfs) -> np.ndarray:
 
 def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad: float, v_max: float,
                           v_min: float, tie_tolerance: float = 0.0,
-                          phi_prev_rad: float | None = None) -> tuple[float, float, int]:
+                          phi_prev_rad: float | None = None,
+                          weight: np.ndarray | None = None) -> tuple[float, float, int]:
     """φ_out = argmax tμ_mix and eq. (4) v_out = tμ_mix(φ_out)(v_max − v_min) + v_min.
 
-    Ties — grades within ``tie_tolerance`` (relative) of the best — go to the direction closest to the
-    previous step's ``phi_prev_rad`` when given (no chatter between two equal ways round an obstacle),
-    else to the one closest to φ_g (docs/method.md §5.5)."""
-    best = np.maximum.reduce(mu_mix)
-    cand = (mu_mix >= best * (1.0 - tie_tolerance) - 1e-12).nonzero()[0]
+    ``weight`` (the travel hysteresis, :func:`travel_weight`): φ_out = argmax tμ_mix·weight instead; v is
+    still eq. (4) of the unweighted grade. Ties — grades within ``tie_tolerance`` (relative) of the best — go
+    to the direction closest to the previous step's ``phi_prev_rad`` when given (no chatter between two equal
+    ways round an obstacle), else to the one closest to φ_g (docs/method.md §5.5)."""
+    score = mu_mix if weight is None else mu_mix * weight
     ref = phi_goal_rad if phi_prev_rad is None else phi_prev_rad
-    k = int(cand[np.abs(wrap(phi_rad[cand] - ref)).argmin()])
+    k = best_direction(score, phi_rad, ref, tie_tolerance, phi_goal_rad)
     return float(phi_rad[k]), float(mu_mix[k] * (v_max - v_min) + v_min), k
+
+
+def best_direction(score: np.ndarray, phi_rad: np.ndarray, ref_rad: float, tie_tolerance: float = 0.0,
+                   goal_rad: float | None = None) -> int:
+    """The index of the best ``score``, mirror-symmetrically: ties (within ``tie_tolerance``, relative) go to
+    the direction closest to ``ref_rad``; two equally close (one each side of it) to the one on the goal's side
+    of it (``goal_rad``, default ``ref_rad``), then to the side whose scores sum higher (more open), and only
+    in an exactly symmetric field to the left. A mirrored field thus gives the mirrored choice (§1.6)."""
+    best = np.maximum.reduce(score)
+    cand = (score >= best * (1.0 - max(tie_tolerance, 1e-9)) - 1e-12).nonzero()[0]  # 1e-9: rounding is a tie
+    if len(cand) == 1:
+        return int(cand[0])
+    off = wrap(phi_rad[cand] - ref_rad)
+    d = np.abs(off)
+    near = cand[d <= d.min() + 1e-9]
+    if len(near) == 1:
+        return int(near[0])
+    side = np.sign(wrap(phi_rad[near] - ref_rad))
+    g = 0.0 if goal_rad is None else float(wrap(goal_rad - ref_rad))
+    if abs(g) < 1e-9:
+        rel = wrap(phi_rad - ref_rad)
+        g = float(score[rel > 1e-9].sum() - score[rel < -1e-9].sum())
+    pick = near[side == (1.0 if g >= 0 else -1.0)] if abs(g) > 1e-12 else near[side > 0]
+    return int((pick if len(pick) else near)[0])
+
+
+def fov_taper(phi_rad: np.ndarray, fov_rad: float, margin_rad: float) -> np.ndarray:
+    """A weight over directions: 1 inside ±(fov/2 − margin), falling linearly to 0 at the FOV edge, 0 beyond.
+    Travelling along the very edge of the view sweeps the model's far side through what the sensor cannot
+    see; the margin keeps the way the robot goes inside what it sees (or remembers)."""
+    if fov_rad >= TWO_PI - 1e-9 or margin_rad <= 0:
+        return (~fov_mask(phi_rad, fov_rad)).astype(float)
+    return np.clip((fov_rad / 2 - np.abs(phi_rad)) / margin_rad, 0.0, 1.0)
+
+
+def travel_weight(phi_rad: np.ndarray, phi_prev_rad: float, hold: float, hold_half_width_rad: float,
+                  reverse_penalty: float) -> np.ndarray:
+    """The travel hysteresis (docs/method.md, "Chatter"): 1 + hold·max(0, 1 − d/half_width) − reverse_penalty
+    where d = |φ − φ_prev| > 90°, d the angle to the previous step's travel direction. Multiplied into tμ_mix
+    only to choose φ_out: a direction the obstacles close (grade 0) stays 0, the speed of eq. (4) stays
+    the unweighted grade's."""
+    d = angular_distance(phi_rad, phi_prev_rad)
+    w = np.maximum(0.0, 1.0 - d / hold_half_width_rad)
+    w *= hold
+    w += 1.0
+    if reverse_penalty > 0:
+        w -= reverse_penalty * (d > 0.5 * math.pi + 1e-9)  # the margin: exactly 90° counts alike when mirrored
+    return w
 
 
 # ---------------------------------------------------------------------------------------------

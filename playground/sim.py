@@ -15,7 +15,7 @@ import numpy as np
 
 from .angles import wrap_angle
 from .controller import Controller, ControlRecord
-from .metrics import episode_metrics
+from .metrics import direction_reversals, episode_metrics  # noqa: F401 (direction_reversals: re-exported)
 from .movers import Movers
 from .robot import RobotModel
 from .sensors import Lrf, LrfArray, Scan
@@ -84,7 +84,7 @@ class Simulator:
         self.lrf_array = LrfArray(self.lrfs, self.sections)
         self.movers = Movers(sc.movers, horizon_s=sc.sim.max_time + 1.0)
         self.controller = Controller(sc.controller, self.robot, [s.height_m for s in sc.sensors],
-                                     sc.robot.limits)
+                                     sc.robot.limits, dt_s=sc.sim.dt)
         if keep_state:
             self._update_ground_truth()
         else:
@@ -157,7 +157,7 @@ class Simulator:
         t0 = time.perf_counter()
         rec = self.controller.step(list(scans), self.goal_in_robot_frame(pose), pose, self.t_s)
         ctrl_s = time.perf_counter() - t0
-        new_pose = integrate_se2(pose, rec.v, rec.phi_out_rad, rec.omega, sc.sim.dt)
+        new_pose = integrate_se2(pose, rec.v_cmd, rec.phi_cmd_rad, rec.omega, sc.sim.dt)
         self.pose = new_pose
         self.steps += 1
         self.t_s = self.steps * sc.sim.dt
@@ -207,6 +207,8 @@ class Episode:
     controller_s: list[float] = field(default_factory=list)
     goal_bearing_err: list[float] = field(default_factory=list)
     turn_limited_steps: int = 0
+    stuck_steps: int = 0
+    recoveries: int = 0
     records: list[StepRecord] = field(default_factory=list)
     status: str = "running"
     collided_with: str | None = None
@@ -215,6 +217,7 @@ class Episode:
     _clearances: list[float] = field(default_factory=list)
     min_mover_clearance_m: float = math.inf
     collided_by_mover: bool = False
+    phi_out: list[float] = field(default_factory=list)  # the FPM's φ_out per step (before the acceleration limit)
 
     CSV_HEADER = ("t", "x", "y", "yaw", "v", "phi_out", "omega", "min_clearance", "turn_limited")
 
@@ -225,11 +228,15 @@ class Episode:
 
     def add(self, r: StepRecord, keep: bool = False) -> None:
         c = r.control
-        self.rows.append((r.t_s, *r.pose, c.v, c.phi_out_rad, c.omega, self._clearances[-1], int(c.turn_limited)))
+        self.rows.append((r.t_s, *r.pose, c.v_cmd, c.phi_cmd_rad, c.omega, self._clearances[-1],
+                          int(c.turn_limited)))
+        self.phi_out.append(c.phi_out_rad)
         self._clearances.append(r.clearance_m)
         self.controller_s.append(r.controller_s)
         self.goal_bearing_err.append(abs(float(wrap_angle(c.phi_goal_rad))))
         self.turn_limited_steps += int(c.turn_limited)
+        self.stuck_steps += int(c.stuck)
+        self.recoveries += int(c.recovery_started)
         self.status = r.status
         self._final = (r.t_s + self.scene.sim.dt, r.next_pose)
         self.min_mover_clearance_m = min(self.min_mover_clearance_m, r.mover_clearance_m)
@@ -267,6 +274,8 @@ class Episode:
             trajectory=self.trajectory, clearances=self._clearances, controller_s=self.controller_s,
             goal_bearing_err_rad=self.goal_bearing_err, turn_limited_steps=self.turn_limited_steps,
             steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s,
+            dt=self.scene.sim.dt, stuck_steps=self.stuck_steps, recoveries=self.recoveries,
+            phi_out_rad=self.phi_out, yaw_rad=[row[3] for row in self.rows],
             min_mover_clearance_m=self.min_mover_clearance_m, collided_by_mover=self.collided_by_mover)
 
 
