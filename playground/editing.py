@@ -170,6 +170,9 @@ class SceneDocument:
     def obstacle_names(self) -> list[str]:
         return [o.name for o in self.scene.obstacles]
 
+    def mover_names(self) -> list[str]:
+        return [m.name for m in self.scene.movers]
+
     def to_yaml(self) -> str:
         """The scene as YAML text (what ``save`` writes, what a download gets)."""
         return self.text
@@ -239,8 +242,25 @@ class SceneDocument:
         known = ", ".join(self.obstacle_names()) or "none"
         raise self._fail(f"obstacles.{name}", f"no obstacle of that name (known: {known})")
 
+    def _movers(self, m: Any) -> CommentedSeq:
+        mv = m.get("movers")
+        if mv is None:
+            mv = m["movers"] = CommentedSeq()
+            mv.fa.set_block_style()
+        if not isinstance(mv, list):
+            raise self._fail("movers", "expected a list of movers")
+        return mv
+
+    def _find_mover(self, m: Any, name: str) -> tuple[int, Any]:
+        for i, item in enumerate(m.get("movers") or []):
+            if isinstance(item, dict) and item.get("name") == name:
+                return i, item
+        known = ", ".join(self.mover_names()) or "none"
+        raise self._fail(f"movers.{name}", f"no mover of that name (known: {known})")
+
     def _unique_name(self, m: Any, base: str) -> str:
         taken = {str(o.get("name")) for o in self._obstacles(m) if isinstance(o, dict)}
+        taken |= {str(o.get("name")) for o in (m.get("movers") or []) if isinstance(o, dict)}
         if base not in taken:
             return base
         stem = base.rstrip("0123456789").rstrip("_") or base
@@ -395,6 +415,116 @@ class SceneDocument:
         text = _yaml_text(value)
         self._edit(f"set {path}", lambda m: apply_overrides(m, [f"{path}={text}"], self.file_label))
 
+    # ------------------------------------------------------------------ movers (people who walk)
+    def add_mover(self, path: list[tuple[float, float]] | None = None, *, speed: float = 1.0, radius: float = 0.25,
+                  height: float = 1.7, mode: str = "once", start_delay: float = 0.0, name: str = "person") -> str:
+        """A new mover (docs/scene-format.md, ``movers[i]``); without ``path``, a person walking across the
+        scene in front of the robot: across the line from the start to the goal, 3 m ahead of the start (or half
+        way when the goal is nearer), from 2 m on the left to 2 m on the right (the first of a few such crossings
+        that gives a valid scene). Its name."""
+        st, (gx, gy) = self.scene.robot.start, self.scene.robot.goal
+        dx, dy = gx - st.x_m, gy - st.y_m
+        d = math.hypot(dx, dy)
+        ux, uy = (dx / d, dy / d) if d > 1e-9 else (math.cos(st.yaw_rad), math.sin(st.yaw_rad))
+        if path is not None:
+            paths = [list(path)]
+        else:
+            ahead = min(3.0, d / 2) if d > 1e-9 else 3.0
+            paths = [p for a in (ahead, 0.75 * ahead, 1.5 * ahead, 0.5 * ahead)
+                     if (p := self._crossing(st.x_m + a * ux, st.y_m + a * uy, -uy, ux, radius, height))]
+        last: SceneError | None = None
+        with self.lock:
+            base = self.mapping
+            mover_name = self._unique_name(base, name)
+            for pts in paths:
+                new = self.mapping
+                item = _flow_map([("name", mover_name), ("path", _seq(pts, flow=True)), ("speed", _num(speed)),
+                                  ("radius", _num(radius)), ("height", _num(height))])
+                if mode != "once":
+                    item["mode"] = str(mode)
+                if start_delay:
+                    item["start_delay"] = _num(start_delay)
+                self._movers(new).append(item)
+                try:
+                    scene = self._validate(new, self.path)
+                except SceneError as e:
+                    last = e
+                    continue
+                self._commit(new, scene, f"add {mover_name}")
+                return mover_name
+        assert last is not None
+        raise last
+
+    def _crossing(self, cx: float, cy: float, nx: float, ny: float, radius: float, height: float,
+                  reach: float = 2.0) -> list[tuple[float, float]] | None:
+        """A walk across (cx, cy) along (nx, ny), from up to ``reach`` on one side to up to ``reach`` on the
+        other, kept off every obstacle lower parts of which a person of ``height`` would bump into (by its
+        radius and 5 cm); None if (cx, cy) itself is not free or there is less than 0.5 m of room."""
+        import shapely
+
+        from .world import World
+
+        world = World.from_scene(self.scene)
+        feet = [s.slab_footprint(0.0, height) for s in world.solids]
+        feet = [f for f in feet if f is not None and not f.is_empty]
+        blocked = shapely.union_all(feet).buffer(radius + 0.05) if feet else shapely.Polygon()
+        if blocked.contains(shapely.Point(cx, cy)):
+            return None
+        ends = []
+        for s in (1.0, -1.0):
+            far = (cx + s * reach * nx, cy + s * reach * ny)
+            seg = shapely.LineString([(cx, cy), far])
+            hit = seg.intersection(blocked)
+            w = reach if hit.is_empty else max(0.0, shapely.Point(cx, cy).distance(hit) - 0.01)
+            ends.append((cx + s * w * nx, cy + s * w * ny, w))
+        if ends[0][2] + ends[1][2] < 0.5:
+            return None
+        return [ends[0][:2], ends[1][:2]]
+
+    def set_mover(self, name: str, /, **fields: Any) -> None:
+        """Change fields of one mover: ``speed``, ``mode``, ``start_delay``, ``radius``, ``height``, ``seed``,
+        ``turn_every``, ``path=[[x, y], ...]``, ``region=[x0, y0, x1, y1]``, ``name``; ``None`` removes the field
+        (it takes its default). Validated like a loaded file: a refused value changes nothing."""
+        def change(m):
+            _, item = self._find_mover(m, name)
+            for key, value in fields.items():
+                if value is None:
+                    item.pop(key, None)
+                elif isinstance(value, (list, tuple)):
+                    old = item.get(key)
+                    flow = old.fa.flow_style() if isinstance(old, CommentedSeq) else True
+                    item[key] = _seq(value, flow)
+                elif isinstance(value, str) or key in ("name", "mode"):
+                    item[key] = str(value)
+                elif key == "seed" and _is_number(value):
+                    item[key] = int(value)
+                else:
+                    item[key] = _num(value)
+        self._edit(f"edit {name}", change, f"movers.{name}")
+
+    def move_mover_waypoint(self, name: str, index: int, x: float, y: float) -> None:
+        """Move waypoint ``index`` of a mover's path to (x, y)."""
+        def change(m):
+            _, item = self._find_mover(m, name)
+            pts = item.get("path")
+            if not isinstance(pts, list) or not -len(pts) <= index < len(pts):
+                n = len(pts) if isinstance(pts, list) else 0
+                raise self._fail(f"movers.{name}.path", f"no waypoint {index}: the path has {n}")
+            pt = pts[index]
+            if isinstance(pt, CommentedSeq) and len(pt) == 2:
+                pt[0], pt[1] = _num(x), _num(y)  # in place: keeps the list's style
+            else:
+                pts[index] = _flow_seq((x, y))
+        self._edit(f"move {name} waypoint {index}", change, f"movers.{name}.path")
+
+    def delete_mover(self, name: str) -> None:
+        def change(m):
+            i, _ = self._find_mover(m, name)
+            del m["movers"][i]
+            if not m["movers"]:
+                del m["movers"]
+        self._edit(f"delete {name}", change)
+
     # ------------------------------------------------------------------ history
     def undo(self) -> bool:
         """Back to the scene before the last change; False if there is none."""
@@ -479,3 +609,14 @@ def describe_obstacle(scene: Scene, name: str) -> dict[str, Any]:
     return {"kind": o.kind, "x": o.x_m, "y": o.y_m, "yaw_deg": math.degrees(o.yaw_rad), "z_min": o.z_min_m,
             "box": o.box, "cylinder": o.cylinder, "radius": o.cylinder[0] if o.cylinder else None,
             "height": height, "polygon": o.polygon, "holes": o.holes, "scale": o.scale, "mesh": o.mesh}
+
+
+def describe_mover(scene: Scene, name: str) -> dict[str, Any]:
+    """One mover in the file's units for a GUI: speed, radius, height, mode, start_delay, path (waypoints) or
+    region (a random walk), seed, turn_every."""
+    m = next((m for m in scene.movers if m.name == name), None)
+    if m is None:
+        raise SceneError(scene.source, f"movers.{name}", "no mover of that name")
+    return {"name": m.name, "speed": m.speed_mps, "radius": m.radius_m, "height": m.height_m, "mode": m.mode,
+            "start_delay": m.start_delay_s, "path": m.path, "region": m.region, "seed": m.seed,
+            "turn_every": m.turn_every_s}

@@ -400,3 +400,58 @@ def test_invalid_cylinder_and_polygon_edits_are_refused(kinds, edit, field):
         edit(kinds)
     assert e.value.field_path == field
     assert kinds.to_yaml() == text and kinds.scene == scene and kinds.revision == rev and not kinds.can_undo
+
+
+# ---------------------------------------------------------------------- movers (people who walk)
+def test_add_mover_walks_across_the_way_in_front_of_the_robot(doc, folder):
+    name = doc.add_mover()
+    m = doc.scene.movers[0]
+    assert name == m.name == "person" and (m.radius_m, m.height_m, m.speed_mps) == (0.25, 1.7, 1.0)
+    (x0, y0), (x1, y1) = m.path
+    assert x0 == x1 and 0 < x0 < 6.0  # across the line from the start (0, 0) to the goal (6, 0), ahead of it
+    assert y0 > 0 > y1
+    text = doc.to_yaml()
+    assert "# top comment: keep me" in text and "# above b2" in text
+    assert text.index("obstacles:") < text.index("movers:")
+    assert doc.add_mover() == "person_2"  # a name no obstacle or mover has
+    doc.save()
+    assert load_scene(folder / "s.yaml").movers == doc.scene.movers
+
+
+def test_add_mover_keeps_off_the_obstacles(tmp_path):
+    doc = SceneDocument.open(bundled_scenes_dir() / "paper_situation_c.yaml", scenes_dir=tmp_path)
+    doc.add_mover()
+    (x0, y0), (x1, y1) = doc.scene.movers[0].path
+    walls_and_boxes = shapely.union_all([shapely.box(o.x_m - o.box[0] / 2, o.y_m - o.box[1] / 2, o.x_m + o.box[0] / 2,
+                                                     o.y_m + o.box[1] / 2) for o in doc.scene.obstacles])
+    assert shapely.LineString([(x0, y0), (x1, y1)]).distance(walls_and_boxes) >= 0.25
+
+
+def test_move_a_movers_waypoint_and_set_its_fields(doc):
+    doc.add_mover(path=[(3.0, 2.0), (3.0, -2.0)])
+    doc.move_mover_waypoint("person", 1, 4.0, -1.5)
+    assert doc.scene.movers[0].path == ((3.0, 2.0), (4.0, -1.5))
+    doc.set_mover("person", speed=1.4, mode="back_and_forth", start_delay=2.5)
+    m = doc.scene.movers[0]
+    assert (m.speed_mps, m.mode, m.start_delay_s) == (1.4, "back_and_forth", 2.5)
+    assert "{name: person, path: [[3.0, 2.0], [4.0, -1.5]], speed: 1.4" in doc.to_yaml()
+    doc.undo()
+    assert doc.scene.movers[0].speed_mps == 1.0
+    with pytest.raises(SceneError, match="no waypoint 5"):
+        doc.move_mover_waypoint("person", 5, 0.0, 0.0)
+    doc.delete_mover("person")
+    assert doc.scene.movers == () and "movers" not in doc.to_yaml()
+
+
+def test_an_invalid_mover_edit_is_refused_with_the_reason(doc):
+    doc.add_mover(path=[(3.0, 2.0), (3.0, -2.0)])
+    text, rev = doc.to_yaml(), doc.revision
+    with pytest.raises(SceneError, match=r"movers\[0\]\.speed: expected a number >= 0, got -1"):
+        doc.set_mover("person", speed=-1.0)
+    with pytest.raises(SceneError, match="mode"):
+        doc.set_mover("person", mode="sideways")
+    with pytest.raises(SceneError, match="no mover of that name"):
+        doc.set_mover("ghost", speed=1.0)
+    with pytest.raises(SceneError, match="name no obstacle or other mover has"):
+        doc.set_mover("person", name="b1")
+    assert doc.to_yaml() == text and doc.revision == rev

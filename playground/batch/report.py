@@ -1,7 +1,8 @@
 """Paper-style figures (PNG): Fig. 6 (top views of situations A–D with robot outlines), Fig. 7 (yaw history
-of B–D) and a heatmap of a sweep (success rate over two swept parameters). matplotlib is an optional extra
-(``pip install 'fpm-playground[batch]'``); the figures are drawn from the core's own episodes and the
-robot's own part footprints (``RobotModel.posed_parts``), nothing is recomputed on the side.
+of B–D), a heatmap of a sweep (success rate over two swept parameters) and a sweep's success and collisions
+against one swept field per value of another (e.g. against a mover's walking speed per model mode).
+matplotlib is an optional extra (``pip install 'fpm-playground[batch]'``); the figures are drawn from the
+core's own episodes and the robot's own part footprints (``RobotModel.posed_parts``), nothing is recomputed on the side.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from ..scene import Scene, load_scene
 from .results import read_rows
 from .summary import group_value, sort_key
 
+MODES = ("circle", "footprint", "by_height")  # the model modes in the paper's order (lines, tables)
 PAPER = {k: bundled_scenes_dir() / f"paper_situation_{k.lower()}.yaml" for k in "ABCD"}
 PART_COLOURS = {"body": "#1f3b73", "arm_left": "#3c7dd9", "arm_right": "#3c7dd9", "baggage": "#e07b00"}
 
@@ -288,6 +290,91 @@ def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "s
     return path
 
 
+def _rate_groups(rows: list[dict], x: str, by: str) -> tuple[list[str], list[str], dict[tuple[str, str], list]]:
+    cells: dict[tuple[str, str], list] = defaultdict(list)
+    for r in rows:
+        cells[(group_value(r, by), group_value(r, x))].append(r)
+    groups = sorted({k[0] for k in cells}, key=lambda g: (MODES.index(g), "") if g in MODES else (99, g))
+    xs = sorted({k[1] for k in cells}, key=sort_key)
+    return groups, xs, cells
+
+
+def _truthy(v: Any) -> bool:
+    return v is True or str(v).strip().lower() in ("true", "1")
+
+
+def rates_table(csv_path: str | Path, x: str, by: str) -> str:
+    """A markdown table of a sweep: per value of ``x`` (rows) and of ``by`` (columns) the success rate and the
+    collisions, with how many of them were a mover's doing (``collided_by_mover``), over everything else in
+    the CSV (scenes, seeds, other fields)."""
+    rows = read_rows(csv_path)
+    groups, xs, cells = _rate_groups(rows, x, by)
+    head = f"| {x} | " + " | ".join(f"{g}: success / collisions (by mover)" for g in groups) + " |"
+    lines = [head, "|---|" + "---|" * len(groups)]
+    for xv in xs:
+        out = []
+        for g in groups:
+            rs = cells.get((g, xv), [])
+            if not rs:
+                out.append("—")
+                continue
+            ok = sum(1 for r in rs if _truthy(r["reached"]))
+            hit = sum(1 for r in rs if _truthy(r["collided"]))
+            mover = sum(1 for r in rs if _truthy(r["collided"]) and _truthy(r.get("collided_by_mover")))
+            out.append(f"{ok}/{len(rs)} / {hit} ({mover})")
+        lines.append(f"| {xv} | " + " | ".join(out) + " |")
+    return "\n".join(lines)
+
+
+def rate_curves(csv_path: str | Path, x: str, by: str, out_dir: Path, name: str | None = None) -> Path:
+    """A sweep's success rate and collision rate against a swept field ``x`` (e.g. ``movers.0.speed``), one
+    line per value of ``by`` (e.g. ``controller.model``), over everything else in the CSV. The collisions that
+    were a mover's doing (``collided_by_mover``: it walked into the robot) are drawn dashed beside all."""
+    matplotlib, plt = _mpl()
+    rows = read_rows(csv_path)
+    if not rows:
+        raise SystemExit(f"error: {csv_path}: no rows")
+    groups, xs, cells = _rate_groups(rows, x, by)
+    numeric = all(sort_key(v)[0] == 0 for v in xs)
+    pos = [float(v) for v in xs] if numeric else list(range(len(xs)))
+    colours = {"circle": "#c2185b", "footprint": "#00897b", "by_height": "#8d5524"}
+    fig, (ax_ok, ax_hit) = plt.subplots(1, 2, figsize=(11, 4.0), sharex=True)
+    for k, g in enumerate(groups):
+        c = colours.get(g, f"C{k}")
+        ok, hit, mover, n = [], [], [], []
+        for xv in xs:
+            rs = cells.get((g, xv), [])
+            n.append(len(rs))
+            ok.append(100 * sum(_truthy(r["reached"]) for r in rs) / len(rs) if rs else math.nan)
+            hit.append(100 * sum(_truthy(r["collided"]) for r in rs) / len(rs) if rs else math.nan)
+            mover.append(100 * sum(_truthy(r["collided"]) and _truthy(r.get("collided_by_mover")) for r in rs)
+                         / len(rs) if rs else math.nan)
+        dx = (k - (len(groups) - 1) / 2) * 0.012 * (max(pos) - min(pos) if len(pos) > 1 else 1)  # no overdraw
+        px = [p + dx for p in pos]
+        ax_ok.plot(px, ok, "o-", color=c, label=f"{by}={g}", linewidth=1.6)
+        ax_hit.plot(px, hit, "o-", color=c, label=f"{g}: all collisions", linewidth=1.6)
+        ax_hit.plot(px, mover, "x--", color=c, label=f"{g}: a mover walked into it", linewidth=1.0)
+    counts = sorted({len(v) for v in cells.values()})
+    per = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
+    for ax, what in ((ax_ok, "success (reached the goal), %"), (ax_hit, "collisions, %")):
+        ax.set_ylim(-4, 104)
+        ax.set_xlabel(x)
+        ax.set_ylabel(what)
+        ax.grid(True, linewidth=0.3, alpha=0.5)
+        if not numeric:
+            ax.set_xticks(pos, xs)
+    ax_ok.legend(fontsize=8, loc="best")
+    ax_hit.legend(fontsize=7, loc="best")
+    scenes = len({r["scene_file"] for r in rows})
+    fig.suptitle(f"success and collisions per {by} against {x}: {len(rows)} episodes, {scenes} scene(s), {per} "
+                 f"per point ({Path(csv_path).name})", fontsize=9, x=0.01, ha="left")
+    fig.tight_layout()
+    fname = name or f"rates_{x.split('.')[-1]}_by_{by.split('.')[-1]}.png"
+    path = _save(fig, out_dir / fname)
+    plt.close(fig)
+    return path
+
+
 # ----------------------------------------------------------------------------------------------
 # CLI: playground report
 
@@ -300,6 +387,9 @@ def add_parser(sub: Any) -> None:
     rp.add_argument("--sweep", help="a sweep CSV: also draw a heatmap over --x and --y")
     rp.add_argument("--x", help="swept field on the heatmap's x axis (e.g. controller.d_s)")
     rp.add_argument("--y", help="swept field on the heatmap's y axis (e.g. controller.model)")
+    rp.add_argument("--by", help="with --sweep and --x: success and collisions against --x, one line per value of "
+                    "this field (e.g. --x movers.0.speed --by controller.model), and their table printed")
+    rp.add_argument("--name", help="file name of the sweep's figure (default: from the fields)")
     rp.add_argument("--value", default="success_rate",
                     help="heatmap value: success_rate (default), collision_rate, mean_rotation_deg, mean_time_s")
     rp.add_argument("--no-paper", action="store_true", help="skip Fig. 6 and Fig. 7")
@@ -319,9 +409,14 @@ def cmd_report(args: argparse.Namespace) -> int:
     if args.scene:
         written.append(top_views([Path(p) for p in args.scene], out, args.every, overrides=args.set))
     if args.sweep:
-        if not (args.x and args.y):
-            raise SystemExit("error: --sweep needs --x FIELD and --y FIELD")
-        written.append(heatmap(args.sweep, args.x, args.y, out, args.value))
+        if not (args.x and (args.y or args.by)):
+            raise SystemExit("error: --sweep needs --x FIELD and --y FIELD (a heatmap) or --by FIELD (lines)")
+        if args.y:
+            written.append(heatmap(args.sweep, args.x, args.y, out, args.value,
+                                   None if args.by else args.name))
+        if args.by:
+            written.append(rate_curves(args.sweep, args.x, args.by, out, args.name))
+            print(rates_table(args.sweep, args.x, args.by))
     for p in written:
         print(f"wrote {p}")
     return 0

@@ -62,6 +62,7 @@ class App(Session):
         self.scene_pushes = 0  # batches sent, for the benchmark
         self.panel_pushes = 0
         self._scene_shown = self._panels_shown = -1
+        self._movers_bound = -1
         self._scene_t = -1e9
         self.on_snapshot = self.push
         self.push(self.snapshot())
@@ -103,6 +104,9 @@ class App(Session):
                 if rebuild:
                     # click to select, drag to move (a merged node of prisms: the one under the pointer)
                     self.editor.bind_obstacles(self.scene3d._static, groups=self.scene3d.prism_groups)
+                if self.scene3d.movers_version != self._movers_bound:
+                    self.editor.bind_movers(self.scene3d.mover_bodies)  # a click on a person selects it
+                    self._movers_bound = self.scene3d.movers_version
                 self._scene_shown, self._scene_t = snap.version, now
                 self.scene_pushes += 1
             return self._scene_shown == snap.version and self._panels_shown == snap.version

@@ -1,5 +1,7 @@
 """The scene editor in the page (README.md, "Editing scenes in the page"): select, drag and turn obstacles,
 the start and the goal; edit fields; add, duplicate, delete; undo/redo; save, save as, download, upload.
+Movers (people who walk): add one, drag the waypoints of the selected one (a gizmo each), type its speed,
+mode and start delay.
 Every obstacle kind is edited: a box's size, a cylinder's radius and height, a polygon's height (its points
 stay as written: a move changes its x, y and yaw_deg, which place them), a mesh's scale, and z_min of any.
 
@@ -22,7 +24,7 @@ import shapely
 import viser
 from shapely.geometry import Polygon
 
-from ..editing import SceneDocument, describe_obstacle
+from ..editing import SceneDocument, describe_mover, describe_obstacle
 from ..resources import list_assets
 from ..scene import Scene, SceneError
 from ..world import PrismSolid
@@ -33,6 +35,8 @@ BOX_RGB = (150, 150, 155)
 START_RGB = (40, 120, 220)
 GOAL_RGB = (40, 170, 70)
 NONE = "(none)"
+WAYPOINT_Z = 0.1  # a mover's waypoint gizmos stand just above the floor
+MOVER_MODES = ("once", "loop", "back_and_forth")
 
 
 def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
@@ -148,6 +152,9 @@ class Editor:
         self._drawn: Scene | None = None
         self._ghost_key = None
         self._tops: dict[tuple, float] = {}  # mesh obstacles' top heights
+        self.selected_mover: str | None = None
+        self.waypoints: list = []  # the selected mover's waypoint gizmos, one per waypoint of its path
+        self._waypoints_key = None
         self._build_gui()
         self._build_handles()
         document.on_change.append(self.on_document_changed)
@@ -174,6 +181,14 @@ class Editor:
             assets = tuple(list_assets()) or (NONE,)
             self.asset = gui.add_dropdown("Mesh", options=assets, initial_value=assets[0])
             self.add_mesh_btn = gui.add_button("Add mesh")
+            with gui.add_folder("Movers (people who walk)"):
+                self.mover_pick = gui.add_dropdown("Mover", options=(NONE,), initial_value=NONE)
+                self.mover_speed = gui.add_number("speed (m/s)", 1.0, step=0.1)
+                self.mover_mode = gui.add_dropdown("mode", options=MOVER_MODES, initial_value="once")
+                self.mover_delay = gui.add_number("start delay (s)", 0.0, step=0.5)
+                self.add_mover_btn = gui.add_button("Add mover", hint="a person walking across the way in front "
+                                                    "of the robot; drag its waypoints' gizmos")
+                self.delete_mover_btn = gui.add_button("Delete mover")
             self.duplicate_btn = gui.add_button("Duplicate")
             self.delete_btn = gui.add_button("Delete")
             self.undo_btn = gui.add_button("Undo")
@@ -188,6 +203,12 @@ class Editor:
                                                                      self.pick.value))
         for h in self._fields:
             h.on_update(lambda e: self._user(e) and self._apply_fields())
+        self.mover_pick.on_update(lambda e: self._user(e) and self.select_mover(
+            None if self.mover_pick.value == NONE else self.mover_pick.value))
+        for h in self._mover_fields:
+            h.on_update(lambda e: self._user(e) and self._apply_mover_fields())
+        self.add_mover_btn.on_click(lambda e: self._try(self._add_mover))
+        self.delete_mover_btn.on_click(lambda e: self.selected_mover and self._try(self._delete_mover))
         self.add_box_btn.on_click(lambda e: self._try(self._add_box))
         self.add_cylinder_btn.on_click(lambda e: self._try(self._add_cylinder))
         self.add_mesh_btn.on_click(lambda e: self._try(self._add_mesh))
@@ -204,6 +225,10 @@ class Editor:
     @property
     def _fields(self) -> tuple:
         return (self.x, self.y, self.yaw, self.size_x, self.size_y, self.radius, self.height, self.z_min, self.scale)
+
+    @property
+    def _mover_fields(self) -> tuple:
+        return (self.mover_speed, self.mover_mode, self.mover_delay)
 
     def _user(self, event) -> bool:
         """A GUI change made by a person (not the editor showing the document's values)."""
@@ -249,6 +274,7 @@ class Editor:
             if self.on_document_changed in self.doc.on_change:
                 self.doc.on_change.remove(self.on_document_changed)
             self.doc, self.selected, self._drawn, self._grab = document, None, None, None
+            self.selected_mover, self._waypoints_key = None, None
             self._footprints.clear()
             document.on_change.append(self.on_document_changed)
             self.message.content = ""
@@ -340,6 +366,77 @@ class Editor:
             self.refresh()
             return False
         return True
+
+    def _add_mover(self) -> None:
+        self.select_mover(self.doc.add_mover())
+
+    def _delete_mover(self) -> None:
+        name = self.selected_mover
+        self.selected_mover = None
+        self.doc.delete_mover(name)
+
+    def _apply_mover_fields(self) -> None:
+        """The mover's fields as typed: only what differs from the document goes in (a refused value, say a
+        negative speed, is shown and the fields go back to the document's values)."""
+        name = self.selected_mover
+        if name is None:
+            return
+        m = describe_mover(self.doc.scene, name)
+        fields = {}
+        if not _same(self.mover_speed.value, m["speed"]):
+            fields["speed"] = self.mover_speed.value
+        if not _same(self.mover_delay.value, m["start_delay"]):
+            fields["start_delay"] = self.mover_delay.value
+        if self.mover_mode.value != m["mode"]:
+            fields["mode"] = self.mover_mode.value
+        if fields:
+            self._try(lambda: self.doc.set_mover(name, **fields))
+
+    def select_mover(self, name: str | None) -> None:
+        """Select a mover (its fields and a gizmo on each of its waypoints), or none."""
+        with self._lock:
+            self.selected_mover = name if name in self.doc.mover_names() else None
+            self.refresh()
+
+    def bind_movers(self, handles: dict) -> int:
+        """Make an app's mover nodes (mover name -> node) clickable: a click selects that mover."""
+        n = 0
+        for name, h in handles.items():
+            h.on_click(lambda e, name=name: self.select_mover(name))
+            n += 1
+        return n
+
+    def _show_waypoints(self, scene: Scene) -> None:
+        """One translate-only gizmo per waypoint of the selected mover's path; a release moves that waypoint."""
+        m = next((m for m in scene.movers if m.name == self.selected_mover), None)
+        pts = m.path if m is not None and m.region is None else ()
+        key = (m.name, pts) if m is not None else None
+        if key == self._waypoints_key:
+            return
+        self._waypoints_key = key
+        if len(self.waypoints) != len(pts) or m is None:
+            for h in self.waypoints:
+                h.remove()
+            self.waypoints = []
+            sc = self.server.scene
+            for i in range(len(pts)):
+                h = sc.add_transform_controls(f"/editor/mover_waypoints/{i}", scale=0.5,
+                                              active_axes=(True, True, False), disable_rotations=True,
+                                              depth_test=False)
+                sc.add_icosphere(f"/editor/mover_waypoints/{i}/marker", radius=0.06, color=SELECT_RGB)
+                h.on_update(lambda e, i=i: self._waypoint_moved(i, e))
+                self.waypoints.append(h)
+        for h, (x, y) in zip(self.waypoints, pts):
+            h.position = (x, y, WAYPOINT_Z)
+
+    def _waypoint_moved(self, i: int, event) -> None:
+        if event.phase != "end" or self.selected_mover is None:
+            return
+        x, y, _ = self.waypoints[i].position
+        name = self.selected_mover
+        if not self._try(lambda: self.doc.move_mover_waypoint(name, i, x, y)):
+            self._waypoints_key = None  # refused: the gizmo goes back to the waypoint
+            self.refresh()
 
     def _add_box(self) -> None:
         self.select(self.doc.add_box())
@@ -453,8 +550,21 @@ class Editor:
                     self.radius.disabled = kind != "cylinder"
                     self.height.disabled = o["height"] is None
                     self.scale.disabled = kind != "mesh"
+                movers = doc.mover_names()
+                if self.selected_mover not in movers:
+                    self.selected_mover = None
+                self.mover_pick.options = (NONE, *movers)
+                self.mover_pick.value = self.selected_mover or NONE
+                for h in (*self._mover_fields, self.delete_mover_btn):
+                    h.disabled = self.selected_mover is None
+                if self.selected_mover is not None:
+                    m = describe_mover(scene, self.selected_mover)
+                    self.mover_speed.value, self.mover_delay.value = m["speed"], m["start_delay"]
+                    self.mover_mode.value = m["mode"]
+                    self.mover_mode.disabled = m["region"] is not None  # a random walk has no mode
             finally:
                 self._syncing = False
+            self._show_waypoints(scene)
             st = scene.robot.start
             self.start.position, self.start.wxyz = (st.x_m, st.y_m, 0.0), yaw_wxyz(st.yaw_rad)
             self.goal.position = (*scene.robot.goal, 0.0)

@@ -1,6 +1,8 @@
 """The 3-D scene in viser: floor, obstacles shaded by the sensor heights they reach, the robot's parts and
 its multi-circle model, each LRF's scan in its colour at its height, goal, trail, commanded velocity and
-rotation. Static geometry is rebuilt only when the scene's geometry changes; the rest moves per update.
+rotation, and the movers (people who walk: a translucent cylinder in its colour with its name, its path on the
+floor) where they are at the time on show. Static geometry is rebuilt only when the scene's geometry changes
+(the movers' nodes when the movers change); the rest moves per update.
 
 What a frame costs matters: a browser without a GPU (headless Chromium: SwiftShader) renders each frame in
 software, its page's main thread waits for every frame, and so it shows at most one panel update a frame
@@ -41,6 +43,30 @@ OUTLINE_SIMPLIFY_M = 0.05  # one cell of a typical ROS map: its walls' staircase
 RING_N = 90  # segments per PMF ring (a line segment costs a software renderer per frame: see above)
 RING_GAIN_M = 0.8  # a PMF ring's radius: the model's reach + RING_GAIN_M x grade
 MIX_Z = 0.04  # the tμ_mix ring lies on the floor; rμ_mix floats just above the rotation arc
+#: the movers' colours, in scene order (apart from the sensors', the runs' and the command's colours)
+MOVER_RGB = ((230, 175, 0), (100, 120, 210), (240, 110, 80), (120, 150, 30), (170, 110, 190), (60, 170, 140))
+MOVER_OPACITY = 0.55
+PATH_Z = 0.015  # a mover's path lies on the floor
+
+
+def mover_rgb(i: int) -> tuple[int, int, int]:
+    return MOVER_RGB[i % len(MOVER_RGB)]
+
+
+def mover_path_segments(m) -> np.ndarray:
+    """(N, 2, 3): a mover's path as floor segments (a loop closed back to its first point), or the outline of
+    a random walk's box; empty for a mover that stands at one point."""
+    if m.region is not None:
+        x0, y0, x1, y1 = m.region
+        pts = np.array([(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)], dtype=float)
+    else:
+        pts = np.asarray(m.path, dtype=float).reshape(-1, 2)
+        if m.mode == "loop" and len(pts) > 2:
+            pts = np.vstack([pts, pts[:1]])
+    if len(pts) < 2:
+        return np.zeros((0, 2, 3), np.float32)
+    p = np.column_stack([pts, np.full(len(pts), PATH_Z)])
+    return np.stack([p[:-1], p[1:]], axis=1).astype(np.float32)
 
 
 def yaw_wxyz(yaw: float) -> tuple[float, float, float, float]:
@@ -177,6 +203,13 @@ class Scene3D:
         #: the merged prism nodes: node name -> the names of the polygon obstacles in it (scene order)
         self.prism_groups: dict[str, tuple[str, ...]] = {}
         self._prism_cache: dict = {}  # (name, polygon WKB, z_min, z_max) -> extruded (vertices, faces)
+        # the movers (people who walk): a frame per mover (moved every update) holding its translucent cylinder
+        # and name label, and its path on the floor; rebuilt only when the scene's movers change
+        self._movers_key: tuple | None = None
+        self._mover_handles: list = []
+        self.mover_frames: dict[str, object] = {}  # mover name -> its frame (moved to where it is)
+        self.mover_bodies: dict[str, object] = {}  # mover name -> its cylinder (clickable in the editor)
+        self.movers_version = 0  # bumps when the mover nodes are rebuilt (the editor binds them again)
 
     # ------------------------------------------------------------------ static geometry
     def _clear_static(self) -> None:
@@ -357,6 +390,43 @@ class Scene3D:
             self._ghosts[r.model] = (frame, trail)
         self._runs = tuple(r.model for r in snap.runs)
 
+    def _mover_nodes(self, snap: Snapshot) -> None:
+        """A translucent cylinder in its own colour and a name label per mover, in a frame that each update
+        moves to where the mover is; its path (or a random walk's box) as a thin line on the floor."""
+        sc = self.server.scene
+        for h in self._mover_handles:
+            try:
+                h.remove()
+            except Exception:  # noqa: BLE001 - already gone
+                pass
+        self._mover_handles, self.mover_frames, self.mover_bodies = [], {}, {}
+        movers = snap.scene.movers
+        xy = snap.mover_xy if snap.mover_xy is not None else np.zeros((len(movers), 2))
+        for i, (m, (x, y)) in enumerate(zip(movers, xy)):
+            rgb = mover_rgb(i)
+            frame = sc.add_frame(f"/movers/{m.name}", show_axes=False, position=(float(x), float(y), 0.0))
+            body = sc.add_cylinder(f"/movers/{m.name}/body", radius=m.radius_m, height=m.height_m, color=rgb,
+                                   opacity=MOVER_OPACITY, radial_segments=24, position=(0.0, 0.0, m.height_m / 2),
+                                   cast_shadow=False, receive_shadow=False)
+            sc.add_label(f"/movers/{m.name}/label", m.name, position=(0.0, 0.0, m.height_m + 0.15),
+                         font_screen_scale=0.8)
+            self._mover_handles.append(frame)  # removing the frame removes its children
+            seg = mover_path_segments(m)
+            if len(seg):
+                self._mover_handles.append(sc.add_line_segments(
+                    f"/mover_paths/{m.name}", points=seg, colors=rgb, thickness=1.5, thickness_units="screen"))
+            self.mover_frames[m.name], self.mover_bodies[m.name] = frame, body
+        self._movers_key = movers
+        self.movers_version += 1
+
+    def _update_movers(self, snap: Snapshot) -> None:
+        if snap.scene.movers != self._movers_key:
+            self._mover_nodes(snap)
+        if snap.mover_xy is None:
+            return
+        for m, (x, y) in zip(snap.scene.movers, snap.mover_xy):
+            self.mover_frames[m.name].position = (float(x), float(y), 0.0)
+
     def set_show_circles(self, show: bool) -> None:
         self.show_circles = bool(show)
         if self._circles is not None:
@@ -507,6 +577,7 @@ class Scene3D:
         self._arc.visible = abs(psi) > 1e-6
         self._ball.position = tuple(float(v) for v in arc[-1])
         self._update_rings(snap)
+        self._update_movers(snap)
         # Compare models: every run's translucent robot and trail (the red trail is this run's own)
         if tuple(r.model for r in snap.runs) != self._runs:
             self._build_ghosts(snap)

@@ -69,6 +69,9 @@ class Snapshot:
     steps: int = 0  # the steps taken so far (the timeline's live end)
     metrics: dict | None = None  # the episode's metrics up to the step on show (playground.metrics)
     runs: tuple[RunView, ...] = ()  # Compare models: every run (this one first), at the same step
+    #: (M, 2) where the scene's movers are at the time on show (``step`` x dt: the robot's time; Compare models:
+    #: every run's), from the core's closed form (``Simulator.movers.positions``); None: a scene without movers
+    mover_xy: np.ndarray | None = None
 
     @property
     def live(self) -> bool:
@@ -87,6 +90,14 @@ class RunView:
     status: str
     metrics: dict
     step: int
+
+
+def movers_at_step(sim: Simulator, step: int) -> np.ndarray | None:
+    """Where the movers are after ``step`` steps (at step x dt; a mover's position is a function of time
+    alone, so this is what any run of the scene has there); None in a scene without movers."""
+    if not len(sim.movers):
+        return None
+    return sim.movers.positions(step * sim.scene.sim.dt)
 
 
 class EpisodeHistory:
@@ -224,7 +235,8 @@ class EpisodeHistory:
                 nearest_obstacle=past.nearest_obstacle, playing=playing, speed=speed,
                 trail=np.array(self.trail[:k + 1], dtype=float).reshape(-1, 2), yaw_t=tuple(self.yaw_t),
                 yaw=tuple(self.yaw), bearing=tuple(self.bearing), step=k, steps=total,
-                metrics=self.metrics(sim.scene, k), runs=runs)
+                metrics=self.metrics(sim.scene, k), runs=runs, mover_xy=movers_at_step(sim, k))
+        shown = total if at is None else min(at, total)
         return Snapshot(
             version=version, scene_version=scene_version, geometry_version=geometry_version,
             scene=sim.scene, sim=sim, pose=sim.pose, sensed_pose=self.sensed_pose, scans=self.scans,
@@ -233,4 +245,4 @@ class EpisodeHistory:
             nearest_part=sim.nearest_part, nearest_obstacle=sim.nearest_obstacle, playing=playing,
             speed=speed, trail=np.array(self.trail, dtype=float).reshape(-1, 2),
             yaw_t=tuple(self.yaw_t), yaw=tuple(self.yaw), bearing=tuple(self.bearing),
-            step=total if at is None else min(at, total), steps=total, metrics=self.metrics(sim.scene), runs=runs)
+            step=shown, steps=total, metrics=self.metrics(sim.scene), runs=runs, mover_xy=movers_at_step(sim, shown))

@@ -107,3 +107,68 @@ def test_bind_app_nodes_and_switch_document(setup):
     assert sim.scene is other.scene  # edits of the new document reach the app
     doc.move_obstacle("crate", 3.0, 2.5)
     assert sim.scene is other.scene  # the old one no longer does
+
+
+# ---------------------------------------------------------------------- movers (people who walk)
+@pytest.fixture
+def mover_setup(setup):
+    from playground.web.session import set_scene
+
+    ed, doc, sim, folder = setup
+    ed.on_scene_changed = lambda scene: set_scene(sim, scene)  # as the app's session applies an edit
+    return ed, doc, sim, folder
+
+
+def test_add_mover_button_selects_it_with_a_gizmo_per_waypoint(mover_setup):
+    ed, doc, sim, _ = mover_setup
+    assert ed.mover_pick.options == ("(none)",) and ed.mover_speed.disabled
+    ed._try(ed._add_mover)
+    m = doc.scene.movers[0]
+    assert ed.selected_mover == "person" and ed.mover_pick.value == "person"
+    assert (m.radius_m, m.height_m, m.speed_mps) == (0.25, 1.7, 1.0)
+    assert ed.mover_speed.value == 1.0 and ed.mover_mode.value == "once" and not ed.mover_speed.disabled
+    assert [tuple(h.position[:2]) for h in ed.waypoints] == [pytest.approx(p) for p in m.path]
+    assert len(sim.movers) == 1 and sim.movers.names == ("person",)  # the simulation walks it at once
+
+
+def test_dragging_a_waypoint_gizmo_moves_the_waypoint(mover_setup):
+    ed, doc, sim, _ = mover_setup
+    ed._try(ed._add_mover)
+    ed.waypoints[1].position = (4.0, -1.25, 0.1)
+    ed._waypoint_moved(1, SimpleNamespace(phase="end"))
+    assert doc.scene.movers[0].path[1] == (4.0, -1.25)
+    assert sim.movers.tracks[0].spec.path[1] == (4.0, -1.25)
+    assert tuple(ed.waypoints[1].position[:2]) == pytest.approx((4.0, -1.25))
+
+
+def test_speed_mode_and_delay_fields_edit_the_mover(mover_setup):
+    ed, doc, sim, _ = mover_setup
+    ed._try(ed._add_mover)
+    ed.mover_speed.value, ed.mover_mode.value, ed.mover_delay.value = 1.5, "loop", 2.0
+    ed._apply_mover_fields()
+    m = doc.scene.movers[0]
+    assert (m.speed_mps, m.mode, m.start_delay_s) == (1.5, "loop", 2.0)
+    assert sim.movers.tracks[0].spec == m
+
+
+def test_an_invalid_speed_is_refused_with_the_message(mover_setup):
+    ed, doc, sim, _ = mover_setup
+    ed._try(ed._add_mover)
+    before = doc.to_yaml()
+    ed.mover_speed.value = -0.5
+    ed._apply_mover_fields()
+    assert doc.to_yaml() == before and sim.movers.tracks[0].spec.speed_mps == 1.0
+    assert "Refused" in ed.message.content and "speed: expected a number >= 0, got -0.5" in ed.last_message
+    assert ed.mover_speed.value == 1.0  # the field shows the document's value again
+
+
+def test_delete_mover_and_click_to_select(mover_setup):
+    ed, doc, sim, _ = mover_setup
+    ed._try(ed._add_mover)
+    ed.select_mover(None)
+    assert ed.waypoints == [] and ed.mover_speed.disabled
+    body = ed.server.scene.add_cylinder("/movers/person/body", radius=0.25, height=1.7)
+    assert ed.bind_movers({"person": body}) == 1
+    ed.select_mover("person")
+    ed._try(ed._delete_mover)
+    assert doc.scene.movers == () and len(sim.movers) == 0 and ed.selected_mover is None
