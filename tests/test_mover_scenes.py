@@ -17,10 +17,10 @@ def outcome(m: dict) -> str:
     return "reached" if m["reached"] else "collided" if m["collided"] else "not_reached"
 
 
-def test_the_suite_has_six_scenes_or_more_with_every_outcome():
+def test_the_suite_has_six_scenes_or_more_that_pass_and_that_collide():
     scenes = [load_scene(p) for p in SUITE]
     assert len(scenes) >= 6 and all(s.movers for s in scenes)
-    assert {s.expect for s in scenes} == {"reached", "not_reached", "collided"}
+    assert {"reached", "collided"} <= {s.expect for s in scenes}
     assert [p.stem for p in TOP] == [
         "movers_corridor_oncoming",
         "movers_doorway_crossing",

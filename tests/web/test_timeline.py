@@ -49,10 +49,11 @@ def ran():
     return s, recs
 
 
-@pytest.mark.parametrize("k", [1, 2, 19, 20, 21, 137, 300, 299, 301, 684])
+@pytest.mark.parametrize("k", [1, 2, 19, 20, 21, 137, 300, 299, 301, -1])
 def test_the_record_shown_for_step_k_is_step_k_of_a_fresh_run(ran, k):
     s, recs = ran
     assert s.steps == len(recs)
+    k = k if k > 0 else len(recs) - 1  # -1: the step before the live end
     s.seek(k)
     snap = s.snapshot()
     rec = recs[k - 1]  # the step that led to the state after k steps

@@ -125,7 +125,9 @@ def test_compare_models_on_situation_c(app, page):
     wait_for(lambda: (chart(page, yaw) or [[]]) and len(chart(page, yaw)) == 5
              and len(chart(page, yaw)[0]) == 1800, 10.0, "the yaw of three runs")
     y = chart(page, yaw)
-    assert np.allclose(y[2], 0.0)  # circle never turns
+    # circle never turns for an obstacle: its yaw only follows the goal's bearing, a few degrees at most
+    # (tests/test_paper.py, situation A)
+    assert np.abs(np.asarray(y[2], dtype=float)).max() < 5.0
     assert page.locator("img").count() >= 1  # the top view
     # the timeline scrubs all runs together
     app.seek(300)

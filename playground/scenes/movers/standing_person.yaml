@@ -1,8 +1,9 @@
 # a person who stands still in the middle of the way is an obstacle like any other to the LRFs.
-# expect not_reached: a person standing on the line to the goal is an obstacle like any other, but exactly on the
-# line: the robot stops 1.4 m in front of it and dithers from side to side (a local minimum of the potential
-# method, as suite/gap_144_wide_block) until max_time, without touching it (min clearance 0.71 m).
-expect: not_reached
+# expect reached: a person standing exactly on the line to the goal is an obstacle like any other. The plain
+# argmax of the FPM stopped 1.4 m in front of it and dithered from side to side until max_time (a period-2
+# chatter of the travel direction); with the travel hysteresis and the stuck recovery (docs/method.md §7.9) it
+# picks one side and passes.
+expect: reached
 name: 'movers: a person standing in the way'
 description: a person stands on the line to the goal in a 3.5 m corridor
 robot:
