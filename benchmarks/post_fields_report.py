@@ -6,7 +6,7 @@ seeded cellular automaton inside a walled 10 × 8 m field. Every world keeps a p
 model + 2·d_s from start to goal (checked on a 5 cm grid; worlds without one are regenerated), start and goal
 on opposite sides. The robot is the paper's long-baggage robot with the paper's two LRFs.
 
-    PYTHONPATH=/tmp/chatter python3 chatter_repro.py --seeds 0-59 [--modes circle,footprint,by_height]
+    python3 benchmarks/post_fields_report.py --seeds 0-59 [--modes circle,footprint,by_height]
         [--set key=value ...] [--workers 2] [--json out.json] [--show SEED]
 
 Chatter metric: the longest run, in seconds, of consecutive steps at which φ_out reverses, i.e.
