@@ -65,7 +65,7 @@ def main() -> int:
     a = ap.parse_args()
     if not a.default_malloc:
         keep_freed_memory()
-    scenes = ROOT / "scenes"
+    scenes = ROOT / "playground" / "scenes"
     cases = [
         ("paper_situation_c", [scenes / "paper_situation_c.yaml"], 0.3, 2500),
         ("paper A-D in turn", [scenes / f"paper_situation_{s}.yaml" for s in "abcd"], None, None),

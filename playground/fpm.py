@@ -3,6 +3,11 @@
 Every potential membership function (PMF) is an array of grades in [0, 1] over a fixed grid of
 directions φ_k = -π + kΔ (robot frame, counter-clockwise). Logical product is the pointwise minimum.
 All functions here are pure and vectorised; :mod:`playground.controller` strings them together.
+
+The functions of the hot path (:func:`near_points`, :func:`mu_obstacle_heights`, :func:`movable_widths`,
+:func:`turn_limit_factor`) hand their work to the compiled kernels of :mod:`playground.kernels` when those are
+on (the default; ``FPM_PLAYGROUND_KERNELS=numpy`` runs the numpy below, which is the reference they are tested
+against).
 """
 
 from __future__ import annotations
@@ -12,6 +17,7 @@ import threading
 
 import numpy as np
 
+from . import kernels
 from .angles import TWO_PI, wrap  # noqa: F401 - wrap is part of this module's vocabulary
 
 
@@ -70,6 +76,11 @@ class CircleRows:
         #: for each row, its height's position among ``heights_present``
         self.group = np.searchsorted(self.heights_present, self.height)
         self.all_present = len(self.heights_present) == self.n_heights
+        #: (H, 2) the (start, end) rows of every height, end = start where it has none (the compiled kernel)
+        ends = np.cumsum(counts, dtype=np.int64)
+        self.block_rows = np.ascontiguousarray(np.column_stack([ends - counts, ends]).astype(np.int64).reshape(-1, 2))
+        self.xy = np.ascontiguousarray(self.xy, dtype=float)
+        self.r = np.ascontiguousarray(self.r, dtype=float)
 
     def __len__(self) -> int:
         return len(self.r)
@@ -193,6 +204,8 @@ def near_points(stacked: np.ndarray, within_m: float) -> np.ndarray:
     """The stacked points without the ones at ``within_m`` or farther from the robot centre, if that saves
     work (pass d_inf + the model's reach: such a point's clearance is at least d_inf, its notch depth 0, so
     leaving it out changes no PMF)."""
+    if kernels.enabled():
+        return kernels.get().near_points(np.ascontiguousarray(stacked, dtype=float), float(within_m))
     x, y = stacked[..., 0], stacked[..., 1]
     near = x * x + y * y < within_m * within_m
     counts = near.sum(axis=1)
@@ -216,6 +229,8 @@ def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.n
                         d_s: float, influence_m: float) -> np.ndarray:
     """Obstacle PMFs tμ_o^{hi} of a batch of heights (H, K): min over points of 1 − a(p)·Blocked(p, φ)
     (docs/method.md §5.3); 0 where ``outside_fov`` (H, K) (what the robot cannot see is not free)."""
+    if kernels.enabled():
+        return _mu_obstacle_heights_compiled(points_m, circles, len(phi_rad), outside_fov, d_s, influence_m)
     k = len(phi_rad)
     inv_step = k / TWO_PI
     beta, w, a, row = notch_intervals(points_m, circles, d_s, influence_m)
@@ -236,6 +251,28 @@ def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.n
     mu = 1.0 - paint_max(lo.astype(np.int64), hi.astype(np.int64), a, k, row, circles.n_heights)
     mu[outside_fov] = 0.0
     return mu
+
+
+def _paint_workspace(n_rows: int, k: int) -> np.ndarray:
+    """The compiled painter's sparse table, kept per thread (as :func:`_zeroed_table`): every level a notch of
+    up to k/2 + 2 bins can need, rows of 3k bins plus the margin."""
+    buf = getattr(_WORKSPACE, "paint", None)
+    if buf is None or buf.shape[1] < n_rows or buf.shape[2] < 3 * k + k:
+        n_lev = int(math.floor(math.log2(k))) + 2
+        buf = _WORKSPACE.paint = np.empty((n_lev, max(n_rows, 4), 3 * k + k))
+    return buf
+
+
+def _mu_obstacle_heights_compiled(points_m, circles, k, outside_fov, d_s, influence_m):
+    kn = kernels.get()
+    dx, dy, ratio, depth, row = kn.notch_pairs(np.ascontiguousarray(points_m, dtype=float), circles.xy, circles.r,
+                                               circles.block_rows, float(d_s), float(influence_m))
+    # β and w from numpy's arctan2 and arcsin, the very functions of the reference (notch_intervals)
+    beta = np.arctan2(dy, dx)
+    w = np.arcsin(ratio)
+    return kn.paint_notches(beta, w, depth, row, k, circles.n_heights,
+                            np.ascontiguousarray(outside_fov, dtype=np.bool_),
+                            _paint_workspace(circles.n_heights, k))
 
 
 def fov_mask(phi_rad: np.ndarray, fov_rad: float) -> np.ndarray:
@@ -283,6 +320,10 @@ def movable_widths(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float
     around the path ahead (docs/method.md §6.2). Returns (L_a, left, right), each (G,): the nearest lateral distance of
     points with along-track s in (0, lookahead] on each side (α, the sensor's range, where none)."""
     c, s = math.cos(phi_goal_rad), math.sin(phi_goal_rad)
+    if kernels.enabled():
+        pts = np.ascontiguousarray(points_m, dtype=float)
+        rng = np.array(np.broadcast_to(range_m, (pts.shape[0],)), dtype=float)  # a writable copy: numba types read-only apart
+        return kernels.get().movable_widths(pts, c, s, float(lookahead_m), rng)
     x, y = points_m[..., 0], points_m[..., 1]
     along = x * c + y * s
     lateral = y * c - x * s
@@ -370,6 +411,13 @@ def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.n
     points falls below ``clearance_m`` (or below what it has now, if that is less). 1 = no limit."""
     if sweep_rad == 0 or len(points_m) == 0 or len(radii_m) == 0:
         return 1.0
+    if kernels.enabled():
+        n = max(1, int(math.ceil(abs(sweep_rad) / step_rad)))
+        angles = sweep_rad * np.arange(n + 1) / n
+        return kernels.get().turn_limit(np.ascontiguousarray(centres_m, dtype=float),
+                                        np.ascontiguousarray(radii_m, dtype=float),
+                                        np.ascontiguousarray(points_m, dtype=float), np.cos(angles), np.sin(angles),
+                                        float(clearance_m))
     reach = float(np.max(np.hypot(centres_m[:, 0], centres_m[:, 1]) + radii_m)) + clearance_m
     # a point farther than ``reach`` from the centre keeps at least clearance_m from the model at every angle
     # (turning moves no circle farther from the centre), so it can limit nothing: leave it out (whether a

@@ -144,6 +144,10 @@ class RobotModel:
         self._coords = np.vstack(coords)  # every part's outline, stacked: one transform per pose
         self._ring_index = np.repeat(np.arange(len(parts)), [len(c) for c in coords])
         self._scratch: np.ndarray | None = None  # see posed_parts(reuse=True)
+        #: the outlines as flat arrays for the compiled ground truth: vertices (robot frame) and where each
+        #: part's closed ring starts (part i: rows ring[i] … ring[i + 1] − 1)
+        self.outline_arrays = (np.ascontiguousarray(self._coords[:, :2], dtype=float),
+                               np.concatenate([[0], np.cumsum([len(c) for c in coords])]).astype(np.int64))
         slabs: dict[tuple[float, float], list[int]] = {}
         for i, p in enumerate(parts):
             slabs.setdefault((p.z_min_m, p.z_max_m), []).append(i)

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from . import kernels
 from .angles import TWO_PI
 from .specs import SensorSpec
 
@@ -108,6 +109,13 @@ class LrfArray:
         #: looks only at the segments near the robot: None below INDEX_MIN_SEGMENTS
         self.cell_m = float(max((sp.range_m for sp in specs), default=1.0))
         self.cell_index = self._build_index() if len(self.segments) >= INDEX_MIN_SEGMENTS else None
+        # for the compiled cast (playground.kernels): contiguous float arrays, every segment a candidate
+        self.segments = np.ascontiguousarray(self.segments, dtype=float)
+        self.seg_side = np.ascontiguousarray(self.seg_side, dtype=float)
+        self._reach = np.ascontiguousarray(np.column_stack([self.reach_x0, self.reach_y0, self.reach_x1,
+                                                            self.reach_y1]), dtype=float).reshape(-1, 4)
+        self._all_segments = np.arange(len(self.segments), dtype=np.int64)
+        self._beam_offsets = np.ascontiguousarray(self.offsets, dtype=np.int64)
 
     def _build_index(self) -> dict[int, np.ndarray]:
         """Cell key -> the (ascending) indices of the segments whose reach box overlaps that cell."""
@@ -125,6 +133,8 @@ class LrfArray:
         return dict(zip(keys[starts].tolist(), np.split(seg, starts[1:])))
 
     def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None) -> tuple[Scan, ...]:
+        if kernels.enabled():
+            return self._scan_compiled(pose, rng)
         x, y, yaw = pose
         ranges = np.full(self.n_total, np.inf)
         if self.cell_index is not None:
@@ -147,12 +157,7 @@ class LrfArray:
                     & ((cross * self.seg_side < 0) | self.seg_any_side)).nonzero()[0]
             if len(near):
                 self._cast(near, rel.take(near, axis=0), cross.take(near), yaw, ranges)
-        if rng is not None and self.noisy:
-            for i, lrf in enumerate(self.lrfs):
-                if lrf.spec.noise_std_m > 0:
-                    r = ranges[self.offsets[i]: self.offsets[i + 1]]
-                    noise = rng.normal(0.0, lrf.spec.noise_std_m, len(r))  # every beam: same stream whatever is hit
-                    r[:] = np.where(np.isfinite(r), np.maximum(r + noise, 0.0), r)
+        self._noise(ranges, rng)
         hit = ranges < self.beam_range
         ranges = np.where(hit, ranges, self.beam_range)
         beam = hit.nonzero()[0]
@@ -160,6 +165,33 @@ class LrfArray:
         pts = np.empty((len(beam), 2))
         pts[:, 0], pts[:, 1] = r * self.cos.take(beam), r * self.sin.take(beam)
         cut = beam.searchsorted(self.offsets)  # each sensor's hits: pts[cut[i]:cut[i + 1]]
+        return self._scans(ranges, hit, pts, cut)
+
+    def _noise(self, ranges: np.ndarray, rng: np.random.Generator | None) -> None:
+        if rng is not None and self.noisy:
+            for i, lrf in enumerate(self.lrfs):
+                if lrf.spec.noise_std_m > 0:
+                    r = ranges[self.offsets[i]: self.offsets[i + 1]]
+                    noise = rng.normal(0.0, lrf.spec.noise_std_m, len(r))  # every beam: same stream whatever is hit
+                    r[:] = np.where(np.isfinite(r), np.maximum(r + noise, 0.0), r)
+
+    def _scan_compiled(self, pose: tuple[float, float, float], rng: np.random.Generator | None) -> tuple[Scan, ...]:
+        """:meth:`scan` through the compiled kernels: one call casts, one makes the hits (the same numbers)."""
+        x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+        kn = kernels.get()
+        ranges = np.full(self.n_total, np.inf)
+        if self.cell_index is not None:
+            cand = self.cell_index.get(int(_cell_key(math.floor(x / self.cell_m), math.floor(y / self.cell_m))))
+        else:
+            cand = self._all_segments
+        if cand is not None and len(cand):
+            kn.lrf_cast(x, y, yaw, cand, self.segments, self.seg_ex, self.seg_ey, self.seg_side, self._reach,
+                        self.seg_params, self.cos, self.sin, ranges)
+        self._noise(ranges, rng)
+        ranges, hit, pts, cut = kn.lrf_finish(ranges, self.beam_range, self.cos, self.sin, self._beam_offsets)
+        return self._scans(ranges, hit, pts, cut)
+
+    def _scans(self, ranges, hit, pts, cut) -> tuple[Scan, ...]:
         out = []
         for i, lrf in enumerate(self.lrfs):
             spec = lrf.spec

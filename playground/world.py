@@ -19,6 +19,7 @@ from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 from shapely.geometry.polygon import orient
 
+from . import kernels
 from .specs import ObstacleSpec, Scene, SceneError
 
 _EPS_Z = 1e-6
@@ -356,6 +357,50 @@ class Slab:
     tree: shapely.STRtree | None
 
 
+@dataclass(frozen=True)
+class PackedPieces:
+    """A slab's pieces as flat arrays for the compiled distance (playground.kernels): closed rings of
+    vertices ``xy``, ring r = rows ring[r] … ring[r + 1] − 1; piece g = rings piece[g] … piece[g + 1] − 1;
+    ``area`` which rings bound an area (polygons' shells and holes; lines and points are edges only); ``box``
+    each piece's bounds."""
+
+    xy: np.ndarray
+    ring: np.ndarray
+    piece: np.ndarray
+    area: np.ndarray
+    box: np.ndarray
+
+    @classmethod
+    def of(cls, geoms) -> PackedPieces:
+        coords, ring, piece, area, boxes = [], [0], [0], [], []
+        for g in geoms:
+            n_rings = 0
+            for part in shapely.get_parts(g):
+                for sub in (shapely.get_parts(part) if part.geom_type == "GeometryCollection" else [part]):
+                    if sub.is_empty:
+                        continue
+                    if sub.geom_type == "Polygon":
+                        rings = [np.asarray(r.coords)[:, :2] for r in shapely.get_rings(sub)]
+                        flags = [True] * len(rings)
+                    elif sub.geom_type in ("LineString", "LinearRing"):
+                        rings, flags = [np.asarray(sub.coords)[:, :2]], [False]
+                    elif sub.geom_type == "Point":
+                        c = np.asarray(sub.coords)[:, :2]
+                        rings, flags = [np.vstack([c, c])], [False]  # one edge of length 0
+                    else:
+                        raise TypeError(f"cannot pack a {sub.geom_type}")
+                    for r, f in zip(rings, flags):
+                        coords.append(r)
+                        ring.append(ring[-1] + len(r))
+                        area.append(f)
+                        n_rings += 1
+            piece.append(piece[-1] + n_rings)
+            boxes.append(g.bounds if not g.is_empty else (math.inf, math.inf, -math.inf, -math.inf))
+        return cls(np.ascontiguousarray(np.vstack(coords) if coords else np.empty((0, 2)), dtype=float),
+                   np.array(ring, dtype=np.int64), np.array(piece, dtype=np.int64), np.array(area, dtype=np.bool_),
+                   np.ascontiguousarray(np.array(boxes, dtype=float).reshape(-1, 4)))
+
+
 class World:
     def __init__(self, solids: list[Solid]):
         self.solids = solids
@@ -363,6 +408,7 @@ class World:
         self._sections: dict[float, Section] = {}
         self._slabs: dict[tuple[float, float], Slab] = {}
         self._query_cache: tuple[list, list[tuple[Slab, np.ndarray]]] | None = None
+        self._packed_cache: tuple[object, list[tuple[Slab, np.ndarray, PackedPieces]]] | None = None
 
     @classmethod
     def from_scene(cls, scene: Scene) -> World:
@@ -433,9 +479,21 @@ class World:
         self._query_cache = (robot.parts_by_slab, queries)  # holds the list: its id cannot be reused
         return queries
 
+    def _packed(self, robot) -> list[tuple[Slab, np.ndarray, PackedPieces]]:
+        """:meth:`_queries` with each slab's pieces as flat arrays, for the compiled distance (cached per model)."""
+        cached = self._packed_cache
+        if cached is not None and cached[0] is robot.parts_by_slab:
+            return cached[1]
+        packed = [(slab, np.ascontiguousarray(idx, dtype=np.int64), PackedPieces.of(slab.geoms))
+                  for slab, idx in self._queries(robot)]
+        self._packed_cache = (robot.parts_by_slab, packed)
+        return packed
+
     def clearance(self, robot, pose: tuple[float, float, float]) -> tuple[float, str | None, str | None]:
         """3-D ground truth: the smallest distance between any robot part and any obstacle whose z-range
         overlaps that part's, with the part and obstacle names (0 or less: a collision)."""
+        if kernels.enabled():
+            return self._clearance_compiled(robot, pose)
         best, best_part, best_obs = math.inf, None, None
         geoms = robot.posed_parts(pose, reuse=True)
         for slab, idx in self._queries(robot):
@@ -446,6 +504,21 @@ class World:
                     best = float(dist[k])
                     best_part = robot.parts[int(idx[int(which[k])])].name
                     best_obs = slab.names[int(nearest[k])]
+        return best, best_part, best_obs
+
+    def _clearance_compiled(self, robot, pose: tuple[float, float, float]) -> tuple[float, str | None, str | None]:
+        """:meth:`clearance` by the compiled polygon distance (exact: the least distance over every pair of a
+        part's edge and a piece's edge, 0 when one holds a point of the other)."""
+        best, best_part, best_obs = math.inf, None, None
+        kn = kernels.get()
+        x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+        part_xy, part_ring = robot.outline_arrays
+        for slab, idx, pk in self._packed(robot):
+            d, i, g = kn.clearance(x, y, yaw, part_xy, part_ring, idx, pk.xy, pk.ring, pk.piece, pk.area, pk.box)
+            if i >= 0 and d < best:
+                best = float(d)
+                best_part = robot.parts[int(idx[i])].name
+                best_obs = slab.names[int(g)]
         return best, best_part, best_obs
 
     def first_collision(self, robot, pose: tuple[float, float, float]) -> str | None:

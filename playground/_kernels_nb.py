@@ -1,0 +1,539 @@
+"""The numba kernels themselves (imported by :func:`playground.kernels.get`, after the cache directory is set).
+
+Each kernel repeats its numpy reference's floating-point operations in the same order (no fastmath, no
+contraction into fused multiply-adds), so the two paths give the same numbers: see the reference named in
+each docstring.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, types
+
+TWO_PI = 2.0 * math.pi
+FAR_M = 1e9  # fpm.FAR_M
+_JIT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+
+# ---------------------------------------------------------------------------------------------
+# LRF (reference: sensors.LrfArray.scan / _cast)
+
+
+@njit(**_JIT)
+def _cast_interval(lo, width, res, n_beams, offset, ax, ay, ex, ey, cross, cos, sin, ranges):
+    i0 = max(math.floor(lo / res), 0.0)
+    i1 = min(math.ceil((lo + width) / res), n_beams - 1.0)
+    for i in range(int(i0), int(i1) + 1):
+        b = int(offset) + i
+        bc, bs = cos[b], sin[b]
+        denom = bc * ey - bs * ex
+        inv = 1.0 / denom
+        t = cross * inv
+        u = (ax * bs - ay * bc) * inv
+        if abs(denom) > 1e-12 and t > 0 and u >= -1e-12 and u <= 1 + 1e-12:
+            if t < ranges[b]:
+                ranges[b] = t
+
+
+@njit(**_JIT)
+def lrf_cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, ranges):
+    """Cast every beam against the candidate segments ``cand`` (indices) that the sensor is in reach of and
+    faces; ``ranges`` (all beams, inf) keeps the nearest crossing of each beam."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    for j in cand:
+        if not (reach[j, 0] <= x and reach[j, 2] >= x and reach[j, 1] <= y and reach[j, 3] >= y):
+            continue
+        rax = segments[j, 0] - x
+        ray = segments[j, 1] - y
+        rbx = segments[j, 2] - x
+        rby = segments[j, 3] - y
+        cross = rax * seg_ey[j] - ray * seg_ex[j]
+        side = seg_side[j]
+        if not (cross * side < 0 or side == 0):
+            continue
+        ax = c * rax + (s * ray) * 1.0
+        ay = c * ray + (s * rax) * -1.0
+        bx = c * rbx + (s * rby) * 1.0
+        by = c * rby + (s * rbx) * -1.0
+        ta = math.atan2(ay, ax)
+        tb = math.atan2(by, bx)
+        span = (tb - ta + math.pi) % TWO_PI - math.pi
+        start = ta + span if span < 0 else ta
+        width = abs(span)
+        first, res, n_beams, offset = seg_params[j, 0], seg_params[j, 1], seg_params[j, 2], seg_params[j, 3]
+        ex, ey = bx - ax, by - ay
+        lo = start - first
+        _cast_interval(lo, width, res, n_beams, offset, ax, ay, ex, ey, cross, cos, sin, ranges)
+        # an interval that runs past ±π also covers beams on the other side (rare)
+        if start + width > math.pi:
+            _cast_interval(lo - TWO_PI, width, res, n_beams, offset, ax, ay, ex, ey, cross, cos, sin, ranges)
+        if start < -math.pi:
+            _cast_interval(lo + TWO_PI, width, res, n_beams, offset, ax, ay, ex, ey, cross, cos, sin, ranges)
+
+
+@njit(**_JIT)
+def lrf_finish(ranges, beam_range, cos, sin, offsets):
+    """Hits (range < the sensor's), ranges clipped to the range, the hit points (robot frame) and where each
+    sensor's points start (``cut``, len(offsets))."""
+    n = len(ranges)
+    hit = np.empty(n, dtype=np.bool_)
+    out = np.empty(n)
+    n_hit = 0
+    for b in range(n):
+        h = ranges[b] < beam_range[b]
+        hit[b] = h
+        out[b] = ranges[b] if h else beam_range[b]
+        n_hit += h
+    pts = np.empty((n_hit, 2))
+    cut = np.empty(len(offsets), dtype=np.int64)
+    i = 0
+    o = 0
+    for b in range(n):
+        while o < len(offsets) and offsets[o] <= b:
+            cut[o] = i
+            o += 1
+        if hit[b]:
+            r = out[b]
+            pts[i, 0] = r * cos[b]
+            pts[i, 1] = r * sin[b]
+            i += 1
+    while o < len(offsets):
+        cut[o] = i
+        o += 1
+    return out, hit, pts, cut
+
+
+@njit(**_JIT)
+def near_points(stacked, within_m):
+    """fpm.near_points: each height's points nearer than ``within_m`` first (in order), padded with far
+    points, when that leaves out more than a quarter of the points; else ``stacked`` itself."""
+    n_h, n_p = stacked.shape[0], stacked.shape[1]
+    w2 = within_m * within_m
+    near = np.empty((n_h, n_p), dtype=np.bool_)
+    n = 0
+    for h in range(n_h):
+        cnt = 0
+        for p in range(n_p):
+            x, y = stacked[h, p, 0], stacked[h, p, 1]
+            ok = x * x + y * y < w2
+            near[h, p] = ok
+            cnt += ok
+        if cnt > n:
+            n = cnt
+    if n > 0.75 * n_p:
+        return stacked
+    m = max(n, 1)
+    out = np.full((n_h, m, 2), FAR_M)
+    for h in range(n_h):
+        i = 0
+        for p in range(n_p):
+            if near[h, p]:
+                out[h, i, 0] = stacked[h, p, 0]
+                out[h, i, 1] = stacked[h, p, 1]
+                i += 1
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Obstacle PMF (reference: fpm.notch_intervals, fpm.paint_max, fpm.mu_obstacle_heights)
+
+
+@njit(**_JIT)
+def notch_pairs(points, cxy, cr, blocks, d_s, influence):
+    """The (point, circle) pairs of depth > 0, each height's points with its own circles (``blocks``: the
+    (start, end) circle rows of each height, end = start where a height has none): per pair dx, dy (point −
+    centre), min(1, (r + d_s)/ρ), the depth a(p) and the height. β = atan2(dy, dx) and w = asin(ratio) are left
+    to numpy (fpm.notch_intervals)."""
+    n_h, n_p = points.shape[0], points.shape[1]
+    cap = 0
+    for h in range(n_h):
+        cap += (blocks[h, 1] - blocks[h, 0]) * n_p
+    dxs = np.empty(cap)
+    dys = np.empty(cap)
+    ratio = np.empty(cap)
+    depth = np.empty(cap)
+    row = np.empty(cap, dtype=np.int64)
+    scale = influence - d_s
+    m = 0
+    for h in range(n_h):
+        s, e = blocks[h, 0], blocks[h, 1]
+        if e == s:
+            continue
+        for p in range(n_p):
+            px, py = points[h, p, 0], points[h, p, 1]
+            clear = np.inf
+            for c in range(s, e):
+                dx = px - cxy[c, 0]
+                dy = py - cxy[c, 1]
+                gap = math.sqrt(dx * dx + dy * dy) - cr[c]
+                if gap < clear:
+                    clear = gap
+            a = (influence - clear) / scale
+            if a > 1.0:
+                a = 1.0
+            if not a > 0.0:  # depth 0 (or nan): paints nothing
+                continue
+            for c in range(s, e):
+                dx = px - cxy[c, 0]
+                dy = py - cxy[c, 1]
+                rho = math.sqrt(dx * dx + dy * dy)
+                q = (cr[c] + d_s) / rho
+                dxs[m] = dx
+                dys[m] = dy
+                ratio[m] = q if q < 1.0 else 1.0
+                depth[m] = a
+                row[m] = h
+                m += 1
+    return dxs[:m], dys[:m], ratio[:m], depth[:m], row[:m]
+
+
+@njit(**_JIT)
+def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
+    """1 − (per row, the max depth of the notches [β − w, β + w] covering each direction bin), 0 outside the
+    field of view: the same bins as fpm.mu_obstacle_heights and the same sparse table as fpm.paint_max.
+    ``table``: a workspace of at least (levels, n_rows, 3k + margin) (contents overwritten)."""
+    inv_step = k / TWO_PI
+    n = len(beta)
+    lo = np.empty(n, dtype=np.int64)
+    length = np.empty(n, dtype=np.int64)
+    level = np.empty(n, dtype=np.int64)
+    top = 0
+    for i in range(n):
+        centre = (beta[i] + math.pi) * inv_step
+        half = w[i] * inv_step
+        fl = math.ceil(centre - half - 1e-9)
+        fh = math.floor(centre + half + 1e-9)
+        if fh < fl:  # a notch narrower than a bin that falls between two bins
+            length[i] = 0
+            continue
+        lo[i] = int(fl)
+        ln = int(fh) - int(fl) + 1
+        length[i] = ln
+        lev = 0
+        while (2 << lev) <= ln:
+            lev += 1
+        level[i] = lev
+        if lev > top:
+            top = lev
+    n_lev = top + 1
+    width = 3 * k + (1 << max(n_lev - 2, 0))
+    t = table[:n_lev, :n_rows, :width]
+    t[:] = 0.0
+    for i in range(n):
+        ln = length[i]
+        if ln == 0:
+            continue
+        lev = level[i]
+        r = row[i]
+        a = depth[i]
+        j = lo[i] + k
+        if a > t[lev, r, j]:
+            t[lev, r, j] = a
+        j += ln - (1 << lev)
+        if a > t[lev, r, j]:
+            t[lev, r, j] = a
+    for lev in range(n_lev - 1, 0, -1):
+        half = 1 << (lev - 1)
+        for r in range(n_rows):
+            below = t[lev - 1, r]
+            this = t[lev, r]
+            for j in range(width - half):
+                v = this[j]
+                if v > below[j]:
+                    below[j] = v
+                if v > below[j + half]:
+                    below[j + half] = v
+    mu = np.empty((n_rows, k))
+    for r in range(n_rows):
+        b = t[0, r]
+        for j in range(k):
+            v = max(max(b[j], b[k + j]), b[2 * k + j])
+            mu[r, j] = 0.0 if outside_fov[r, j] else 1.0 - v
+    return mu
+
+
+# ---------------------------------------------------------------------------------------------
+# L_a (reference: fpm.movable_widths) and the turning limit (fpm.turn_clearance, fpm.turn_limit_factor)
+
+
+@njit(**_JIT)
+def movable_widths(points, c, s, lookahead, range_m):
+    n_g, n_p = points.shape[0], points.shape[1]
+    la = np.empty(n_g)
+    left = np.empty(n_g)
+    right = np.empty(n_g)
+    for g in range(n_g):
+        lf = np.inf
+        rt = np.inf
+        for p in range(n_p):
+            x, y = points[g, p, 0], points[g, p, 1]
+            along = x * c + y * s
+            if along > 0 and along <= lookahead:
+                lat = y * c - x * s
+                if lat > 0:
+                    if lat < lf:
+                        lf = lat
+                elif lat < 0:
+                    if -lat < rt:
+                        rt = -lat
+        if lf == np.inf:
+            lf = range_m[g]
+        if rt == np.inf:
+            rt = range_m[g]
+        left[g] = lf
+        right[g] = rt
+        la[g] = lf + rt
+    return la, left, right
+
+
+@njit(**_JIT)
+def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
+    """The turning-limit factor from the clearances at the angles (cos_a, sin_a) (n + 1 of them) of the points
+    that can limit it: within the model's reach + ``clearance_m`` of the centre (fpm.turn_limit_factor)."""
+    reach = -np.inf
+    for ci in range(len(radii)):
+        reach = max(reach, math.hypot(centres[ci, 0], centres[ci, 1]) + radii[ci])
+    reach += clearance_m
+    n_pts = points.shape[0]
+    near = np.empty(n_pts, dtype=np.int64)
+    m = 0
+    r2 = reach * reach
+    for p in range(n_pts):
+        x, y = points[p, 0], points[p, 1]
+        if x * x + y * y <= r2:
+            near[m] = p
+            m += 1
+    if m == 0:
+        return 1.0
+    n_a = len(cos_a)
+    n = n_a - 1
+    floor = clearance_m
+    for i in range(n_a):
+        c, s = cos_a[i], sin_a[i]
+        best = np.inf
+        for ci in range(len(radii)):
+            ox = c * centres[ci, 0] - s * centres[ci, 1]
+            oy = s * centres[ci, 0] + c * centres[ci, 1]
+            r = radii[ci]
+            for q in range(m):
+                p = near[q]
+                dx = points[p, 0] - ox
+                dy = points[p, 1] - oy
+                d = math.sqrt(dx * dx + dy * dy) - r
+                if d < best:
+                    best = d
+        if i == 0:
+            if best < floor:
+                floor = best
+        elif best < floor:
+            return (i - 1) / n
+    return 1.0
+
+
+# ---------------------------------------------------------------------------------------------
+# 3-D ground truth (reference: World.clearance through shapely's STRtree.query_nearest)
+
+
+@njit(**_JIT)
+def _point_segment(px, py, ax, ay, bx, by):
+    """GEOS Distance::pointToSegment."""
+    if ax == bx and ay == by:
+        return math.sqrt((px - ax) * (px - ax) + (py - ay) * (py - ay))
+    len2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay)
+    r = ((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / len2
+    if r <= 0.0:
+        return math.sqrt((px - ax) * (px - ax) + (py - ay) * (py - ay))
+    if r >= 1.0:
+        return math.sqrt((px - bx) * (px - bx) + (py - by) * (py - by))
+    s = ((ay - py) * (bx - ax) - (ax - px) * (by - ay)) / len2
+    return abs(s) * math.sqrt(len2)
+
+
+@njit(**_JIT)
+def _orient(ax, ay, bx, by, px, py):
+    v = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+    return 1 if v > 0 else (-1 if v < 0 else 0)
+
+
+@njit(**_JIT)
+def _on_segment(ax, ay, bx, by, px, py):
+    return min(ax, bx) <= px <= max(ax, bx) and min(ay, by) <= py <= max(ay, by)
+
+
+@njit(**_JIT)
+def _segment_segment(ax, ay, bx, by, cx, cy, dx, dy):
+    """Distance between segments AB and CD: 0 when they cross or touch, else the least of the four point-segment
+    distances (GEOS Distance::segmentToSegment)."""
+    o1 = _orient(ax, ay, bx, by, cx, cy)
+    o2 = _orient(ax, ay, bx, by, dx, dy)
+    o3 = _orient(cx, cy, dx, dy, ax, ay)
+    o4 = _orient(cx, cy, dx, dy, bx, by)
+    if o1 * o2 < 0 and o3 * o4 < 0:
+        return 0.0
+    if (o1 == 0 and _on_segment(ax, ay, bx, by, cx, cy)) or (o2 == 0 and _on_segment(ax, ay, bx, by, dx, dy)) \
+            or (o3 == 0 and _on_segment(cx, cy, dx, dy, ax, ay)) or (o4 == 0 and _on_segment(cx, cy, dx, dy, bx, by)):
+        return 0.0
+    d = _point_segment(ax, ay, cx, cy, dx, dy)
+    d = min(d, _point_segment(bx, by, cx, cy, dx, dy))
+    d = min(d, _point_segment(cx, cy, ax, ay, bx, by))
+    return min(d, _point_segment(dx, dy, ax, ay, bx, by))
+
+
+@njit(**_JIT)
+def _inside(px, py, xy, ring_start, r0, r1):
+    """Even–odd: whether (px, py) is inside the area bounded by rings r0 … r1 − 1 (closed rings of ``xy``)."""
+    inside = False
+    for r in range(r0, r1):
+        for v in range(ring_start[r], ring_start[r + 1] - 1):
+            x0, y0 = xy[v, 0], xy[v, 1]
+            x1, y1 = xy[v + 1, 0], xy[v + 1, 1]
+            if (y0 > py) != (y1 > py):
+                xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
+                if px < xc:
+                    inside = not inside
+    return inside
+
+
+@njit(**_JIT)
+def clearance(x, y, yaw, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, obs_area_rings, obs_box):
+    """The smallest distance between the robot's posed parts ``parts`` (indices; each part one closed ring of
+    ``part_xy``, robot frame, rows part_ring[i] … part_ring[i + 1] − 1) and the obstacle pieces (piece g: rings
+    obs_geom[g] … obs_geom[g + 1] − 1 of ``obs_xy``, of which those flagged in ``obs_area_rings`` bound its area;
+    ``obs_box`` its bounds). Returns (distance, part, piece); (inf, -1, -1) without pieces."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    n_parts = len(parts)
+    n_g = len(obs_geom) - 1
+    best, best_p, best_g = np.inf, -1, -1
+    if n_g <= 0:
+        return best, best_p, best_g
+    # the parts posed, and their bounds
+    n_v = 0
+    for i in range(n_parts):
+        p = parts[i]
+        n_v += part_ring[p + 1] - part_ring[p]
+    pxy = np.empty((n_v, 2))
+    start = np.empty(n_parts + 1, dtype=np.int64)
+    pbox = np.empty((n_parts, 4))
+    v = 0
+    for i in range(n_parts):
+        p = parts[i]
+        start[i] = v
+        x0 = y0 = np.inf
+        x1 = y1 = -np.inf
+        for q in range(part_ring[p], part_ring[p + 1]):
+            qx, qy = part_xy[q, 0], part_xy[q, 1]
+            wx = c * qx - s * qy + x
+            wy = s * qx + c * qy + y
+            pxy[v, 0] = wx
+            pxy[v, 1] = wy
+            x0, y0, x1, y1 = min(x0, wx), min(y0, wy), max(x1, wx), max(y1, wy)
+            v += 1
+        pbox[i, 0], pbox[i, 1], pbox[i, 2], pbox[i, 3] = x0, y0, x1, y1
+    start[n_parts] = v
+    # an upper bound first (a vertex to a vertex), so that the bounds leave out the far pieces at once
+    bound = np.inf
+    for i in range(n_parts):
+        vx, vy = pxy[start[i], 0], pxy[start[i], 1]
+        for g in range(n_g):
+            if obs_geom[g] == obs_geom[g + 1]:
+                continue
+            q = obs_ring[obs_geom[g]]
+            d = math.sqrt((vx - obs_xy[q, 0]) ** 2 + (vy - obs_xy[q, 1]) ** 2)
+            if d < bound:
+                bound = d
+    for i in range(n_parts):
+        for g in range(n_g):
+            # the distance between the bounds: no less than the distance between the shapes
+            gx = max(obs_box[g, 0] - pbox[i, 2], pbox[i, 0] - obs_box[g, 2], 0.0)
+            gy = max(obs_box[g, 1] - pbox[i, 3], pbox[i, 1] - obs_box[g, 3], 0.0)
+            lb = math.sqrt(gx * gx + gy * gy)
+            if lb > bound or lb >= best or obs_geom[g] == obs_geom[g + 1]:
+                continue
+            d = np.inf
+            for r in range(obs_geom[g], obs_geom[g + 1]):
+                for e in range(obs_ring[r], obs_ring[r + 1] - 1):
+                    cx, cy, dx, dy = obs_xy[e, 0], obs_xy[e, 1], obs_xy[e + 1, 0], obs_xy[e + 1, 1]
+                    for q in range(start[i], start[i + 1] - 1):
+                        dd = _segment_segment(pxy[q, 0], pxy[q, 1], pxy[q + 1, 0], pxy[q + 1, 1], cx, cy, dx, dy)
+                        if dd < d:
+                            d = dd
+                    if d == 0.0:
+                        break
+                if d == 0.0:
+                    break
+            if d > 0.0:
+                # no boundaries meet: one may still hold the other
+                if _inside_area(pxy[start[i], 0], pxy[start[i], 1], obs_xy, obs_ring, obs_area_rings,
+                                obs_geom[g], obs_geom[g + 1]):
+                    d = 0.0
+                else:
+                    for r in range(obs_geom[g], obs_geom[g + 1]):
+                        q = obs_ring[r]
+                        if _inside(obs_xy[q, 0], obs_xy[q, 1], pxy, start, i, i + 1):
+                            d = 0.0
+                            break
+            if d < best:
+                best, best_p, best_g = d, i, g
+            if d < bound:
+                bound = d
+    return best, best_p, best_g
+
+
+@njit(**_JIT)
+def _inside_area(px, py, xy, ring_start, area, r0, r1):
+    inside = False
+    for r in range(r0, r1):
+        if not area[r]:
+            continue
+        for v in range(ring_start[r], ring_start[r + 1] - 1):
+            x0, y0 = xy[v, 0], xy[v, 1]
+            x1, y1 = xy[v + 1, 0], xy[v + 1, 1]
+            if (y0 > py) != (y1 > py):
+                xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
+                if px < xc:
+                    inside = not inside
+    return inside
+
+
+# ---------------------------------------------------------------------------------------------
+# Compilation up front, announced when nothing is cached
+
+f8, i8, b1 = types.float64, types.int64, types.boolean
+A1 = types.Array(f8, 1, "C")
+A2 = types.Array(f8, 2, "C")
+A3 = types.Array(f8, 3, "C")
+I1 = types.Array(i8, 1, "C")
+I2 = types.Array(i8, 2, "C")
+B1 = types.Array(b1, 1, "C")
+B2 = types.Array(b1, 2, "C")
+
+#: each kernel with the one signature the package calls it with (the wrappers make their inputs match)
+SIGNATURES = {
+    lrf_cast: (f8, f8, f8, I1, A2, A1, A1, A1, A2, A2, A1, A1, A1),
+    lrf_finish: (A1, A1, A1, A1, I1),
+    notch_pairs: (A3, A2, A1, I2, f8, f8),
+    paint_notches: (A1, A1, A1, I1, i8, i8, B2, A3),
+    movable_widths: (A3, f8, f8, f8, A1),
+    turn_limit: (A2, A1, A2, A1, A1, f8),
+    near_points: (A3, f8),
+    clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
+}
+
+
+def _cached(disp, sig) -> bool:
+    try:
+        return disp._cache.load_overload(sig, disp.targetctx) is not None
+    except Exception:  # noqa: BLE001 - numba's cache internals: if they change, assume nothing is cached
+        return False
+
+
+def warm_up(announce=None) -> None:
+    """Compile (or load from numba's cache) every kernel for its signature; call ``announce()`` first when
+    something has to be compiled."""
+    missing = [d for d, args in SIGNATURES.items() if not _cached(d, args)]
+    if missing and announce is not None:
+        announce()
+    for d, args in SIGNATURES.items():
+        d.compile(args)
+        d.disable_compile()  # a call with other types is a bug in a wrapper: an error, not a silent compile
