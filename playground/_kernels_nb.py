@@ -188,15 +188,27 @@ def notch_pairs(points, cxy, cr, blocks, d_s, influence):
     return dxs[:m], dys[:m], ratio[:m], depth[:m], row[:m]
 
 
+_LOG2 = np.array([0] + [int(math.floor(math.log2(n))) for n in range(1, 4097)], dtype=np.int64)
+
+
+@njit(**_JIT)
+def _floor_log2(n):
+    lev = 0
+    while (2 << lev) <= n:
+        lev += 1
+    return lev
+
+
 @njit(**_JIT)
 def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
     """1 − (per row, the max depth of the notches [β − w, β + w] covering each direction bin), 0 outside the
-    field of view: the same bins as fpm.mu_obstacle_heights and the same sparse table as fpm.paint_max.
-    ``table``: a workspace of at least (levels, n_rows, 3k + margin) (contents overwritten)."""
+    field of view: the same bins as fpm.mu_obstacle_heights and the same sparse table as fpm.paint_max (each
+    level holds the rows side by side, 3k bins each and a zero margin). ``table``: a flat workspace large
+    enough for every level a notch of up to k/2 + 2 bins can need (contents overwritten)."""
     inv_step = k / TWO_PI
     n = len(beta)
     lo = np.empty(n, dtype=np.int64)
-    length = np.empty(n, dtype=np.int64)
+    length = np.zeros(n, dtype=np.int64)
     level = np.empty(n, dtype=np.int64)
     top = 0
     for i in range(n):
@@ -204,51 +216,49 @@ def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
         half = w[i] * inv_step
         fl = math.ceil(centre - half - 1e-9)
         fh = math.floor(centre + half + 1e-9)
-        if fh < fl:  # a notch narrower than a bin that falls between two bins
-            length[i] = 0
+        if fh < fl:  # a notch narrower than a bin that falls between two bins: it paints nothing
             continue
-        lo[i] = int(fl)
-        ln = int(fh) - int(fl) + 1
+        lo[i] = fl
+        ln = fh - fl + 1
         length[i] = ln
-        lev = 0
-        while (2 << lev) <= ln:
-            lev += 1
+        lev = _LOG2[ln] if ln < len(_LOG2) else _floor_log2(ln)
         level[i] = lev
         if lev > top:
             top = lev
     n_lev = top + 1
     width = 3 * k + (1 << max(n_lev - 2, 0))
-    t = table[:n_lev, :n_rows, :width]
+    size = n_rows * width
+    t = table[: n_lev * size]
     t[:] = 0.0
     for i in range(n):
         ln = length[i]
         if ln == 0:
             continue
         lev = level[i]
-        r = row[i]
         a = depth[i]
-        j = lo[i] + k
-        if a > t[lev, r, j]:
-            t[lev, r, j] = a
+        j = lev * size + row[i] * width + lo[i] + k
+        if a > t[j]:
+            t[j] = a
         j += ln - (1 << lev)
-        if a > t[lev, r, j]:
-            t[lev, r, j] = a
+        if a > t[j]:
+            t[j] = a
     for lev in range(n_lev - 1, 0, -1):
         half = 1 << (lev - 1)
-        for r in range(n_rows):
-            below = t[lev - 1, r]
-            this = t[lev, r]
-            for j in range(width - half):
-                v = this[j]
-                if v > below[j]:
-                    below[j] = v
-                if v > below[j + half]:
-                    below[j + half] = v
+        below = t[(lev - 1) * size: lev * size]
+        this = t[lev * size: (lev + 1) * size]
+        for j in range(size):
+            v = this[j]
+            b = below[j]
+            below[j] = v if v > b else b
+        for j in range(size - half):
+            v = this[j]
+            b = below[j + half]
+            below[j + half] = v if v > b else b
     mu = np.empty((n_rows, k))
     for r in range(n_rows):
-        b = t[0, r]
+        o = r * width
         for j in range(k):
-            v = max(max(b[j], b[k + j]), b[2 * k + j])
+            v = max(max(t[o + j], t[o + k + j]), t[o + 2 * k + j])
             mu[r, j] = 0.0 if outside_fov[r, j] else 1.0 - v
     return mu
 
@@ -329,6 +339,113 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
         elif best < floor:
             return (i - 1) / n
     return 1.0
+
+
+# ---------------------------------------------------------------------------------------------
+# The small per-step PMFs (references: fpm.mu_goal, fpm.orientation_score, fpm.robot_width, fpm.mu_obstacle_rot)
+# and the memory (controller.PointMemory.update)
+
+
+@njit(**_JIT)
+def mu_goal(phi, phi_goal, g_a, g_b):
+    q = (g_a - g_b) / math.pi
+    out = np.empty(len(phi))
+    for i in range(len(phi)):
+        d = abs(phi[i] - phi_goal)
+        e = TWO_PI - d
+        out[i] = g_a - q * (d if d <= e or e != e else e)
+    return out
+
+
+@njit(**_JIT)
+def orientation_score(mu, n, step):
+    k = len(mu)
+    out = np.empty(k)
+    if n == 0:
+        for i in range(k):
+            out[i] = mu[i] * step
+        return out
+    c = np.empty(k + 2 * n + 1)
+    c[0] = 0.0
+    acc = 0.0
+    for j in range(k + 2 * n):
+        m = j - n  # ext = mu[-n:], mu, mu[:n]
+        acc += mu[m % k]
+        c[j + 1] = acc
+    for i in range(k):
+        out[i] = (c[2 * n + 1 + i] - c[i]) * step
+    return out
+
+
+@njit(**_JIT)
+def robot_width(centres, radii, cos_psi, sin_psi, nx, ny):
+    n_c = len(radii)
+    k = len(cos_psi)
+    a = np.empty(n_c)
+    b = np.empty(n_c)
+    for ci in range(n_c):
+        a[ci] = nx * centres[ci, 0] + ny * centres[ci, 1]
+        b[ci] = ny * centres[ci, 0] - nx * centres[ci, 1]
+    out = np.empty(k)
+    for i in range(k):
+        hi = -np.inf
+        lo = np.inf
+        for ci in range(n_c):
+            p = a[ci] * cos_psi[i] + b[ci] * sin_psi[i]
+            hi = max(hi, p + radii[ci])
+            lo = min(lo, p - radii[ci])
+        out[i] = hi - lo
+    return out
+
+
+@njit(**_JIT)
+def mu_obstacle_rot(la, widths, d_s, d_r):
+    out = np.empty(len(widths))
+    for i in range(len(widths)):
+        room = la - widths[i] - 2.0 * d_s
+        if d_r <= 0:
+            out[i] = 1.0 if room >= 0 else 0.0
+        else:
+            v = room / d_r
+            out[i] = 0.0 if v < 0.0 else (1.0 if v > 1.0 else v)
+    return out
+
+
+@njit(**_JIT)
+def remember(stored, t_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s):
+    """One height of PointMemory.update: the scan's points, then the stored points (moved into the present
+    frame) that are out of view, near enough and young enough; and the time each was last seen."""
+    n_s = stored.shape[0]
+    n_p = pts.shape[0]
+    rx = np.empty(n_s)
+    ry = np.empty(n_s)
+    keep = np.empty(n_s, dtype=np.bool_)
+    n_u = 0
+    for i in range(n_s):
+        px, py = stored[i, 0], stored[i, 1]
+        x = c * px - s * py + tx
+        y = s * px + c * py + ty
+        r2 = x * x + y * y
+        out = r2 >= range2
+        if limited_fov:
+            out = out or x < math.sqrt(r2) * cos_half_fov
+        k = out and r2 <= keep2 and (t_s - t_stored[i]) <= memory_s
+        rx[i], ry[i], keep[i] = x, y, k
+        n_u += k
+    cand = np.empty((n_p + n_u, 2))
+    t = np.empty(n_p + n_u)
+    for i in range(n_p):
+        cand[i, 0] = pts[i, 0]
+        cand[i, 1] = pts[i, 1]
+        t[i] = t_s
+    j = n_p
+    for i in range(n_s):
+        if keep[i]:
+            cand[j, 0] = rx[i]
+            cand[j, 1] = ry[i]
+            t[j] = t_stored[i]
+            j += 1
+    return cand, t
 
 
 # ---------------------------------------------------------------------------------------------
@@ -513,10 +630,15 @@ SIGNATURES = {
     lrf_cast: (f8, f8, f8, I1, A2, A1, A1, A1, A2, A2, A1, A1, A1),
     lrf_finish: (A1, A1, A1, A1, I1),
     notch_pairs: (A3, A2, A1, I2, f8, f8),
-    paint_notches: (A1, A1, A1, I1, i8, i8, B2, A3),
+    paint_notches: (A1, A1, A1, I1, i8, i8, B2, A1),
     movable_widths: (A3, f8, f8, f8, A1),
     turn_limit: (A2, A1, A2, A1, A1, f8),
     near_points: (A3, f8),
+    mu_goal: (A1, f8, f8, f8),
+    orientation_score: (A1, i8, f8),
+    robot_width: (A2, A1, A1, A1, f8, f8),
+    mu_obstacle_rot: (f8, A1, f8, f8),
+    remember: (A2, A1, A2, f8, f8, f8, f8, f8, b1, f8, f8, f8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import fpm
+from . import fpm, kernels
 from .angles import TWO_PI
 from .robot import Circles, RobotModel
 from .sensors import Scan
@@ -258,8 +258,18 @@ class PointMemory:
         tx, ty = cy * (x0 - x) + sy * (y0 - y), cy * (y0 - y) - sy * (x0 - x)
         keep2 = self.keep_radius_m ** 2
         used = []
+        compiled = kernels.get() if kernels.enabled() else None
         for i, scan in enumerate(scans):
             pts = scan.points_m
+            if compiled is not None:  # the same, in one compiled call (playground/_kernels_nb.py remember)
+                cand, self._t[i] = compiled.remember(self._pts[i], self._t[i], pts, c, s, tx, ty, scan.range_m ** 2,
+                                                     scan.fov_rad < TWO_PI, math.cos(scan.fov_rad / 2), keep2,
+                                                     float(t_s), float(self.memory_s))
+                if len(cand) == len(pts):
+                    cand = pts
+                used.append(cand)
+                self._pts[i] = cand
+                continue
             stored = self._pts[i]
             px, py = stored[:, 0], stored[:, 1]
             rx, ry = c * px - s * py + tx, s * px + c * py + ty

@@ -27,6 +27,12 @@ def angular_distance(a_rad, b_rad):
     return np.minimum(d, TWO_PI - d)
 
 
+def _is_vector(a) -> bool:
+    """Whether ``a`` is what the compiled kernels take as a vector: a C-contiguous, writable float64 array."""
+    return type(a) is np.ndarray and a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous \
+        and a.flags.writeable
+
+
 def direction_grid(grid_rad: float) -> np.ndarray:
     """φ_k = -π + kΔ, k = 0 … K-1 (docs/method.md §1.5)."""
     k = int(round(TWO_PI / grid_rad))
@@ -46,6 +52,8 @@ def goal_heights(distance_m: float, epsilon: float, eta: float) -> tuple[float, 
 def mu_goal(phi_rad: np.ndarray, phi_goal_rad: float, distance_m: float, epsilon: float, eta: float) -> np.ndarray:
     """Goal PMF tμ_g (eqs. 1–2): g_a at φ_g falling linearly to g_b opposite it."""
     g_a, g_b = goal_heights(distance_m, epsilon, eta)
+    if kernels.enabled() and _is_vector(phi_rad):
+        return kernels.get().mu_goal(phi_rad, float(phi_goal_rad), float(g_a), float(g_b))
     return g_a - (g_a - g_b) / math.pi * angular_distance(phi_rad, phi_goal_rad)
 
 
@@ -256,10 +264,11 @@ def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.n
 def _paint_workspace(n_rows: int, k: int) -> np.ndarray:
     """The compiled painter's sparse table, kept per thread (as :func:`_zeroed_table`): every level a notch of
     up to k/2 + 2 bins can need, rows of 3k bins plus the margin."""
+    n_lev = int(math.floor(math.log2(max(k, 2)))) + 2
+    need = n_lev * n_rows * (3 * k + (1 << n_lev))
     buf = getattr(_WORKSPACE, "paint", None)
-    if buf is None or buf.shape[1] < n_rows or buf.shape[2] < 3 * k + k:
-        n_lev = int(math.floor(math.log2(k))) + 2
-        buf = _WORKSPACE.paint = np.empty((n_lev, max(n_rows, 4), 3 * k + k))
+    if buf is None or len(buf) < need:
+        buf = _WORKSPACE.paint = np.empty(need)
     return buf
 
 
@@ -348,6 +357,10 @@ def robot_width(centres_m: np.ndarray, radii_m: np.ndarray, psi_rad: np.ndarray,
     """L_r^{hi}(ψ): the model's extent across the goal direction when its front is turned to ψ (docs/method.md §6.3),
     max_c(n·R(ψ)o_c + r_c) − min_c(n·R(ψ)o_c − r_c), n the unit normal of φ_g. ``cos_sin_psi``: cos ψ and
     sin ψ, when the caller has them (a fixed grid)."""
+    if kernels.enabled() and cos_sin_psi is not None and _is_vector(cos_sin_psi[0]) and _is_vector(cos_sin_psi[1]):
+        return kernels.get().robot_width(np.ascontiguousarray(centres_m, dtype=float),
+                                         np.ascontiguousarray(radii_m, dtype=float), cos_sin_psi[0],
+                                         cos_sin_psi[1], -math.sin(phi_goal_rad), math.cos(phi_goal_rad))
     psi = np.atleast_1d(psi_rad)
     cos_psi, sin_psi = cos_sin_psi if cos_sin_psi is not None else (np.cos(psi), np.sin(psi))
     nx, ny = -math.sin(phi_goal_rad), math.cos(phi_goal_rad)
@@ -365,6 +378,8 @@ def needs_rotation(movable_width_m: float, robot_width_goal_m: float, d_s: float
 
 def mu_obstacle_rot(movable_width_m: float, robot_width_m: np.ndarray, d_s: float, d_r: float) -> np.ndarray:
     """Eq. (6): rμ_o^{hi}(ψ) = μ_e − μ_r = clip((L_a − L_r(ψ) − 2 d_s)/d_r, 0, 1) (a step when d_r = 0)."""
+    if kernels.enabled() and _is_vector(robot_width_m):
+        return kernels.get().mu_obstacle_rot(float(movable_width_m), robot_width_m, float(d_s), float(d_r))
     room = movable_width_m - robot_width_m - 2.0 * d_s
     if d_r <= 0:
         return (room >= 0).astype(float)
@@ -376,6 +391,8 @@ def orientation_score(mu_mix: np.ndarray, zeta_rad: float) -> np.ndarray:
     k = len(mu_mix)
     step = TWO_PI / k
     n = int(round(zeta_rad / step))
+    if kernels.enabled() and _is_vector(mu_mix) and n <= k:
+        return kernels.get().orientation_score(mu_mix, n, step)
     if n == 0:
         return mu_mix * step
     ext = np.concatenate([mu_mix[-n:], mu_mix, mu_mix[:n]])
