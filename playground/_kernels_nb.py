@@ -154,6 +154,10 @@ def notch_pairs(points, cxy, cr, blocks, d_s, influence):
     ratio = np.empty(cap)
     depth = np.empty(cap)
     row = np.empty(cap, dtype=np.int64)
+    most = 0
+    for h in range(n_h):
+        most = max(most, blocks[h, 1] - blocks[h, 0])
+    rhos = np.empty(most)
     scale = influence - d_s
     m = 0
     for h in range(n_h):
@@ -166,7 +170,9 @@ def notch_pairs(points, cxy, cr, blocks, d_s, influence):
             for c in range(s, e):
                 dx = px - cxy[c, 0]
                 dy = py - cxy[c, 1]
-                gap = math.sqrt(dx * dx + dy * dy) - cr[c]
+                rho = math.sqrt(dx * dx + dy * dy)
+                rhos[c - s] = rho
+                gap = rho - cr[c]
                 if gap < clear:
                     clear = gap
             a = (influence - clear) / scale
@@ -175,12 +181,9 @@ def notch_pairs(points, cxy, cr, blocks, d_s, influence):
             if not a > 0.0:  # depth 0 (or nan): paints nothing
                 continue
             for c in range(s, e):
-                dx = px - cxy[c, 0]
-                dy = py - cxy[c, 1]
-                rho = math.sqrt(dx * dx + dy * dy)
-                q = (cr[c] + d_s) / rho
-                dxs[m] = dx
-                dys[m] = dy
+                q = (cr[c] + d_s) / rhos[c - s]
+                dxs[m] = px - cxy[c, 0]
+                dys[m] = py - cxy[c, 1]
                 ratio[m] = q if q < 1.0 else 1.0
                 depth[m] = a
                 row[m] = h
@@ -203,49 +206,36 @@ def _floor_log2(n):
 def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
     """1 − (per row, the max depth of the notches [β − w, β + w] covering each direction bin), 0 outside the
     field of view: the same bins as fpm.mu_obstacle_heights and the same sparse table as fpm.paint_max (each
-    level holds the rows side by side, 3k bins each and a zero margin). ``table``: a flat workspace large
-    enough for every level a notch of up to k/2 + 2 bins can need (contents overwritten)."""
+    level holds the rows side by side, bins −k … 2k − 1 and a zero margin of k). ``table``: a flat workspace of
+    at least (floor(log2 k) + 2) · n_rows · 4k (its contents are overwritten; a level is zeroed when first used)."""
     inv_step = k / TWO_PI
-    n = len(beta)
-    lo = np.empty(n, dtype=np.int64)
-    length = np.zeros(n, dtype=np.int64)
-    level = np.empty(n, dtype=np.int64)
-    top = 0
-    for i in range(n):
+    width = 4 * k
+    size = n_rows * width
+    n_lev = 1
+    table[:size] = 0.0
+    for i in range(len(beta)):
         centre = (beta[i] + math.pi) * inv_step
         half = w[i] * inv_step
-        fl = math.ceil(centre - half - 1e-9)
-        fh = math.floor(centre + half + 1e-9)
-        if fh < fl:  # a notch narrower than a bin that falls between two bins: it paints nothing
+        lo = math.ceil(centre - half - 1e-9)
+        hi = math.floor(centre + half + 1e-9)
+        if hi < lo:  # a notch narrower than a bin that falls between two bins: it paints nothing
             continue
-        lo[i] = fl
-        ln = fh - fl + 1
-        length[i] = ln
+        ln = hi - lo + 1
         lev = _LOG2[ln] if ln < len(_LOG2) else _floor_log2(ln)
-        level[i] = lev
-        if lev > top:
-            top = lev
-    n_lev = top + 1
-    width = 3 * k + (1 << max(n_lev - 2, 0))
-    size = n_rows * width
-    t = table[: n_lev * size]
-    t[:] = 0.0
-    for i in range(n):
-        ln = length[i]
-        if ln == 0:
-            continue
-        lev = level[i]
+        while n_lev <= lev:  # first use of a level: zero it
+            table[n_lev * size: (n_lev + 1) * size] = 0.0
+            n_lev += 1
         a = depth[i]
-        j = lev * size + row[i] * width + lo[i] + k
-        if a > t[j]:
-            t[j] = a
+        j = lev * size + row[i] * width + lo + k
+        if a > table[j]:
+            table[j] = a
         j += ln - (1 << lev)
-        if a > t[j]:
-            t[j] = a
+        if a > table[j]:
+            table[j] = a
     for lev in range(n_lev - 1, 0, -1):
         half = 1 << (lev - 1)
-        below = t[(lev - 1) * size: lev * size]
-        this = t[lev * size: (lev + 1) * size]
+        below = table[(lev - 1) * size: lev * size]
+        this = table[lev * size: (lev + 1) * size]
         for j in range(size):
             v = this[j]
             b = below[j]
@@ -258,7 +248,7 @@ def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
     for r in range(n_rows):
         o = r * width
         for j in range(k):
-            v = max(max(t[o + j], t[o + k + j]), t[o + 2 * k + j])
+            v = max(max(table[o + j], table[o + k + j]), table[o + 2 * k + j])
             mu[r, j] = 0.0 if outside_fov[r, j] else 1.0 - v
     return mu
 
@@ -513,11 +503,52 @@ def _inside(px, py, xy, ring_start, r0, r1):
 
 
 @njit(**_JIT)
+def _vertices_to_edges(axy, a0, a1, bxy, b0, b1, limit, found):
+    """GEOS point-to-segment distances of vertices a0 … a1 − 1 of ``axy`` to the edges (v, v + 1),
+    b0 <= v < b1 − 1, of ``bxy``: (limit, found) lowered by each. An edge whose bounds are farther from the vertex
+    than ``limit`` is left out (its distance is more than the least one)."""
+    for q in range(a0, a1):
+        px, py = axy[q, 0], axy[q, 1]
+        for e in range(b0, b1 - 1):
+            ax, ay, bx, by = bxy[e, 0], bxy[e, 1], bxy[e + 1, 0], bxy[e + 1, 1]
+            gx = max(min(ax, bx) - px, px - max(ax, bx), 0.0)
+            gy = max(min(ay, by) - py, py - max(ay, by), 0.0)
+            if gx > limit or gy > limit:
+                continue
+            d = _point_segment(px, py, ax, ay, bx, by)
+            if d < found:
+                found = d
+            if d < limit:
+                limit = d
+    return limit, found
+
+
+@njit(**_JIT)
+def _edges_cross(axy, a0, a1, bxy, b0, b1):
+    """Whether an edge of ring rows a0 … a1 − 1 of ``axy`` crosses or touches one of rows b0 … b1 − 1 of ``bxy``."""
+    for q in range(a0, a1 - 1):
+        ax, ay, bx, by = axy[q, 0], axy[q, 1], axy[q + 1, 0], axy[q + 1, 1]
+        for e in range(b0, b1 - 1):
+            cx, cy, dx, dy = bxy[e, 0], bxy[e, 1], bxy[e + 1, 0], bxy[e + 1, 1]
+            if max(ax, bx) < min(cx, dx) or max(cx, dx) < min(ax, bx) or max(ay, by) < min(cy, dy) \
+                    or max(cy, dy) < min(ay, by):
+                continue
+            if _segment_segment(ax, ay, bx, by, cx, cy, dx, dy) == 0.0:
+                return True
+    return False
+
+
+@njit(**_JIT)
 def clearance(x, y, yaw, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, obs_area_rings, obs_box):
     """The smallest distance between the robot's posed parts ``parts`` (indices; each part one closed ring of
     ``part_xy``, robot frame, rows part_ring[i] … part_ring[i + 1] − 1) and the obstacle pieces (piece g: rings
     obs_geom[g] … obs_geom[g + 1] − 1 of ``obs_xy``, of which those flagged in ``obs_area_rings`` bound its area;
-    ``obs_box`` its bounds). Returns (distance, part, piece); (inf, -1, -1) without pieces."""
+    ``obs_box`` its bounds). Returns (distance, part, piece); (inf, -1, -1) without pieces.
+
+    The distance of two shapes whose boundaries do not meet is the least distance of a vertex of one to an edge
+    of the other (GEOS takes the same minimum, edge pair by edge pair); they meet when two edges cross, or when
+    one holds a vertex of the other (then the distance is 0). Pieces and edges whose bounds are farther than the
+    best distance so far are left out."""
     c, s = math.cos(yaw), math.sin(yaw)
     n_parts = len(parts)
     n_g = len(obs_geom) - 1
@@ -560,41 +591,50 @@ def clearance(x, y, yaw, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, 
             if d < bound:
                 bound = d
     for i in range(n_parts):
+        a0, a1 = start[i], start[i + 1]
         for g in range(n_g):
-            # the distance between the bounds: no less than the distance between the shapes
+            r0, r1 = obs_geom[g], obs_geom[g + 1]
+            # the distance between the bounds: no more than the distance between the shapes
             gx = max(obs_box[g, 0] - pbox[i, 2], pbox[i, 0] - obs_box[g, 2], 0.0)
             gy = max(obs_box[g, 1] - pbox[i, 3], pbox[i, 1] - obs_box[g, 3], 0.0)
-            lb = math.sqrt(gx * gx + gy * gy)
-            if lb > bound or lb >= best or obs_geom[g] == obs_geom[g + 1]:
+            if r0 == r1 or gx > bound or gy > bound or gx >= best or gy >= best:
                 continue
-            d = np.inf
-            for r in range(obs_geom[g], obs_geom[g + 1]):
-                for e in range(obs_ring[r], obs_ring[r + 1] - 1):
-                    cx, cy, dx, dy = obs_xy[e, 0], obs_xy[e, 1], obs_xy[e + 1, 0], obs_xy[e + 1, 1]
-                    for q in range(start[i], start[i + 1] - 1):
-                        dd = _segment_segment(pxy[q, 0], pxy[q, 1], pxy[q + 1, 0], pxy[q + 1, 1], cx, cy, dx, dy)
-                        if dd < d:
-                            d = dd
-                    if d == 0.0:
+            overlap = gx == 0.0 and gy == 0.0
+            d = 0.0
+            if overlap:  # only then can edges cross or one hold the other
+                for r in range(r0, r1):
+                    if _edges_cross(pxy, a0, a1, obs_xy, obs_ring[r], obs_ring[r + 1]):
+                        d = -1.0
                         break
+                if d == 0.0 and _inside_area(pxy[a0, 0], pxy[a0, 1], obs_xy, obs_ring, obs_area_rings, r0, r1):
+                    d = -1.0
                 if d == 0.0:
-                    break
-            if d > 0.0:
-                # no boundaries meet: one may still hold the other
-                if _inside_area(pxy[start[i], 0], pxy[start[i], 1], obs_xy, obs_ring, obs_area_rings,
-                                obs_geom[g], obs_geom[g + 1]):
-                    d = 0.0
-                else:
-                    for r in range(obs_geom[g], obs_geom[g + 1]):
+                    for r in range(r0, r1):
                         q = obs_ring[r]
                         if _inside(obs_xy[q, 0], obs_xy[q, 1], pxy, start, i, i + 1):
-                            d = 0.0
+                            d = -1.0
                             break
+            if d < 0.0:
+                d = 0.0
+            else:
+                d = _edge_min(pxy, a0, a1, obs_xy, obs_ring, r0, r1, min(best, bound))
             if d < best:
                 best, best_p, best_g = d, i, g
             if d < bound:
                 bound = d
     return best, best_p, best_g
+
+
+@njit(**_JIT)
+def _edge_min(pxy, a0, a1, obs_xy, obs_ring, r0, r1, limit):
+    """The least vertex-to-edge distance either way between the part (rows a0 … a1 − 1) and the piece's rings
+    r0 … r1 − 1, of those whose edge's bounds are within ``limit`` (the least one when it is; else some distance
+    above ``limit``, or inf)."""
+    found = np.inf
+    for r in range(r0, r1):
+        limit, found = _vertices_to_edges(pxy, a0, a1 - 1, obs_xy, obs_ring[r], obs_ring[r + 1], limit, found)
+        limit, found = _vertices_to_edges(obs_xy, obs_ring[r], obs_ring[r + 1], pxy, a0, a1, limit, found)
+    return found
 
 
 @njit(**_JIT)

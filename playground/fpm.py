@@ -264,8 +264,7 @@ def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.n
 def _paint_workspace(n_rows: int, k: int) -> np.ndarray:
     """The compiled painter's sparse table, kept per thread (as :func:`_zeroed_table`): every level a notch of
     up to k/2 + 2 bins can need, rows of 3k bins plus the margin."""
-    n_lev = int(math.floor(math.log2(max(k, 2)))) + 2
-    need = n_lev * n_rows * (3 * k + (1 << n_lev))
+    need = (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * 4 * k
     buf = getattr(_WORKSPACE, "paint", None)
     if buf is None or len(buf) < need:
         buf = _WORKSPACE.paint = np.empty(need)
@@ -331,7 +330,10 @@ def movable_widths(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float
     c, s = math.cos(phi_goal_rad), math.sin(phi_goal_rad)
     if kernels.enabled():
         pts = np.ascontiguousarray(points_m, dtype=float)
-        rng = np.array(np.broadcast_to(range_m, (pts.shape[0],)), dtype=float)  # a writable copy: numba types read-only apart
+        if _is_vector(range_m) and len(range_m) == pts.shape[0]:
+            rng = range_m
+        else:  # a writable float copy (numba types read-only arrays apart)
+            rng = np.array(np.broadcast_to(range_m, (pts.shape[0],)), dtype=float)
         return kernels.get().movable_widths(pts, c, s, float(lookahead_m), rng)
     x, y = points_m[..., 0], points_m[..., 1]
     along = x * c + y * s
@@ -422,6 +424,9 @@ def turn_clearance(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndar
     return np.minimum.reduce(dist.reshape(len(angles_rad), -1), axis=1)
 
 
+_TURN_ANGLES: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}  # (sweep, step) -> cos, sin
+
+
 def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndarray, sweep_rad: float,
                       clearance_m: float, step_rad: float = math.radians(1.0)) -> float:
     """Safe turning (docs/method.md §7.4): the share of ``sweep_rad`` the model can turn before its clearance to the
@@ -429,12 +434,17 @@ def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.n
     if sweep_rad == 0 or len(points_m) == 0 or len(radii_m) == 0:
         return 1.0
     if kernels.enabled():
-        n = max(1, int(math.ceil(abs(sweep_rad) / step_rad)))
-        angles = sweep_rad * np.arange(n + 1) / n
+        key = (float(sweep_rad), float(step_rad))
+        cs = _TURN_ANGLES.get(key)
+        if cs is None:  # the sweep is ω·horizon, ω one of the grid's few values: the angles repeat
+            n = max(1, int(math.ceil(abs(sweep_rad) / step_rad)))
+            angles = sweep_rad * np.arange(n + 1) / n
+            if len(_TURN_ANGLES) > 4096:
+                _TURN_ANGLES.clear()
+            cs = _TURN_ANGLES[key] = (np.cos(angles), np.sin(angles))
         return kernels.get().turn_limit(np.ascontiguousarray(centres_m, dtype=float),
                                         np.ascontiguousarray(radii_m, dtype=float),
-                                        np.ascontiguousarray(points_m, dtype=float), np.cos(angles), np.sin(angles),
-                                        float(clearance_m))
+                                        np.ascontiguousarray(points_m, dtype=float), cs[0], cs[1], float(clearance_m))
     reach = float(np.max(np.hypot(centres_m[:, 0], centres_m[:, 1]) + radii_m)) + clearance_m
     # a point farther than ``reach`` from the centre keeps at least clearance_m from the model at every angle
     # (turning moves no circle farther from the centre), so it can limit nothing: leave it out (whether a

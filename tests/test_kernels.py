@@ -1,0 +1,346 @@
+"""The compiled kernels (playground/_kernels_nb.py) against the numpy reference they replace (docs/method.md §13):
+hypothesis on random inputs, bit for bit where the reference is numpy, and whole scenes on both paths.
+
+Each test runs the reference under ``kernels.using("numpy")`` and the kernel under ``kernels.using("compiled")``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from playground import fpm, kernels
+from playground.controller import PointMemory
+from playground.scene import load_scene, loads_scene
+from playground.sensors import Lrf, LrfArray, Scan
+from playground.sim import Simulator
+from playground.specs import SensorSpec
+from playground.world import World
+
+from conftest import SCENES
+
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _compiled():
+    kernels.get()  # compile (or load) once, outside any hypothesis deadline
+
+
+def both(f, *args, **kw):
+    with kernels.using("numpy"):
+        ref = f(*args, **kw)
+    with kernels.using("compiled"):
+        new = f(*args, **kw)
+    return ref, new
+
+
+def assert_same(ref, new):
+    if isinstance(ref, tuple):
+        assert len(ref) == len(new)
+        for r, n in zip(ref, new):
+            assert_same(r, n)
+    else:
+        np.testing.assert_array_equal(np.asarray(new), np.asarray(ref))
+
+
+seeds = st.integers(0, 2**32 - 1)
+
+
+def random_circles(rng, n_heights):
+    centres, radii = [], []
+    for _ in range(n_heights):
+        n = int(rng.choice([0, 1, 1, 3, 6]))
+        centres.append(rng.uniform(-0.5, 0.5, (n, 2)))
+        radii.append(rng.uniform(0.02, 0.35, n))
+    return fpm.CircleRows(centres, radii)
+
+
+def random_points(rng, n_heights):
+    pts = []
+    for _ in range(n_heights):
+        n = int(rng.integers(0, 120))
+        p = rng.uniform(-4, 4, (n, 2))
+        if n and rng.random() < 0.3:  # some right on a circle centre, some at the same place
+            p[0] = 0.0
+            p[-1] = p[0]
+        pts.append(p)
+    return pts
+
+
+# ---------------------------------------------------------------------------------------------
+# the obstacle PMF
+
+
+@SETTINGS
+@given(seeds, st.integers(1, 4), st.sampled_from([90, 360, 720]), st.sampled_from([math.radians(240), 2 * math.pi]))
+def test_obstacle_pmf_is_the_reference_bit_for_bit(seed, n_heights, k, fov):
+    rng = np.random.default_rng(seed)
+    circles = random_circles(rng, n_heights)
+    phi = fpm.direction_grid(2 * math.pi / k)
+    outside = np.array([fpm.fov_mask(phi, fov)] * n_heights)
+    d_s, influence = float(rng.uniform(0.05, 0.4)), float(rng.uniform(0.5, 3.0))
+    stacked = fpm.stack_points(random_points(rng, n_heights))
+    within = influence + 0.9
+    near_ref, near_new = both(fpm.near_points, stacked, within)
+    assert_same(near_ref, near_new)
+    ref, new = both(fpm.mu_obstacle_heights, near_ref, circles, phi, outside, d_s, influence)
+    assert_same(ref, new)
+    ref, new = both(fpm.mu_obstacle_heights, stacked, circles, phi, outside, d_s, influence)  # far points kept
+    assert_same(ref, new)
+
+
+def test_a_notch_narrower_than_a_bin_and_a_point_on_a_centre():
+    phi = fpm.direction_grid(math.radians(1.0))
+    for pts, c, r in [([[3.9, 0.0013]], [[0.0, 0.0]], [0.001]), ([[0.0, 0.0]], [[0.0, 0.0]], [0.3]),
+                      ([[0.2, 0.1]], [[0.2, 0.1]], [0.1])]:
+        ref, new = both(fpm.mu_obstacle, np.array(pts), np.array(c), np.array(r), phi, math.radians(240), 0.01, 4.0)
+        assert_same(ref, new)
+
+
+# ---------------------------------------------------------------------------------------------
+# rotation: L_a, L_r, eq. (6), h(ψ), the turning limit; the goal PMF
+
+
+@SETTINGS
+@given(seeds, st.integers(1, 3))
+def test_movable_widths_are_the_reference(seed, n):
+    rng = np.random.default_rng(seed)
+    stacked = fpm.stack_points(random_points(rng, n))
+    phi_g = float(rng.uniform(-math.pi, math.pi))
+    for alpha in (4.0, rng.uniform(1, 5, n)):
+        assert_same(*both(fpm.movable_widths, stacked, phi_g, float(rng.uniform(0.5, 3)), alpha))
+
+
+@SETTINGS
+@given(seeds)
+def test_turn_limit_is_the_reference(seed):
+    rng = np.random.default_rng(seed)
+    c = rng.uniform(-0.5, 0.5, (int(rng.integers(1, 7)), 2))
+    r = rng.uniform(0.02, 0.35, len(c))
+    pts = rng.uniform(-1.5, 1.5, (int(rng.integers(0, 200)), 2))
+    for sweep in (0.0, float(rng.uniform(-1, 1)), float(rng.uniform(-0.05, 0.05))):
+        for keep in (0.0, 0.2):
+            assert_same(*both(fpm.turn_limit_factor, c, r, pts, sweep, keep))
+
+
+@SETTINGS
+@given(seeds, st.sampled_from([90, 360]))
+def test_small_pmfs_are_the_reference(seed, k):
+    rng = np.random.default_rng(seed)
+    phi = fpm.direction_grid(2 * math.pi / k)
+    cs = (np.cos(phi), np.sin(phi))
+    g = float(rng.uniform(-math.pi, math.pi))
+    assert_same(*both(fpm.mu_goal, phi, g, float(rng.uniform(0, 5)), 0.5, 0.3))
+    mu = rng.uniform(0, 1, k)
+    for zeta in (0.0, math.radians(10), math.radians(50)):
+        assert_same(*both(fpm.orientation_score, mu, zeta))
+    c = rng.uniform(-0.5, 0.5, (int(rng.integers(1, 7)), 2))
+    r = rng.uniform(0.02, 0.35, len(c))
+    widths_ref, widths_new = both(fpm.robot_width, c, r, phi, g, cs)
+    assert_same(widths_ref, widths_new)
+    for d_r in (0.0, 0.2):
+        assert_same(*both(fpm.mu_obstacle_rot, float(rng.uniform(0, 3)), widths_ref, 0.2, d_r))
+
+
+@SETTINGS
+@given(seeds)
+def test_the_memory_is_the_reference(seed):
+    rng = np.random.default_rng(seed)
+
+    def scan(n):
+        pts = rng.uniform(-3, 3, (n, 2))
+        return Scan("s", 0.5, 4.0, math.radians(240), np.zeros(1), np.zeros(1), np.zeros(1, bool), pts)
+
+    steps = [([scan(int(rng.integers(0, 80))), scan(int(rng.integers(0, 80)))],
+              (float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(-3, 3))), 0.05 * i)
+             for i in range(6)]
+    out = {}
+    for m in kernels.MODES:
+        with kernels.using(m):
+            mem = PointMemory(0.12, 2.5)
+            out[m] = [mem.update(s, pose, t) for s, pose, t in steps]
+    assert_same(tuple(out["numpy"]), tuple(out["compiled"]))
+
+
+# ---------------------------------------------------------------------------------------------
+# the LRFs and the ground truth on random worlds
+
+
+def random_world(rng, n=12) -> World:
+    lines = []
+    for i in range(n):
+        kind = rng.integers(0, 3)
+        x, y = rng.uniform(-4, 4, 2)
+        z = float(rng.choice([0.0, 0.0, 0.5]))
+        if kind == 0:
+            sx, sy = rng.uniform(0.05, 2.0, 2)
+            lines.append(f"  - {{name: o{i}, box: [{sx}, {sy}, {rng.uniform(0.2, 1.5)}], x: {x}, y: {y}, z_min: {z}, "
+                         f"yaw_deg: {rng.uniform(-180, 180)}}}")
+        elif kind == 1:
+            lines.append(f"  - {{name: o{i}, cylinder: [{rng.uniform(0.05, 0.6)}, 1.0], x: {x}, y: {y}, z_min: {z}}}")
+        else:
+            lines.append(f"  - {{name: o{i}, polygon: [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]], holes: "
+                         f"[[[0.2, 0.2], [0.6, 0.2], [0.6, 0.6], [0.2, 0.6]]], height: 1.0, x: {x}, y: {y}, "
+                         f"yaw_deg: {rng.uniform(-180, 180)}}}")
+    text = f"""
+name: random world
+robot:
+  start: {{x: 100.0, y: 100.0, yaw_deg: 0.0}}
+  goal: {{x: 110.0, y: 100.0}}
+  body: {{radius: 0.3, height: 1.2}}
+  arms: {{angle_deg: 20.0, length: 0.35, shoulder_y: 0.22, height: 0.6, thickness: 0.06}}
+  baggage: {{length: 1.15, depth: 0.2, z_min: 0.5, z_max: 0.75}}
+sensors:
+  - {{name: base, height: 0.23, range: 4.0, fov_deg: 240, resolution_deg: 0.5, noise_std: 0.01}}
+  - {{name: arms, height: 0.60, range: 3.0, fov_deg: 360, resolution_deg: 1.0}}
+obstacles:
+{chr(10).join(lines)}
+"""
+    return loads_scene(text)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seeds)
+def test_lrf_scans_are_the_reference(seed):
+    rng = np.random.default_rng(seed)
+    sc = random_world(rng)
+    world = World.from_scene(sc)
+    lrfs = [Lrf(s) for s in sc.sensors]
+    arr = LrfArray(lrfs, [world.section(s.height_m) for s in sc.sensors])
+    for _ in range(10):
+        pose = (float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5)), float(rng.uniform(-4, 4)))
+        s_ref, s_new = both(lambda: arr.scan(pose, np.random.default_rng(seed)))
+        for a, b in zip(s_ref, s_new):
+            assert_same((a.ranges_m, a.hit, a.points_m), (b.ranges_m, b.hit, b.points_m))
+
+
+def test_lrf_scans_with_the_grid_index_are_the_reference():
+    rng = np.random.default_rng(5)
+    segs = rng.uniform(-30, 30, (3000, 2))
+    segs = np.hstack([segs, segs + rng.uniform(-0.5, 0.5, (3000, 2))])
+    from playground.world import Section
+
+    sec = Section(0.3, segs, np.zeros(len(segs), dtype=int), np.zeros(len(segs)))
+    arr = LrfArray([Lrf(SensorSpec("s", 0.3, 4.0, math.radians(240), math.radians(0.5), 0.0))], [sec])
+    assert arr.cell_index is not None
+    for _ in range(20):
+        pose = (float(rng.uniform(-30, 30)), float(rng.uniform(-30, 30)), float(rng.uniform(-4, 4)))
+        a, b = both(lambda: arr.scan(pose, None)[0])
+        assert_same((a.ranges_m, a.hit, a.points_m), (b.ranges_m, b.hit, b.points_m))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seeds)
+def test_ground_truth_is_shapely_distance(seed):
+    """The compiled polygon distance against shapely (GEOS) at random poses, touching and overlapping ones
+    included: the same distance to 1e-12, the same part and obstacle where the nearest pair is unique."""
+    rng = np.random.default_rng(seed)
+    sc = random_world(rng)
+    world = World.from_scene(sc)
+    from playground.robot import RobotModel
+
+    robot = RobotModel.from_spec(sc.robot)
+    for _ in range(20):
+        pose = (float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5)), float(rng.uniform(-4, 4)))
+        (d0, p0, o0), (d1, p1, o1) = both(world.clearance, robot, pose)
+        assert d1 == pytest.approx(d0, abs=1e-12)
+        if d0 > 0:
+            # unique nearest pair: the names agree
+            fresh = robot.posed_parts(pose)
+            dists = sorted(float(shapely.distance(fresh[i], g)) for (z0, z1), idx in robot.parts_by_slab
+                           for i in idx for g in world.slab(z0, z1).geoms)
+            if len(dists) > 1 and dists[1] - dists[0] > 1e-9:
+                assert (p1, o1) == (p0, o0)
+
+
+def test_ground_truth_inside_an_obstacle_and_around_one():
+    """Contained either way is distance 0: the robot inside a big box, a thin post inside the robot's body,
+    the robot in a polygon's hole (not 0)."""
+    sc = loads_scene("""
+name: containment
+robot: {start: {x: 50, y: 0}, goal: {x: 55, y: 0}, body: {radius: 0.3, height: 1.2}}
+sensors: [{name: s, height: 0.5, range: 4.0, fov_deg: 240, resolution_deg: 1.0}]
+obstacles:
+  - {name: big, box: [3, 3, 1], x: 10, y: 0}
+  - {name: post, cylinder: [0.02, 1.0], x: -10, y: 0}
+  - {name: ring, polygon: [[-2, -2], [2, -2], [2, 2], [-2, 2]], holes: [[[-1, -1], [1, -1], [1, 1], [-1, 1]]],
+     height: 1.0, x: 0, y: 10}
+""")
+    world = World.from_scene(sc)
+    from playground.robot import RobotModel
+
+    robot = RobotModel.from_spec(sc.robot)
+    for pose in [(10, 0, 0.3), (-10, 0, 0), (-10.1, 0.05, 1.0), (0, 10, 0), (0.69, 10, 0), (0.75, 10, 0)]:
+        ref, new = both(world.clearance, robot, pose)
+        assert new[0] == pytest.approx(ref[0], abs=1e-12) and new[2] == ref[2]
+
+
+# ---------------------------------------------------------------------------------------------
+# whole scenes: the same trajectory on both paths (every scene: benchmarks/compare_kernels.py)
+
+
+@pytest.mark.parametrize("name", ["paper_situation_c.yaml", "paper_situation_a.yaml", "turn_swing.yaml",
+                                  "suite/mesh_table_across.yaml", "suite/clutter_b.yaml", "suite/door_100.yaml"])
+def test_whole_scenes_end_the_same_with_the_same_trajectory(name):
+    eps = {}
+    for m in kernels.MODES:
+        with kernels.using(m):
+            ep = Simulator(load_scene(SCENES / name)).run()
+            eps[m] = (ep.status, ep.collided_with, ep.collided_part, ep.trajectory, ep.metrics()["min_clearance_m"])
+    a, b = eps["numpy"], eps["compiled"]
+    assert a[:3] == b[:3]
+    np.testing.assert_array_equal(b[3], a[3])
+    assert b[4] == a[4]
+
+
+def test_the_environment_variable_selects_the_reference(tmp_path):
+    code = "from playground import kernels; print(kernels.mode())"
+    env = dict(os.environ, FPM_PLAYGROUND_KERNELS="numpy")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "numpy"
+
+
+def test_the_cache_is_in_the_users_cache_folder_unless_numba_cache_dir_is_set(tmp_path):
+    code = "from playground import kernels; print(kernels.cache_dir())"
+    env = dict(os.environ, XDG_CACHE_HOME=str(tmp_path / "cache"))
+    env.pop("NUMBA_CACHE_DIR", None)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == str(tmp_path / "cache" / "fpm-playground" / "numba")
+    env["NUMBA_CACHE_DIR"] = str(tmp_path / "mine")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == str(tmp_path / "mine")
+
+
+def test_a_missing_kernel_compiles_with_one_line_and_a_warm_cache_says_nothing(tmp_path):
+    """A copy of this session's cache with one kernel's entries removed: the first use compiles that one (into
+    NUMBA_CACHE_DIR) and says so in one line on stderr; the next loads everything silently."""
+    import shutil
+
+    import numba.core.config as nb_config
+
+    cache = tmp_path / "numba"
+    shutil.copytree(nb_config.CACHE_DIR, cache)
+    gone = [f for f in cache.rglob("*mu_obstacle_rot*")]
+    assert gone, "the session's cache holds the kernels"
+    for f in gone:
+        f.unlink()
+    code = ("from playground import kernels; kernels.get(); import numba.core.config as c; print(c.CACHE_DIR); "
+            "from playground import fpm; import numpy as np; print(fpm.mu_obstacle_rot(1.0, np.ones(3), 0.1, 0.2))")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
+    env.pop("FPM_PLAYGROUND_KERNELS", None)
+    first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert first.stdout.splitlines()[0] == str(cache)
+    lines = [ln for ln in first.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "compiling" in lines[0], first.stderr
+    assert list(cache.rglob("*mu_obstacle_rot*"))
+    second = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert second.stderr.strip() == ""
