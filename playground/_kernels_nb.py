@@ -206,10 +206,11 @@ def _floor_log2(n):
 def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
     """1 − (per row, the max depth of the notches [β − w, β + w] covering each direction bin), 0 outside the
     field of view: the same bins as fpm.mu_obstacle_heights and the same sparse table as fpm.paint_max (each
-    level holds the rows side by side, bins −k … 2k − 1 and a zero margin of k). ``table``: a flat workspace of
-    at least (floor(log2 k) + 2) · n_rows · 4k (its contents are overwritten; a level is zeroed when first used)."""
+    level holds the rows side by side, bins −k … 2k − 1). No margin is needed: a block of level j always ends
+    inside its row, so what a push-down shifts past a row's end is 0. ``table``: a flat workspace of at least
+    (floor(log2 k) + 2) · n_rows · 3k (its contents are overwritten; a level is zeroed when first used)."""
     inv_step = k / TWO_PI
-    width = 4 * k
+    width = 3 * k
     size = n_rows * width
     n_lev = 1
     table[:size] = 0.0
