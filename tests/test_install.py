@@ -42,16 +42,21 @@ def installed(tmp_path_factory) -> tuple[Path, Path]:
     env_dir = root / "venv"
     venv.EnvBuilder(with_pip=True, clear=True).create(env_dir)
     bin_dir = env_dir / "bin"
+    # without PYTHONPATH: a checkout on it (with its fpm_playground.egg-info) would count as installed already
     inst = subprocess.run([str(bin_dir / "python"), "-m", "pip", "install", "-q", f"{wheel}[web]"],
-                          capture_output=True, text=True, timeout=900)
+                          capture_output=True, text=True, timeout=900, env=_clean_env())
     assert inst.returncode == 0, inst.stderr
     work = root / "empty"
     work.mkdir()
     return bin_dir, work
 
 
-def _clean_env() -> dict:
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+def _clean_env(cache: Path | None = None) -> dict:
+    """The environment without the checkout on the path; ``cache``: the user's cache folder (XDG_CACHE_HOME),
+    where the compiled kernels go (a fresh one: the first run compiles)."""
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "NUMBA_CACHE_DIR")}
+    if cache is not None:
+        env["XDG_CACHE_HOME"] = str(cache)
     return env
 
 
@@ -61,15 +66,21 @@ def test_the_wheel_holds_the_scenes_and_runs_one_by_name(installed):
                            capture_output=True, text=True, cwd=work, env=_clean_env(), timeout=60)
     assert where.returncode == 0, where.stderr
     assert str(bin_dir.parent) in where.stdout, f"imported the checkout, not the wheel: {where.stdout}"
+    cache = work.parent / "user-cache"
     p = subprocess.run([str(bin_dir / "playground"), "run", "paper_situation_c", "--json"], capture_output=True,
-                       text=True, cwd=work, env=_clean_env(), timeout=300)
+                       text=True, cwd=work, env=_clean_env(cache), timeout=300)
     assert p.returncode == 0, p.stderr
     m = json.loads(p.stdout)
     assert m["scene"] == "Paper situation C" and m["status"] == "reached"
+    compiled = os.environ.get("FPM_PLAYGROUND_KERNELS", "compiled") == "compiled"
+    if compiled:  # the first run after the install says, in one line, that it compiles into the user's cache
+        said = [ln for ln in p.stderr.splitlines() if "compiling the numba kernels" in ln]
+        assert len(said) == 1 and str(cache / "fpm-playground" / "numba") in said[0], p.stderr
     # a mesh scene: the meshes ship too
     q = subprocess.run([str(bin_dir / "playground"), "run", "suite/mesh_table_side", "--json", "--set",
-                        "sim.max_time=1"], capture_output=True, text=True, cwd=work, env=_clean_env(), timeout=300)
+                        "sim.max_time=1"], capture_output=True, text=True, cwd=work, env=_clean_env(cache), timeout=300)
     assert q.returncode == 0, q.stderr
+    assert "compiling" not in q.stderr  # the second loads them from the cache
     names = subprocess.run([str(bin_dir / "playground"), "scenes"], capture_output=True, text=True, cwd=work,
                            env=_clean_env(), timeout=60).stdout.split()
     assert "suite/door_100" in names and len(names) >= 40
