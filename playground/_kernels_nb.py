@@ -147,17 +147,19 @@ def notch_pairs(points, cxy, cr, blocks, d_s, influence):
     to numpy (fpm.notch_intervals)."""
     n_h, n_p = points.shape[0], points.shape[1]
     cap = 0
+    most = 0
     for h in range(n_h):
         cap += (blocks[h, 1] - blocks[h, 0]) * n_p
+        most = max(most, blocks[h, 1] - blocks[h, 0])
     dxs = np.empty(cap)
     dys = np.empty(cap)
     ratio = np.empty(cap)
     depth = np.empty(cap)
     row = np.empty(cap, dtype=np.int64)
-    most = 0
-    for h in range(n_h):
-        most = max(most, blocks[h, 1] - blocks[h, 0])
-    rhos = np.empty(most)
+    px = np.empty(n_p)
+    py = np.empty(n_p)
+    clear = np.empty(n_p)
+    rhos = np.empty((most, n_p))
     scale = influence - d_s
     m = 0
     for h in range(n_h):
@@ -165,25 +167,29 @@ def notch_pairs(points, cxy, cr, blocks, d_s, influence):
         if e == s:
             continue
         for p in range(n_p):
-            px, py = points[h, p, 0], points[h, p, 1]
-            clear = np.inf
-            for c in range(s, e):
-                dx = px - cxy[c, 0]
-                dy = py - cxy[c, 1]
+            px[p] = points[h, p, 0]
+            py[p] = points[h, p, 1]
+            clear[p] = np.inf
+        for c in range(s, e):  # circle by circle over all points: vectorised
+            cx, cy, r = cxy[c, 0], cxy[c, 1], cr[c]
+            rc = rhos[c - s]
+            for p in range(n_p):
+                dx = px[p] - cx
+                dy = py[p] - cy
                 rho = math.sqrt(dx * dx + dy * dy)
-                rhos[c - s] = rho
-                gap = rho - cr[c]
-                if gap < clear:
-                    clear = gap
-            a = (influence - clear) / scale
+                rc[p] = rho
+                gap = rho - r
+                clear[p] = gap if gap < clear[p] else clear[p]
+        for p in range(n_p):
+            a = (influence - clear[p]) / scale
             if a > 1.0:
                 a = 1.0
             if not a > 0.0:  # depth 0 (or nan): paints nothing
                 continue
             for c in range(s, e):
-                q = (cr[c] + d_s) / rhos[c - s]
-                dxs[m] = px - cxy[c, 0]
-                dys[m] = py - cxy[c, 1]
+                q = (cr[c] + d_s) / rhos[c - s, p]
+                dxs[m] = px[p] - cxy[c, 0]
+                dys[m] = py[p] - cxy[c, 1]
                 ratio[m] = q if q < 1.0 else 1.0
                 depth[m] = a
                 row[m] = h
@@ -205,29 +211,39 @@ def _floor_log2(n):
 @njit(**_JIT)
 def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
     """1 − (per row, the max depth of the notches [β − w, β + w] covering each direction bin), 0 outside the
-    field of view: the same bins as fpm.mu_obstacle_heights and the same sparse table as fpm.paint_max (each
-    level holds the rows side by side, bins −k … 2k − 1). No margin is needed: a block of level j always ends
-    inside its row, so what a push-down shifts past a row's end is 0. ``table``: a flat workspace of at least
-    (floor(log2 k) + 2) · n_rows · 3k (its contents are overwritten; a level is zeroed when first used)."""
+    field of view: the same bins as fpm.mu_obstacle_heights, and the sparse table of fpm.paint_max with each
+    interval's start taken modulo k (w <= π/2: an interval is at most k/2 + 1 bins, so a row of k + k/2 + 4 bins
+    holds it, and its end past k folds back onto the start at the end). ``table``: a flat workspace of at least
+    (floor(log2 k) + 2) · n_rows · (k + k/2 + 4) (its contents are overwritten; a level is zeroed when first
+    used)."""
     inv_step = k / TWO_PI
-    width = 3 * k
+    n = len(beta)
+    lo_f = np.empty(n)
+    hi_f = np.empty(n)
+    for i in range(n):  # no branches: this loop is vectorised
+        centre = (beta[i] + math.pi) * inv_step
+        half = w[i] * inv_step
+        lo_f[i] = math.ceil(centre - half - 1e-9)
+        hi_f[i] = math.floor(centre + half + 1e-9)
+    width = k + k // 2 + 4
     size = n_rows * width
     n_lev = 1
     table[:size] = 0.0
-    for i in range(len(beta)):
-        centre = (beta[i] + math.pi) * inv_step
-        half = w[i] * inv_step
-        lo = math.ceil(centre - half - 1e-9)
-        hi = math.floor(centre + half + 1e-9)
-        if hi < lo:  # a notch narrower than a bin that falls between two bins: it paints nothing
+    for i in range(n):
+        if hi_f[i] < lo_f[i]:  # a notch narrower than a bin that falls between two bins: it paints nothing
             continue
-        ln = hi - lo + 1
+        lo = int(lo_f[i])
+        ln = int(hi_f[i]) - lo + 1
+        if lo < 0:
+            lo += k
+        elif lo >= k:
+            lo -= k
         lev = _LOG2[ln] if ln < len(_LOG2) else _floor_log2(ln)
         while n_lev <= lev:  # first use of a level: zero it
             table[n_lev * size: (n_lev + 1) * size] = 0.0
             n_lev += 1
         a = depth[i]
-        j = lev * size + row[i] * width + lo + k
+        j = lev * size + row[i] * width + lo
         if a > table[j]:
             table[j] = a
         j += ln - (1 << lev)
@@ -246,10 +262,13 @@ def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
             b = below[j + half]
             below[j + half] = v if v > b else b
     mu = np.empty((n_rows, k))
+    tail = width - k
     for r in range(n_rows):
         o = r * width
         for j in range(k):
-            v = max(max(table[o + j], table[o + k + j]), table[o + 2 * k + j])
+            v = table[o + j]
+            if j < tail:
+                v = max(v, table[o + k + j])
             mu[r, j] = 0.0 if outside_fov[r, j] else 1.0 - v
     return mu
 

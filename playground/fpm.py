@@ -263,8 +263,8 @@ def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.n
 
 def _paint_workspace(n_rows: int, k: int) -> np.ndarray:
     """The compiled painter's sparse table, kept per thread (as :func:`_zeroed_table`): every level a notch of
-    up to k/2 + 2 bins can need, rows of 3k bins."""
-    need = (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * 3 * k
+    up to k/2 + 1 bins can need, rows of k + k/2 + 4 bins."""
+    need = (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * (k + k // 2 + 4)
     buf = getattr(_WORKSPACE, "paint", None)
     if buf is None or len(buf) < need:
         buf = _WORKSPACE.paint = np.empty(need)
