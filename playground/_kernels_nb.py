@@ -357,6 +357,15 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 
 
 @njit(**_JIT)
+def wrap(a):
+    """angles.wrap: (a + π) mod 2π − π, the floored modulo of numpy and Python."""
+    out = np.empty(len(a))
+    for i in range(len(a)):
+        out[i] = (a[i] + math.pi) % TWO_PI - math.pi
+    return out
+
+
+@njit(**_JIT)
 def mu_goal(phi, phi_goal, g_a, g_b):
     q = (g_a - g_b) / math.pi
     out = np.empty(len(phi))
@@ -694,6 +703,7 @@ SIGNATURES = {
     movable_widths: (A3, f8, f8, f8, A1),
     turn_limit: (A2, A1, A2, A1, A1, f8),
     near_points: (A3, f8),
+    wrap: (A1,),
     mu_goal: (A1, f8, f8, f8),
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),

@@ -152,6 +152,19 @@ def test_small_pmfs_are_the_reference(seed, k):
 
 
 @SETTINGS
+@given(st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=0, max_size=50))
+def test_wrap_is_numpys_floored_modulo(xs):
+    from playground.angles import wrap
+
+    a = np.array(xs, dtype=float)
+    with np.errstate(invalid="ignore"):
+        ref = (a + math.pi) % (2 * math.pi) - math.pi
+        with kernels.using("compiled"):
+            np.testing.assert_array_equal(wrap(a), ref)
+            assert all(np.array_equal(wrap(float(x)), r, equal_nan=True) for x, r in zip(a, ref))
+
+
+@SETTINGS
 @given(seeds)
 def test_the_memory_is_the_reference(seed):
     rng = np.random.default_rng(seed)
