@@ -5,7 +5,8 @@
 Scenes: the paper's situation C (2 heights x 481 beams, 360-direction grid), the paper's four situations A-D
 run back to back (what `playground sweep` runs 250 times in the 1,000-episode target), and a generated field of
 100 boxes. Each figure is the median over repeated full episodes in this one process. Targets (README.md "Speed", this
-2-core machine): controller <= 0.3 ms per step, >= 2,500 steps/s on the paper scene, >= 1,000 with 100 boxes.
+2-core machine, compiled kernels): controller <= 0.06 ms per step, >= 10,000 steps/s on the paper scene, >= 5,000
+with 100 boxes. FPM_PLAYGROUND_KERNELS=numpy measures the numpy reference path instead.
 
 ``--against GIT_REF`` also runs the core of that commit (checked out into a temporary git worktree and imported
 under another name) in the same process, interleaved with this one episode by episode, and prints the ratio
@@ -65,11 +66,16 @@ def main() -> int:
     a = ap.parse_args()
     if not a.default_malloc:
         keep_freed_memory()
+    from playground import kernels
+
+    if kernels.enabled():
+        kernels.get()  # compiled or loaded from the cache before anything is timed
+    print(f"kernels: {kernels.mode()}")
     scenes = ROOT / "playground" / "scenes"
     cases = [
-        ("paper_situation_c", [scenes / "paper_situation_c.yaml"], 0.3, 2500),
+        ("paper_situation_c", [scenes / "paper_situation_c.yaml"], 0.06, 10000),
         ("paper A-D in turn", [scenes / f"paper_situation_{s}.yaml" for s in "abcd"], None, None),
-        ("clutter_100_boxes", [clutter_scene(7, n_boxes=100, length_m=20.0, width_m=10.0, max_time_s=60.0)], 0.3, 1000),
+        ("clutter_100_boxes", [clutter_scene(7, n_boxes=100, length_m=20.0, width_m=10.0, max_time_s=60.0)], 0.06, 5000),
     ]
     base = tree = None
     tmp = tempfile.TemporaryDirectory(prefix="bench_core_")

@@ -7,6 +7,7 @@ ruamel's round-trip mode, which keeps the user's comments and key order and give
 
 from __future__ import annotations
 
+import copy
 import io
 import os
 import tempfile
@@ -57,14 +58,27 @@ def yaml_rt() -> YAML:
     return y
 
 
+_PARSED: dict[str, Any] = {}  # YAML text -> its round-trip mapping (a sweep loads one file once per seed)
+_PARSED_MAX = 64
+
+
 def parse_yaml(text: str, file: str | Path | None = None) -> Any:
+    """The round-trip mapping of YAML text. The same text again gets a deep copy of the first parse (line numbers
+    and comments included), several times cheaper than ruamel's parser; the caller may change what it gets."""
+    hit = _PARSED.get(text)
+    if hit is not None:
+        return copy.deepcopy(hit)
     try:
-        return yaml_rt().load(io.StringIO(text))
+        data = yaml_rt().load(io.StringIO(text))
     except MarkedYAMLError as e:
         line = e.problem_mark.line + 1 if e.problem_mark is not None else None
         raise SceneError(file, "", f"not valid YAML: {e.problem or e.context}", line) from None
     except YAMLError as e:
         raise SceneError(file, "", f"not valid YAML: {e}") from None
+    if len(_PARSED) >= _PARSED_MAX:
+        _PARSED.clear()
+    _PARSED[text] = copy.deepcopy(data)
+    return data
 
 
 def read_scene_mapping(path: str | Path) -> Any:
