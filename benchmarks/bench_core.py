@@ -75,7 +75,8 @@ def main() -> int:
     cases = [
         ("paper_situation_c", [scenes / "paper_situation_c.yaml"], 0.06, 10000),
         ("paper A-D in turn", [scenes / f"paper_situation_{s}.yaml" for s in "abcd"], None, None),
-        ("clutter_100_boxes", [clutter_scene(7, n_boxes=100, length_m=20.0, width_m=10.0, max_time_s=60.0)], 0.06, 5000),
+        ("clutter_100_boxes", [clutter_scene(7, n_boxes=100, length_m=20.0, width_m=10.0, max_time_s=60.0)],
+         0.06, 5000),
     ]
     base = tree = None
     tmp = tempfile.TemporaryDirectory(prefix="bench_core_")

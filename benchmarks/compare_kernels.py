@@ -46,7 +46,8 @@ def main() -> int:
         total["numpy"] += t_ref
         total["compiled"] += t_new
         tr, tn = ref.trajectory, new.trajectory
-        same_end = (ref.status, ref.collided_with, ref.collided_part) == (new.status, new.collided_with, new.collided_part)
+        same_end = ((ref.status, ref.collided_with, ref.collided_part)
+                    == (new.status, new.collided_with, new.collided_part))
         if tr.shape != tn.shape:
             print(f"{p.name}: {len(tr)} vs {len(tn)} poses, {ref.status} vs {new.status}")
             bad += 1

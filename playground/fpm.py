@@ -86,7 +86,8 @@ class CircleRows:
         self.all_present = len(self.heights_present) == self.n_heights
         #: (H, 2) the (start, end) rows of every height, end = start where it has none (the compiled kernel)
         ends = np.cumsum(counts, dtype=np.int64)
-        self.block_rows = np.ascontiguousarray(np.column_stack([ends - counts, ends]).astype(np.int64).reshape(-1, 2))
+        self.block_rows = np.ascontiguousarray(
+            np.column_stack([ends - counts, ends]).astype(np.int64).reshape(-1, 2))
         self.xy = np.ascontiguousarray(self.xy, dtype=float)
         self.r = np.ascontiguousarray(self.r, dtype=float)
 

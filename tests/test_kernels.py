@@ -14,6 +14,7 @@ import sys
 import numpy as np
 import pytest
 import shapely
+from conftest import SCENES
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -24,8 +25,6 @@ from playground.sensors import Lrf, LrfArray, Scan
 from playground.sim import Simulator
 from playground.specs import SensorSpec
 from playground.world import World
-
-from conftest import SCENES
 
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -231,7 +230,7 @@ def test_lrf_scans_are_the_reference(seed):
     arr = LrfArray(lrfs, [world.section(s.height_m) for s in sc.sensors])
     for _ in range(10):
         pose = (float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5)), float(rng.uniform(-4, 4)))
-        s_ref, s_new = both(lambda: arr.scan(pose, np.random.default_rng(seed)))
+        s_ref, s_new = both(lambda p=pose: arr.scan(p, np.random.default_rng(seed)))
         for a, b in zip(s_ref, s_new):
             assert_same((a.ranges_m, a.hit, a.points_m), (b.ranges_m, b.hit, b.points_m))
 
@@ -247,7 +246,7 @@ def test_lrf_scans_with_the_grid_index_are_the_reference():
     assert arr.cell_index is not None
     for _ in range(20):
         pose = (float(rng.uniform(-30, 30)), float(rng.uniform(-30, 30)), float(rng.uniform(-4, 4)))
-        a, b = both(lambda: arr.scan(pose, None)[0])
+        a, b = (s[0] for s in both(arr.scan, pose, None))
         assert_same((a.ranges_m, a.hit, a.points_m), (b.ranges_m, b.hit, b.points_m))
 
 
