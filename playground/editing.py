@@ -41,6 +41,41 @@ def _flow_seq(values) -> CommentedSeq:
     return s
 
 
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _seq(values, flow: bool | None = None) -> CommentedSeq:
+    """A (nested) list of numbers as YAML: a list of numbers in flow style (``[x, y]``), a list of lists in
+    ``flow`` style (default: flow when short, like a box; block, one point a line, like an imported map)."""
+    values = list(values)
+    if all(_is_number(v) for v in values):
+        return _flow_seq(values)
+    s = CommentedSeq(_seq(v) for v in values)
+    if flow if flow is not None else len(values) <= 8:
+        s.fa.set_flow_style()
+    else:
+        s.fa.set_block_style()
+    return s
+
+
+_PLACEMENT = ("x", "y", "yaw_deg", "z_min", "height")
+
+
+def _put(item: CommentedMap, key: str, value: Any) -> None:
+    """Set one key of an obstacle: in place if it is there; a new placement key (x, y, yaw_deg, z_min, height)
+    goes before a polygon's point list rather than after its hundreds of points."""
+    if key in item or key not in _PLACEMENT:
+        item[key] = value
+        return
+    keys = list(item.keys())
+    for big in ("polygon", "holes"):
+        if big in keys:
+            item.insert(keys.index(big), key, value)
+            return
+    item[key] = value
+
+
 def _flow_map(items: dict) -> CommentedMap:
     m = CommentedMap(items)
     m.fa.set_flow_style()
@@ -135,6 +170,9 @@ class SceneDocument:
     def obstacle_names(self) -> list[str]:
         return [o.name for o in self.scene.obstacles]
 
+    def mover_names(self) -> list[str]:
+        return [m.name for m in self.scene.movers]
+
     def to_yaml(self) -> str:
         """The scene as YAML text (what ``save`` writes, what a download gets)."""
         return self.text
@@ -204,8 +242,25 @@ class SceneDocument:
         known = ", ".join(self.obstacle_names()) or "none"
         raise self._fail(f"obstacles.{name}", f"no obstacle of that name (known: {known})")
 
+    def _movers(self, m: Any) -> CommentedSeq:
+        mv = m.get("movers")
+        if mv is None:
+            mv = m["movers"] = CommentedSeq()
+            mv.fa.set_block_style()
+        if not isinstance(mv, list):
+            raise self._fail("movers", "expected a list of movers")
+        return mv
+
+    def _find_mover(self, m: Any, name: str) -> tuple[int, Any]:
+        for i, item in enumerate(m.get("movers") or []):
+            if isinstance(item, dict) and item.get("name") == name:
+                return i, item
+        known = ", ".join(self.mover_names()) or "none"
+        raise self._fail(f"movers.{name}", f"no mover of that name (known: {known})")
+
     def _unique_name(self, m: Any, base: str) -> str:
         taken = {str(o.get("name")) for o in self._obstacles(m) if isinstance(o, dict)}
+        taken |= {str(o.get("name")) for o in (m.get("movers") or []) if isinstance(o, dict)}
         if base not in taken:
             return base
         stem = base.rstrip("0123456789").rstrip("_") or base
@@ -225,7 +280,8 @@ class SceneDocument:
                     obs.fa.set_block_style()
                 flow = all(getattr(o, "fa", None) is None or o.fa.flow_style() for o in obs)
                 it = copy.deepcopy(item)
-                it["x"], it["y"] = _num(x), _num(y)
+                _put(it, "x", _num(x))
+                _put(it, "y", _num(y))
                 if flow:
                     it.fa.set_flow_style()
                 else:
@@ -254,32 +310,34 @@ class SceneDocument:
     def move_obstacle(self, name: str, x: float, y: float, yaw_deg: float | None = None) -> None:
         def change(m):
             _, item = self._find(m, name)
-            item["x"], item["y"] = _num(x), _num(y)
+            _put(item, "x", _num(x))
+            _put(item, "y", _num(y))  # a polygon's points stay: x, y offset them
             if yaw_deg is not None:
-                item["yaw_deg"] = _num(yaw_deg)
+                _put(item, "yaw_deg", _num(yaw_deg))
         self._edit(f"move {name}", change, f"obstacles.{name}")
 
     def set_obstacle(self, name: str, /, **fields: Any) -> None:
-        """Change fields of one obstacle: ``box=[sx, sy, sz]``, ``x``, ``y``, ``yaw_deg``, ``z_min``, ``scale``,
-        ``mesh``, ``name`` (a rename). ``None`` removes the field (it takes its default)."""
+        """Change fields of one obstacle: ``box=[sx, sy, sz]``, ``cylinder=[radius, height]``, ``polygon=[[x, y],
+        ...]``, ``holes``, ``height`` (a polygon's), ``x``, ``y``, ``yaw_deg``, ``z_min``, ``scale``, ``mesh``,
+        ``name`` (a rename). ``None`` removes the field (it takes its default)."""
         def change(m):
             _, item = self._find(m, name)
             for key, value in fields.items():
                 if value is None:
                     item.pop(key, None)
-                elif key == "box":
+                elif isinstance(value, (list, tuple)):
                     vals = list(value)
-                    old = item.get("box")
-                    if isinstance(old, CommentedSeq) and len(old) == len(vals):
+                    old = item.get(key)
+                    if isinstance(old, CommentedSeq) and len(old) == len(vals) and all(map(_is_number, vals)):
                         for i, v in enumerate(vals):  # in place: keeps the list's flow style
                             old[i] = _num(v)
                     else:
-                        item["box"] = _flow_seq(vals)
+                        flow = old.fa.flow_style() if isinstance(old, CommentedSeq) else None
+                        item[key] = _seq(vals, flow)
                 elif key in ("name", "mesh"):
                     item[key] = str(value)
                 else:
-                    item[key] = _num(value) if isinstance(value, (int, float)) and not isinstance(value, bool) \
-                        else value
+                    _put(item, key, _num(value) if _is_number(value) else value)
         self._edit(f"edit {name}", change, f"obstacles.{name}")
 
     def add_box(self, x: float | None = None, y: float | None = None, size: tuple[float, float, float] =
@@ -289,6 +347,15 @@ class SceneDocument:
                              ("x", 0.0), ("y", 0.0)])
         if yaw_deg:
             item["yaw_deg"] = _num(yaw_deg)
+        if z_min is not None:
+            item["z_min"] = _num(z_min)
+        return self._free_spot(item, self._candidates(x, y), f"add {item['name']}")
+
+    def add_cylinder(self, x: float | None = None, y: float | None = None, radius: float = 0.25,
+                     height: float = 1.0, z_min: float | None = None, name: str = "cylinder") -> str:
+        """A new vertical cylinder; without x, y it goes to a free spot near the middle of the way. Its name."""
+        item = CommentedMap([("name", self._unique_name(self.mapping, name)),
+                             ("cylinder", _flow_seq((radius, height))), ("x", 0.0), ("y", 0.0)])
         if z_min is not None:
             item["z_min"] = _num(z_min)
         return self._free_spot(item, self._candidates(x, y), f"add {item['name']}")
@@ -315,9 +382,10 @@ class SceneDocument:
             m = self.mapping
             _, item = self._find(m, name)
             # a fresh mapping with the same fields (the original's comments stay with the original)
-            new = CommentedMap((k, _flow_seq(v) if isinstance(v, list) else v) for k, v in item.items())
+            new = CommentedMap((k, _seq(v, v.fa.flow_style()) if isinstance(v, CommentedSeq) else v)
+                               for k, v in item.items())
             new["name"] = self._unique_name(m, f"{name}_copy")
-            x, y = float(item["x"]), float(item["y"])
+            x, y = float(item.get("x", 0.0)), float(item.get("y", 0.0))  # a polygon's default 0
             offsets = [(0.5, 0.5), (0.5, -0.5), (-0.5, 0.5), (-0.5, -0.5), (1.0, 0.0), (0.0, 1.0)]
             return self._free_spot(new, [(x + dx, y + dy) for dx, dy in offsets], f"duplicate {name}")
 
@@ -346,6 +414,116 @@ class SceneDocument:
         a text value is read as YAML, like ``--set``."""
         text = _yaml_text(value)
         self._edit(f"set {path}", lambda m: apply_overrides(m, [f"{path}={text}"], self.file_label))
+
+    # ------------------------------------------------------------------ movers (people who walk)
+    def add_mover(self, path: list[tuple[float, float]] | None = None, *, speed: float = 1.0, radius: float = 0.25,
+                  height: float = 1.7, mode: str = "once", start_delay: float = 0.0, name: str = "person") -> str:
+        """A new mover (docs/scene-format.md, ``movers[i]``); without ``path``, a person walking across the
+        scene in front of the robot: across the line from the start to the goal, 3 m ahead of the start (or half
+        way when the goal is nearer), from 2 m on the left to 2 m on the right (the first of a few such crossings
+        that gives a valid scene). Its name."""
+        st, (gx, gy) = self.scene.robot.start, self.scene.robot.goal
+        dx, dy = gx - st.x_m, gy - st.y_m
+        d = math.hypot(dx, dy)
+        ux, uy = (dx / d, dy / d) if d > 1e-9 else (math.cos(st.yaw_rad), math.sin(st.yaw_rad))
+        if path is not None:
+            paths = [list(path)]
+        else:
+            ahead = min(3.0, d / 2) if d > 1e-9 else 3.0
+            paths = [p for a in (ahead, 0.75 * ahead, 1.5 * ahead, 0.5 * ahead)
+                     if (p := self._crossing(st.x_m + a * ux, st.y_m + a * uy, -uy, ux, radius, height))]
+        last: SceneError | None = None
+        with self.lock:
+            base = self.mapping
+            mover_name = self._unique_name(base, name)
+            for pts in paths:
+                new = self.mapping
+                item = _flow_map([("name", mover_name), ("path", _seq(pts, flow=True)), ("speed", _num(speed)),
+                                  ("radius", _num(radius)), ("height", _num(height))])
+                if mode != "once":
+                    item["mode"] = str(mode)
+                if start_delay:
+                    item["start_delay"] = _num(start_delay)
+                self._movers(new).append(item)
+                try:
+                    scene = self._validate(new, self.path)
+                except SceneError as e:
+                    last = e
+                    continue
+                self._commit(new, scene, f"add {mover_name}")
+                return mover_name
+        assert last is not None
+        raise last
+
+    def _crossing(self, cx: float, cy: float, nx: float, ny: float, radius: float, height: float,
+                  reach: float = 2.0) -> list[tuple[float, float]] | None:
+        """A walk across (cx, cy) along (nx, ny), from up to ``reach`` on one side to up to ``reach`` on the
+        other, kept off every obstacle lower parts of which a person of ``height`` would bump into (by its
+        radius and 5 cm); None if (cx, cy) itself is not free or there is less than 0.5 m of room."""
+        import shapely
+
+        from .world import World
+
+        world = World.from_scene(self.scene)
+        feet = [s.slab_footprint(0.0, height) for s in world.solids]
+        feet = [f for f in feet if f is not None and not f.is_empty]
+        blocked = shapely.union_all(feet).buffer(radius + 0.05) if feet else shapely.Polygon()
+        if blocked.contains(shapely.Point(cx, cy)):
+            return None
+        ends = []
+        for s in (1.0, -1.0):
+            far = (cx + s * reach * nx, cy + s * reach * ny)
+            seg = shapely.LineString([(cx, cy), far])
+            hit = seg.intersection(blocked)
+            w = reach if hit.is_empty else max(0.0, shapely.Point(cx, cy).distance(hit) - 0.01)
+            ends.append((cx + s * w * nx, cy + s * w * ny, w))
+        if ends[0][2] + ends[1][2] < 0.5:
+            return None
+        return [ends[0][:2], ends[1][:2]]
+
+    def set_mover(self, name: str, /, **fields: Any) -> None:
+        """Change fields of one mover: ``speed``, ``mode``, ``start_delay``, ``radius``, ``height``, ``seed``,
+        ``turn_every``, ``path=[[x, y], ...]``, ``region=[x0, y0, x1, y1]``, ``name``; ``None`` removes the field
+        (it takes its default). Validated like a loaded file: a refused value changes nothing."""
+        def change(m):
+            _, item = self._find_mover(m, name)
+            for key, value in fields.items():
+                if value is None:
+                    item.pop(key, None)
+                elif isinstance(value, (list, tuple)):
+                    old = item.get(key)
+                    flow = old.fa.flow_style() if isinstance(old, CommentedSeq) else True
+                    item[key] = _seq(value, flow)
+                elif isinstance(value, str) or key in ("name", "mode"):
+                    item[key] = str(value)
+                elif key == "seed" and _is_number(value):
+                    item[key] = int(value)
+                else:
+                    item[key] = _num(value)
+        self._edit(f"edit {name}", change, f"movers.{name}")
+
+    def move_mover_waypoint(self, name: str, index: int, x: float, y: float) -> None:
+        """Move waypoint ``index`` of a mover's path to (x, y)."""
+        def change(m):
+            _, item = self._find_mover(m, name)
+            pts = item.get("path")
+            if not isinstance(pts, list) or not -len(pts) <= index < len(pts):
+                n = len(pts) if isinstance(pts, list) else 0
+                raise self._fail(f"movers.{name}.path", f"no waypoint {index}: the path has {n}")
+            pt = pts[index]
+            if isinstance(pt, CommentedSeq) and len(pt) == 2:
+                pt[0], pt[1] = _num(x), _num(y)  # in place: keeps the list's style
+            else:
+                pts[index] = _flow_seq((x, y))
+        self._edit(f"move {name} waypoint {index}", change, f"movers.{name}.path")
+
+    def delete_mover(self, name: str) -> None:
+        def change(m):
+            i, _ = self._find_mover(m, name)
+            del m["movers"][i]
+            if not m["movers"]:
+                del m["movers"]
+        self._edit(f"delete {name}", change)
 
     # ------------------------------------------------------------------ history
     def undo(self) -> bool:
@@ -420,10 +598,25 @@ class SceneDocument:
 
 
 def describe_obstacle(scene: Scene, name: str) -> dict[str, Any]:
-    """One obstacle in the file's units (degrees) for a GUI: kind, x, y, yaw_deg, z_min, box/scale."""
+    """One obstacle in the file's units (degrees) for a GUI: kind (box, cylinder, polygon, mesh), x, y,
+    yaw_deg, z_min, its shape (box / cylinder / polygon and holes / mesh and scale), and for every kind but a
+    mesh its ``height`` (a box's sz, a cylinder's or a polygon's height; None for a mesh)."""
     o = next((o for o in scene.obstacles if o.name == name), None)
     if o is None:
         raise SceneError(scene.source, f"obstacles.{name}", "no obstacle of that name")
-    return {"kind": "box" if o.box is not None else "mesh", "x": o.x_m, "y": o.y_m,
-            "yaw_deg": math.degrees(o.yaw_rad), "z_min": o.z_min_m, "box": o.box, "scale": o.scale,
-            "mesh": o.mesh}
+    height = {"box": o.box[2] if o.box is not None else None, "cylinder": o.cylinder[1] if o.cylinder else None,
+              "polygon": o.height_m, "mesh": None}[o.kind]
+    return {"kind": o.kind, "x": o.x_m, "y": o.y_m, "yaw_deg": math.degrees(o.yaw_rad), "z_min": o.z_min_m,
+            "box": o.box, "cylinder": o.cylinder, "radius": o.cylinder[0] if o.cylinder else None,
+            "height": height, "polygon": o.polygon, "holes": o.holes, "scale": o.scale, "mesh": o.mesh}
+
+
+def describe_mover(scene: Scene, name: str) -> dict[str, Any]:
+    """One mover in the file's units for a GUI: speed, radius, height, mode, start_delay, path (waypoints) or
+    region (a random walk), seed, turn_every."""
+    m = next((m for m in scene.movers if m.name == name), None)
+    if m is None:
+        raise SceneError(scene.source, f"movers.{name}", "no mover of that name")
+    return {"name": m.name, "speed": m.speed_mps, "radius": m.radius_m, "height": m.height_m, "mode": m.mode,
+            "start_delay": m.start_delay_s, "path": m.path, "region": m.region, "seed": m.seed,
+            "turn_every": m.turn_every_s}

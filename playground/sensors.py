@@ -132,9 +132,12 @@ class LrfArray:
         starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
         return dict(zip(keys[starts].tolist(), np.split(seg, starts[1:])))
 
-    def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None) -> tuple[Scan, ...]:
+    def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None,
+             movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> tuple[Scan, ...]:
+        """Every LRF's scan at a pose. ``movers``: (centres (M, 2), radii (M,), heights (M,)) of the people
+        walking now (``playground.movers``), seen by each LRF below their height."""
         if kernels.enabled():
-            return self._scan_compiled(pose, rng)
+            return self._scan_compiled(pose, rng, movers)
         x, y, yaw = pose
         ranges = np.full(self.n_total, np.inf)
         if self.cell_index is not None:
@@ -157,6 +160,7 @@ class LrfArray:
                     & ((cross * self.seg_side < 0) | self.seg_any_side)).nonzero()[0]
             if len(near):
                 self._cast(near, rel.take(near, axis=0), cross.take(near), yaw, ranges)
+        self._movers(ranges, x, y, yaw, movers)
         self._noise(ranges, rng)
         hit = ranges < self.beam_range
         ranges = np.where(hit, ranges, self.beam_range)
@@ -167,6 +171,19 @@ class LrfArray:
         cut = beam.searchsorted(self.offsets)  # each sensor's hits: pts[cut[i]:cut[i + 1]]
         return self._scans(ranges, hit, pts, cut)
 
+    def _movers(self, ranges: np.ndarray, x: float, y: float, yaw: float,
+                movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None) -> None:
+        """The people walking now (playground.movers), cast into ``ranges`` by each LRF below their height."""
+        if movers is not None and len(movers[1]):
+            from .movers import cast_circles
+
+            centres, radii, heights = movers
+            for i, lrf in enumerate(self.lrfs):
+                seen = heights >= lrf.spec.height_m
+                if seen.any():
+                    r = ranges[self.offsets[i]: self.offsets[i + 1]]
+                    np.minimum(r, cast_circles((x, y), yaw + lrf.angles_rad, centres[seen], radii[seen]), out=r)
+
     def _noise(self, ranges: np.ndarray, rng: np.random.Generator | None) -> None:
         if rng is not None and self.noisy:
             for i, lrf in enumerate(self.lrfs):
@@ -175,7 +192,8 @@ class LrfArray:
                     noise = rng.normal(0.0, lrf.spec.noise_std_m, len(r))  # every beam: same stream whatever is hit
                     r[:] = np.where(np.isfinite(r), np.maximum(r + noise, 0.0), r)
 
-    def _scan_compiled(self, pose: tuple[float, float, float], rng: np.random.Generator | None) -> tuple[Scan, ...]:
+    def _scan_compiled(self, pose: tuple[float, float, float], rng: np.random.Generator | None,
+                       movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> tuple[Scan, ...]:
         """:meth:`scan` through the compiled kernels: one call casts, one makes the hits (the same numbers)."""
         x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
         kn = kernels.get()
@@ -187,6 +205,7 @@ class LrfArray:
         if cand is not None and len(cand):
             kn.lrf_cast(x, y, yaw, cand, self.segments, self.seg_ex, self.seg_ey, self.seg_side, self._reach,
                         self.seg_params, self.cos, self.sin, ranges)
+        self._movers(ranges, x, y, yaw, movers)
         self._noise(ranges, rng)
         ranges, hit, pts, cut = kn.lrf_finish(ranges, self.beam_range, self.cos, self.sin, self._beam_offsets)
         return self._scans(ranges, hit, pts, cut)

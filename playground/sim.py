@@ -1,4 +1,4 @@
-"""The simulator (SPEC §7): sense → control → move → 3-D ground-truth check, one step at a time.
+"""The simulator (docs/method.md §8): sense → control → move → 3-D ground-truth check, one step at a time.
 
 ``Simulator.step()`` returns a :class:`StepRecord` holding every stage: the scans per height, the
 controller's record (each PMF, L_a, L_r, the command) and the ground truth after the move. The same core
@@ -13,8 +13,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .angles import wrap, wrap_angle
+from .angles import wrap_angle
 from .controller import Controller, ControlRecord
+from .metrics import episode_metrics
+from .movers import Movers
 from .robot import RobotModel
 from .sensors import Lrf, LrfArray, Scan
 from .specs import Scene
@@ -34,6 +36,10 @@ class StepRecord:
     nearest_part: str | None
     nearest_obstacle: str | None
     status: str  # running | reached | collided | timeout
+    goal_index: int = 0  # which of robot.goals the robot was heading for (waypoints first, then the goal)
+    mover_xy: np.ndarray | None = None  # (M, 2) where the movers were when the robot sensed
+    mover_clearance_m: float = math.inf  # 3-D clearance to the movers at next_pose (inf: no movers)
+    collided_by_mover: bool = False  # a mover walked into where the robot stood (docs/method.md §9)
 
     @property
     def goal_bearing_rad(self) -> float:
@@ -43,7 +49,7 @@ class StepRecord:
 
 def integrate_se2(pose: tuple[float, float, float], v: float, phi: float, omega: float,
                   dt: float) -> tuple[float, float, float]:
-    """Exact motion under a constant body twist (v cos φ, v sin φ, ω) for dt (SPEC §7)."""
+    """Exact motion under a constant body twist (v cos φ, v sin φ, ω) for dt (docs/method.md §8.2)."""
     x, y, yaw = pose
     vx, vy = v * math.cos(phi), v * math.sin(phi)
     th = omega * dt
@@ -76,6 +82,7 @@ class Simulator:
         self.lrfs = [Lrf(s) for s in sc.sensors]
         self.sections = [self.world.section(s.height_m) for s in sc.sensors]
         self.lrf_array = LrfArray(self.lrfs, self.sections)
+        self.movers = Movers(sc.movers, horizon_s=sc.sim.max_time + 1.0)
         self.controller = Controller(sc.controller, self.robot, [s.height_m for s in sc.sensors],
                                      sc.robot.limits)
         if keep_state:
@@ -113,21 +120,33 @@ class Simulator:
         self.rng = np.random.default_rng(sc.sim.seed)
         self.controller.reset()
         self.status = "running"
+        self.goal_index = 0  # into scene.robot.goals: the waypoints, then the goal
         self._update_ground_truth()
+
+    @property
+    def goal(self) -> tuple[float, float]:
+        """The goal the robot heads for now: the next waypoint, or at last ``robot.goal``."""
+        return self.scene.robot.goals[self.goal_index]
 
     @property
     def done(self) -> bool:
         return self.status != "running"
 
     def goal_in_robot_frame(self, pose: tuple[float, float, float]) -> tuple[float, float]:
-        gx, gy = self.scene.robot.goal
+        gx, gy = self.goal
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         dx, dy = gx - x, gy - y
         return (c * dx + s * dy, -s * dx + c * dy)
 
+    def movers_at(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The movers at a time: (centres, radii, heights), or None in a scene without movers."""
+        if not len(self.movers):
+            return None
+        return self.movers.positions(t_s), self.movers.radius_m, self.movers.height_m
+
     def sense(self) -> tuple[Scan, ...]:
-        return self.lrf_array.scan(self.pose, self.rng)
+        return self.lrf_array.scan(self.pose, self.rng, self.movers_at(self.t_s))
 
     def step(self) -> StepRecord:
         if self.done:
@@ -143,15 +162,30 @@ class Simulator:
         self.steps += 1
         self.t_s = self.steps * sc.sim.dt
         self.clearance_m, self.nearest_part, self.nearest_obstacle = self.world.clearance(self.robot, new_pose)
-        gx, gy = sc.robot.goal
+        mover_xy, mover_clear, by_mover = None, math.inf, False
+        if len(self.movers):
+            mover_xy = self.movers.positions((self.steps - 1) * sc.sim.dt)
+            moved_to = self.movers.positions(self.t_s)
+            mover_clear, part, name = self.movers.clearance(self.robot, new_pose, moved_to)
+            if mover_clear < self.clearance_m:
+                self.clearance_m, self.nearest_part, self.nearest_obstacle = mover_clear, part, name
+            # the mover's fault: it walked into where the robot stood before this move
+            by_mover = mover_clear <= 0.0 and self.movers.clearance(self.robot, pose, moved_to)[0] <= 0.0
+        heading_for = self.goal_index
+        gx, gy = self.goal
+        last = self.goal_index == len(sc.robot.waypoints)
+        to_goal = math.hypot(gx - new_pose[0], gy - new_pose[1])
         if self.clearance_m <= 0.0:
             self.status = "collided"
-        elif math.hypot(gx - new_pose[0], gy - new_pose[1]) <= sc.sim.goal_tolerance:
+        elif last and to_goal <= sc.sim.goal_tolerance:
             self.status = "reached"
         elif self.t_s >= sc.sim.max_time - 1e-9:
             self.status = "timeout"
+        if not last and to_goal <= sc.sim.waypoint_tolerance:
+            self.goal_index += 1  # a waypoint passed: head for the next goal from the next step on
         return StepRecord(self.steps - 1, (self.steps - 1) * sc.sim.dt, pose, scans, rec, ctrl_s, new_pose,
-                          self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status)
+                          self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status, heading_for,
+                          mover_xy, mover_clear, by_mover)
 
     def run(self, keep_records: bool = False) -> Episode:
         """Run the episode to its end; the metrics are computed from the step records."""
@@ -166,7 +200,7 @@ class Simulator:
 
 @dataclass
 class Episode:
-    """A trajectory and its metrics (SPEC §8), built from step records."""
+    """A trajectory and its metrics (docs/method.md §10), built from step records."""
 
     scene: Scene
     rows: list[tuple] = field(default_factory=list)  # t, x, y, yaw, v, phi_out, omega, min_clearance
@@ -179,6 +213,8 @@ class Episode:
     collided_part: str | None = None
     wall_time_s: float = 0.0
     _clearances: list[float] = field(default_factory=list)
+    min_mover_clearance_m: float = math.inf
+    collided_by_mover: bool = False
 
     CSV_HEADER = ("t", "x", "y", "yaw", "v", "phi_out", "omega", "min_clearance", "turn_limited")
 
@@ -196,8 +232,10 @@ class Episode:
         self.turn_limited_steps += int(c.turn_limited)
         self.status = r.status
         self._final = (r.t_s + self.scene.sim.dt, r.next_pose)
+        self.min_mover_clearance_m = min(self.min_mover_clearance_m, r.mover_clearance_m)
         if r.status == "collided":
             self.collided_with, self.collided_part = r.nearest_obstacle, r.nearest_part
+            self.collided_by_mover = r.collided_by_mover
         if keep:
             self.records.append(r)
 
@@ -221,36 +259,15 @@ class Episode:
             rows.append((t, *pose, 0.0, 0.0, 0.0, self._clearances[-1], 0))
         return rows
 
-    # ---- metrics (SPEC §8)
+    # ---- metrics (docs/method.md §10; the table and the computation: playground/metrics.py)
     def metrics(self) -> dict:
-        traj = self.trajectory
-        xy = traj[:, 1:3]
-        yaw = traj[:, 3]
-        dyaw = np.abs(wrap(np.diff(yaw)))
-        clear = np.array(self._clearances)
-        ctrl = np.array(self.controller_s) * 1e3 if self.controller_s else np.zeros(1)
-        d_s = self.scene.controller.d_s
-        steps = len(self.rows)
-        return {
-            "scene": self.scene.name,
-            "status": self.status,
-            "reached": self.status == "reached",
-            "collided": self.status == "collided",
-            "collided_with": self.collided_with,
-            "time_s": round(float(traj[-1, 0]), 6),
-            "path_length_m": float(np.sum(np.hypot(*np.diff(xy, axis=0).T))) if len(xy) > 1 else 0.0,
-            "min_clearance_m": float(clear.min()),
-            "time_within_d_s": float(np.mean(clear[1:] < d_s)) if steps else 0.0,
-            "total_abs_dyaw_deg": float(np.degrees(dyaw.sum())),
-            "max_abs_yaw_deg": float(np.degrees(np.max(np.abs(yaw)))),
-            "max_goal_bearing_err_deg": float(np.degrees(max(self.goal_bearing_err))) if steps else 0.0,
-            "turn_limited_steps": self.turn_limited_steps,
-            "steps": steps,
-            "wall_time_s": self.wall_time_s,
-            "controller_ms_median": float(np.median(ctrl)),
-            "controller_ms_mean": float(np.mean(ctrl)),
-            "controller_ms_max": float(np.max(ctrl)),
-        }
+        """Every metric of :data:`playground.metrics.METRICS`, in its order."""
+        return episode_metrics(
+            scene_name=self.scene.name, status=self.status, collided_with=self.collided_with,
+            trajectory=self.trajectory, clearances=self._clearances, controller_s=self.controller_s,
+            goal_bearing_err_rad=self.goal_bearing_err, turn_limited_steps=self.turn_limited_steps,
+            steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s,
+            min_mover_clearance_m=self.min_mover_clearance_m, collided_by_mover=self.collided_by_mover)
 
 
 def run_scene(scene: Scene, keep_records: bool = False) -> Episode:

@@ -11,6 +11,7 @@ from ..specs import (
     DEFAULT_SENSORS,
     EXPECTED_OUTCOMES,
     OBSTACLE_KINDS,
+    MoverSpec,
     Arms,
     Baggage,
     Body,
@@ -41,6 +42,15 @@ def _robot(raw: Any, ctx: Ctx, root: Any) -> RobotSpec:
             ctx.fail(join(path, k), "required field is missing (expected {x: ..., y: ...})", raw)
     s = section(raw["start"], "robot.start", S.POSE, ctx, raw, "start")
     g = section(raw["goal"], "robot.goal", S.GOAL, ctx, raw, "goal")
+    waypoints = []
+    if raw.get("waypoints") is not None:
+        wl = raw["waypoints"]
+        if not isinstance(wl, list):
+            ctx.fail("robot.waypoints", f"expected a list of goals {{x: ..., y: ...}}, got {show(wl)}", raw,
+                     "waypoints")
+        for j, item in enumerate(wl):
+            w = section(item, f"robot.waypoints[{j}]", S.GOAL, ctx, wl, j)
+            waypoints.append((w["x"], w["y"]))
     b = section(raw.get("body"), "robot.body", S.BODY, ctx, raw, "body")
     body = Body(radius_m=b["radius"], height_m=b["height"])
     arms = None
@@ -95,6 +105,7 @@ def _robot(raw: Any, ctx: Ctx, root: Any) -> RobotSpec:
     return RobotSpec(
         start=Pose2(s["x"], s["y"], math.radians(s["yaw_deg"])),
         goal=(g["x"], g["y"]),
+        waypoints=tuple(waypoints),
         body=body,
         arms=arms,
         baggage=baggage,
@@ -155,6 +166,46 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
             shape["mesh"] = mesh
         out.append(ObstacleSpec(name=o["name"], x_m=o["x"], y_m=o["y"], yaw_rad=math.radians(o["yaw_deg"]),
                                 z_min_m=o["z_min"], scale=o["scale"], **shape))
+    return tuple(out)
+
+
+def _movers(raw: Any, ctx: Ctx, root: Any, taken: set[str]) -> tuple[MoverSpec, ...]:
+    if raw is None:
+        return ()
+    if not isinstance(raw, list):
+        ctx.fail("movers", f"expected a list of movers, got {show(raw)}", root, "movers")
+    out = []
+    for i, item in enumerate(raw):
+        p = f"movers[{i}]"
+        if not isinstance(item, dict):
+            ctx.fail(p, f"expected a mapping, got {show(item)}", raw, i)
+        for k in item:
+            if k not in S.MOVER and k not in S.MOVER_SHAPES:
+                ctx.fail(join(p, str(k)), "unknown field, expected one of: name, path, region, speed, radius, height, "
+                         "mode, start_delay, seed, turn_every", item, k)
+        m = section({k: v for k, v in item.items() if k not in S.MOVER_SHAPES}, p, S.MOVER, ctx, raw, i)
+        if m["name"] in taken:
+            ctx.fail(p + ".name", f"expected a name no obstacle or other mover has, got {m['name']!r} again", item,
+                     "name")
+        taken.add(m["name"])
+        has_path, has_region = item.get("path") is not None, item.get("region") is not None
+        if has_path == has_region:
+            ctx.fail(p, "expected exactly one of path: [[x, y], ...] (waypoints) or region: [x_min, y_min, x_max, "
+                     "y_max] (a random walk)", raw, i)
+        path: tuple = ()
+        region = None
+        if has_path:
+            pts = item["path"]
+            if not isinstance(pts, list) or not pts:
+                ctx.fail(p + ".path", f"expected a list of at least one point [x, y], got {show(pts)}", item, "path")
+            path = tuple(number_list(v, join(p + ".path", j), 2, ctx, pts, j, None) for j, v in enumerate(pts))
+        else:
+            region = number_list(item["region"], p + ".region", 4, ctx, item, "region", None)
+            if not (region[0] < region[2] and region[1] < region[3]):
+                ctx.fail(p + ".region", f"expected x_min < x_max and y_min < y_max, got {list(region)}", item, "region")
+        out.append(MoverSpec(name=m["name"], speed_mps=m["speed"], radius_m=m["radius"], height_m=m["height"],
+                             path=path, mode=m["mode"], start_delay_s=m["start_delay"], region=region,
+                             seed=m["seed"], turn_every_s=m["turn_every"]))
     return tuple(out)
 
 
@@ -250,8 +301,9 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
     )
     sim = SimParams(**section(raw.get("sim"), "sim", S.SIM, ctx, raw, "sim"))
     obstacles = _obstacles(raw["obstacles"], ctx, raw, base_dir)
+    movers = _movers(raw.get("movers"), ctx, raw, {o.name for o in obstacles})
     expect = raw.get("expect")
     if expect is not None and expect not in EXPECTED_OUTCOMES:
         ctx.fail("expect", f"expected one of {', '.join(EXPECTED_OUTCOMES)}, got {expect!r}", raw, "expect")
     return Scene(name=name, description=description, robot=robot, obstacles=obstacles, sensors=sensors,
-                 controller=controller, sim=sim, expect=expect, source=Path(file) if file else None)
+                 controller=controller, sim=sim, expect=expect, source=Path(file) if file else None, movers=movers)
