@@ -3,6 +3,11 @@
 Every potential membership function (PMF) is an array of grades in [0, 1] over a fixed grid of
 directions φ_k = -π + kΔ (robot frame, counter-clockwise). Logical product is the pointwise minimum.
 All functions here are pure and vectorised; :mod:`playground.controller` strings them together.
+
+The functions of the hot path (:func:`near_points`, :func:`mu_obstacle_heights`, :func:`movable_widths`,
+:func:`turn_limit_factor`) hand their work to the compiled kernels of :mod:`playground.kernels` when those are
+on (the default; ``FPM_PLAYGROUND_KERNELS=numpy`` runs the numpy below, which is the reference they are tested
+against).
 """
 
 from __future__ import annotations
@@ -12,6 +17,7 @@ import threading
 
 import numpy as np
 
+from . import kernels
 from .angles import TWO_PI, wrap  # noqa: F401 - wrap is part of this module's vocabulary
 
 
@@ -19,6 +25,12 @@ def angular_distance(a_rad, b_rad):
     """|wrap(a − b)| for angles in [−π, π]: the unsigned angle between two directions, in [0, π]."""
     d = np.abs(np.subtract(a_rad, b_rad))
     return np.minimum(d, TWO_PI - d)
+
+
+def _is_vector(a) -> bool:
+    """Whether ``a`` is what the compiled kernels take as a vector: a C-contiguous, writable float64 array."""
+    return type(a) is np.ndarray and a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous \
+        and a.flags.writeable
 
 
 def direction_grid(grid_rad: float) -> np.ndarray:
@@ -40,6 +52,8 @@ def goal_heights(distance_m: float, epsilon: float, eta: float) -> tuple[float, 
 def mu_goal(phi_rad: np.ndarray, phi_goal_rad: float, distance_m: float, epsilon: float, eta: float) -> np.ndarray:
     """Goal PMF tμ_g (eqs. 1–2): g_a at φ_g falling linearly to g_b opposite it."""
     g_a, g_b = goal_heights(distance_m, epsilon, eta)
+    if kernels.enabled() and _is_vector(phi_rad):
+        return kernels.get().mu_goal(phi_rad, float(phi_goal_rad), float(g_a), float(g_b))
     return g_a - (g_a - g_b) / math.pi * angular_distance(phi_rad, phi_goal_rad)
 
 
@@ -70,6 +84,12 @@ class CircleRows:
         #: for each row, its height's position among ``heights_present``
         self.group = np.searchsorted(self.heights_present, self.height)
         self.all_present = len(self.heights_present) == self.n_heights
+        #: (H, 2) the (start, end) rows of every height, end = start where it has none (the compiled kernel)
+        ends = np.cumsum(counts, dtype=np.int64)
+        self.block_rows = np.ascontiguousarray(
+            np.column_stack([ends - counts, ends]).astype(np.int64).reshape(-1, 2))
+        self.xy = np.ascontiguousarray(self.xy, dtype=float)
+        self.r = np.ascontiguousarray(self.r, dtype=float)
 
     def __len__(self) -> int:
         return len(self.r)
@@ -193,6 +213,8 @@ def near_points(stacked: np.ndarray, within_m: float) -> np.ndarray:
     """The stacked points without the ones at ``within_m`` or farther from the robot centre, if that saves
     work (pass d_inf + the model's reach: such a point's clearance is at least d_inf, its notch depth 0, so
     leaving it out changes no PMF)."""
+    if kernels.enabled():
+        return kernels.get().near_points(np.ascontiguousarray(stacked, dtype=float), float(within_m))
     x, y = stacked[..., 0], stacked[..., 1]
     near = x * x + y * y < within_m * within_m
     counts = near.sum(axis=1)
@@ -216,6 +238,8 @@ def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.n
                         d_s: float, influence_m: float) -> np.ndarray:
     """Obstacle PMFs tμ_o^{hi} of a batch of heights (H, K): min over points of 1 − a(p)·Blocked(p, φ)
     (docs/method.md §5.3); 0 where ``outside_fov`` (H, K) (what the robot cannot see is not free)."""
+    if kernels.enabled():
+        return _mu_obstacle_heights_compiled(points_m, circles, len(phi_rad), outside_fov, d_s, influence_m)
     k = len(phi_rad)
     inv_step = k / TWO_PI
     beta, w, a, row = notch_intervals(points_m, circles, d_s, influence_m)
@@ -236,6 +260,28 @@ def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.n
     mu = 1.0 - paint_max(lo.astype(np.int64), hi.astype(np.int64), a, k, row, circles.n_heights)
     mu[outside_fov] = 0.0
     return mu
+
+
+def _paint_workspace(n_rows: int, k: int) -> np.ndarray:
+    """The compiled painter's sparse table, kept per thread (as :func:`_zeroed_table`): every level a notch of
+    up to k/2 + 1 bins can need, rows of k + k/2 + 4 bins."""
+    need = (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * (k + k // 2 + 4)
+    buf = getattr(_WORKSPACE, "paint", None)
+    if buf is None or len(buf) < need:
+        buf = _WORKSPACE.paint = np.empty(need)
+    return buf
+
+
+def _mu_obstacle_heights_compiled(points_m, circles, k, outside_fov, d_s, influence_m):
+    kn = kernels.get()
+    dx, dy, ratio, depth, row = kn.notch_pairs(np.ascontiguousarray(points_m, dtype=float), circles.xy, circles.r,
+                                               circles.block_rows, float(d_s), float(influence_m))
+    # β and w from numpy's arctan2 and arcsin, the very functions of the reference (notch_intervals)
+    beta = np.arctan2(dy, dx)
+    w = np.arcsin(ratio)
+    return kn.paint_notches(beta, w, depth, row, k, circles.n_heights,
+                            np.ascontiguousarray(outside_fov, dtype=np.bool_),
+                            _paint_workspace(circles.n_heights, k))
 
 
 def fov_mask(phi_rad: np.ndarray, fov_rad: float) -> np.ndarray:
@@ -332,6 +378,13 @@ def movable_widths(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float
     around the path ahead (docs/method.md §6.2). Returns (L_a, left, right), each (G,): the nearest lateral distance of
     points with along-track s in (0, lookahead] on each side (α, the sensor's range, where none)."""
     c, s = math.cos(phi_goal_rad), math.sin(phi_goal_rad)
+    if kernels.enabled():
+        pts = np.ascontiguousarray(points_m, dtype=float)
+        if _is_vector(range_m) and len(range_m) == pts.shape[0]:
+            rng = range_m
+        else:  # a writable float copy (numba types read-only arrays apart)
+            rng = np.array(np.broadcast_to(range_m, (pts.shape[0],)), dtype=float)
+        return kernels.get().movable_widths(pts, c, s, float(lookahead_m), rng)
     x, y = points_m[..., 0], points_m[..., 1]
     along = x * c + y * s
     lateral = y * c - x * s
@@ -356,6 +409,10 @@ def robot_width(centres_m: np.ndarray, radii_m: np.ndarray, psi_rad: np.ndarray,
     """L_r^{hi}(ψ): the model's extent across the goal direction when its front is turned to ψ (docs/method.md §6.3),
     max_c(n·R(ψ)o_c + r_c) − min_c(n·R(ψ)o_c − r_c), n the unit normal of φ_g. ``cos_sin_psi``: cos ψ and
     sin ψ, when the caller has them (a fixed grid)."""
+    if kernels.enabled() and cos_sin_psi is not None and _is_vector(cos_sin_psi[0]) and _is_vector(cos_sin_psi[1]):
+        return kernels.get().robot_width(np.ascontiguousarray(centres_m, dtype=float),
+                                         np.ascontiguousarray(radii_m, dtype=float), cos_sin_psi[0],
+                                         cos_sin_psi[1], -math.sin(phi_goal_rad), math.cos(phi_goal_rad))
     psi = np.atleast_1d(psi_rad)
     cos_psi, sin_psi = cos_sin_psi if cos_sin_psi is not None else (np.cos(psi), np.sin(psi))
     nx, ny = -math.sin(phi_goal_rad), math.cos(phi_goal_rad)
@@ -373,6 +430,8 @@ def needs_rotation(movable_width_m: float, robot_width_goal_m: float, d_s: float
 
 def mu_obstacle_rot(movable_width_m: float, robot_width_m: np.ndarray, d_s: float, d_r: float) -> np.ndarray:
     """Eq. (6): rμ_o^{hi}(ψ) = μ_e − μ_r = clip((L_a − L_r(ψ) − 2 d_s)/d_r, 0, 1) (a step when d_r = 0)."""
+    if kernels.enabled() and _is_vector(robot_width_m):
+        return kernels.get().mu_obstacle_rot(float(movable_width_m), robot_width_m, float(d_s), float(d_r))
     room = movable_width_m - robot_width_m - 2.0 * d_s
     if d_r <= 0:
         return (room >= 0).astype(float)
@@ -384,6 +443,8 @@ def orientation_score(mu_mix: np.ndarray, zeta_rad: float) -> np.ndarray:
     k = len(mu_mix)
     step = TWO_PI / k
     n = int(round(zeta_rad / step))
+    if kernels.enabled() and _is_vector(mu_mix) and n <= k:
+        return kernels.get().orientation_score(mu_mix, n, step)
     if n == 0:
         return mu_mix * step
     ext = np.concatenate([mu_mix[-n:], mu_mix, mu_mix[:n]])
@@ -413,12 +474,27 @@ def turn_clearance(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndar
     return np.minimum.reduce(dist.reshape(len(angles_rad), -1), axis=1)
 
 
+_TURN_ANGLES: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}  # (sweep, step) -> cos, sin
+
+
 def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndarray, sweep_rad: float,
                       clearance_m: float, step_rad: float = math.radians(1.0)) -> float:
     """Safe turning (docs/method.md §7.4): the share of ``sweep_rad`` the model can turn before its clearance to the
     points falls below ``clearance_m`` (or below what it has now, if that is less). 1 = no limit."""
     if sweep_rad == 0 or len(points_m) == 0 or len(radii_m) == 0:
         return 1.0
+    if kernels.enabled():
+        key = (float(sweep_rad), float(step_rad))
+        cs = _TURN_ANGLES.get(key)
+        if cs is None:  # the sweep is ω·horizon, ω one of the grid's few values: the angles repeat
+            n = max(1, int(math.ceil(abs(sweep_rad) / step_rad)))
+            angles = sweep_rad * np.arange(n + 1) / n
+            if len(_TURN_ANGLES) > 4096:
+                _TURN_ANGLES.clear()
+            cs = _TURN_ANGLES[key] = (np.cos(angles), np.sin(angles))
+        return kernels.get().turn_limit(np.ascontiguousarray(centres_m, dtype=float),
+                                        np.ascontiguousarray(radii_m, dtype=float),
+                                        np.ascontiguousarray(points_m, dtype=float), cs[0], cs[1], float(clearance_m))
     reach = float(np.max(np.hypot(centres_m[:, 0], centres_m[:, 1]) + radii_m)) + clearance_m
     # a point farther than ``reach`` from the centre keeps at least clearance_m from the model at every angle
     # (turning moves no circle farther from the centre), so it can limit nothing: leave it out (whether a
