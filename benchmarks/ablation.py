@@ -70,8 +70,10 @@ def cylinder_fields(a) -> int:
     jobs = [(v, a.model, k) for v in CHATTER_VARIANTS for k in range(a.count)]
     with mp.Pool(a.workers) as pool:
         results = pool.map(one_field, jobs, chunksize=2)
-    print(f"| variant ({a.model}, {a.count} worlds) | tuning (even): reached / timeout / collided | held-out (odd): "
-          f"reached / timeout / collided | longest chatter run | worlds with a run > 2 s | recoveries |")
+    print(
+        f"| variant ({a.model}, {a.count} worlds) | tuning (even): reached / timeout / collided | held-out (odd): "
+        f"reached / timeout / collided | longest chatter run | worlds with a run > 2 s | recoveries |"
+    )
     print("|---|---|---|---|---|---|")
     for v in CHATTER_VARIANTS:
         rs = [r for r in results if r[0] == v]
@@ -79,8 +81,11 @@ def cylinder_fields(a) -> int:
         for half in (0, 1):
             c = collections.Counter(r[2] for r in rs if r[1] % 2 == half)
             cells.append(f"{c['reached']} / {c['timeout']} / {c['collided']}")
-        print(f"| {v} | {' | '.join(cells)} | {max(r[3] for r in rs):.2f} s | {sum(r[3] > 2.0 for r in rs)} | "
-              f"{sum(r[4] for r in rs)} |", flush=True)
+        print(
+            f"| {v} | {' | '.join(cells)} | {max(r[3] for r in rs):.2f} s | {sum(r[3] > 2.0 for r in rs)} | "
+            f"{sum(r[4] for r in rs)} |",
+            flush=True,
+        )
     return 0
 
 

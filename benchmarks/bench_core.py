@@ -46,10 +46,14 @@ def run_episode(sim, max_steps: int) -> tuple[int, float, list[float]]:
 def load_baseline(ref: str, tmp: Path):
     """The package as of ``ref``, imported as ``playground_baseline`` from a temporary worktree."""
     tree = tmp / "tree"
-    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-f", str(tree), ref], check=True,
-                   capture_output=True)
-    spec = importlib.util.spec_from_file_location("playground_baseline", tree / "playground" / "__init__.py",
-                                                  submodule_search_locations=[str(tree / "playground")])
+    subprocess.run(
+        ["git", "-C", str(ROOT), "worktree", "add", "--detach", "-f", str(tree), ref], check=True, capture_output=True
+    )
+    spec = importlib.util.spec_from_file_location(
+        "playground_baseline",
+        tree / "playground" / "__init__.py",
+        submodule_search_locations=[str(tree / "playground")],
+    )
     mod = importlib.util.module_from_spec(spec)
     sys.modules["playground_baseline"] = mod
     spec.loader.exec_module(mod)
@@ -61,8 +65,11 @@ def main() -> int:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--max-steps", type=int, default=2000)
     ap.add_argument("--against", metavar="GIT_REF", help="also run this commit's core, interleaved, and print ratios")
-    ap.add_argument("--default-malloc", action="store_true",
-                    help="leave glibc's heap trimming as it is (playground/malloc_tuning.py: what the command line changes)")
+    ap.add_argument(
+        "--default-malloc",
+        action="store_true",
+        help="leave glibc's heap trimming as it is (playground/malloc_tuning.py: what the command line changes)",
+    )
     a = ap.parse_args()
     if not a.default_malloc:
         keep_freed_memory()
@@ -75,8 +82,12 @@ def main() -> int:
     cases = [
         ("paper_situation_c", [scenes / "paper_situation_c.yaml"], 0.06, 10000),
         ("paper A-D in turn", [scenes / f"paper_situation_{s}.yaml" for s in "abcd"], None, None),
-        ("clutter_100_boxes", [clutter_scene(7, n_boxes=100, length_m=20.0, width_m=10.0, max_time_s=60.0)],
-         0.06, 5000),
+        (
+            "clutter_100_boxes",
+            [clutter_scene(7, n_boxes=100, length_m=20.0, width_m=10.0, max_time_s=60.0)],
+            0.06,
+            5000,
+        ),
     ]
     base = tree = None
     tmp = tempfile.TemporaryDirectory(prefix="bench_core_")
@@ -86,12 +97,14 @@ def main() -> int:
         head = f"{'scene':<20} {'steps':>6} {'ctrl ms (median)':>17} {'steps/s (median)':>17}"
         print(head + ("   vs " + a.against + " (x faster)" if base else "") + "   targets")
         for name, items, ctrl_target, sps_target in cases:
-            def sims(pkg):
+
+            def sims(pkg, items=items):
                 return [pkg.Simulator(pkg.load_scene(s) if isinstance(s, Path) else s) for s in items]
+
             ours = sims(sys.modules["playground"])
             theirs = sims(base) if base else None
             sps, ctrl_ms, ratios, steps = [], [], [], 0
-            for r in range(a.repeats):
+            for _ in range(a.repeats):
                 n_tot, wall, ctrl = 0, 0.0, []
                 for sim in ours:
                     n, w, c = run_episode(sim, a.max_steps)
@@ -102,7 +115,7 @@ def main() -> int:
                 sps.append(n_tot / wall)
                 ctrl_ms.append(statistics.median(ctrl) * 1e3)
                 steps = n_tot
-            line = (f"{name:<20} {steps:>6} {statistics.median(ctrl_ms):>17.3f} {statistics.median(sps):>17.0f}")
+            line = f"{name:<20} {steps:>6} {statistics.median(ctrl_ms):>17.3f} {statistics.median(sps):>17.0f}"
             if theirs:
                 line += f"   {statistics.median(ratios):.2f}x (runs: {', '.join(f'{x:.2f}' for x in ratios)})"
             if ctrl_target is not None:

@@ -150,8 +150,10 @@ def main() -> int:
     from playground.malloc_tuning import keep_freed_memory
 
     keep_freed_memory()  # as the command line does; one process, so both simulators run with it
-    print(f"corridor, one LRF: {BEAMS} beams, {FOV_DEG:g} deg, {RANGE_M:g} m; dt {DT} s; {a.steps} steps x "
-          f"{a.repeats} runs; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
+    print(
+        f"corridor, one LRF: {BEAMS} beams, {FOV_DEG:g} deg, {RANGE_M:g} m; dt {DT} s; {a.steps} steps x "
+        f"{a.repeats} runs; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs"
+    )
     ours = Ours()
     try:
         folder = tempfile.TemporaryDirectory()
@@ -174,9 +176,11 @@ def main() -> int:
         return 1
     print(f"{'IR-SIM ' + peer.version + ': env.step() (dash + lidar2d + collision)':<60} {med(other):>17.0f}")
     pair = sorted(f / o for f, o in zip(full, other))
-    print(f"ratio FPM Playground / IR-SIM: {med(full) / med(other):.2f} (full step), "
-          f"{med(replay) / med(other):.2f} (scan + truth only); per interleaved run, full step: "
-          f"median {med(pair):.2f}, range {pair[0]:.2f}-{pair[-1]:.2f}")
+    print(
+        f"ratio FPM Playground / IR-SIM: {med(full) / med(other):.2f} (full step), "
+        f"{med(replay) / med(other):.2f} (scan + truth only); per interleaved run, full step: "
+        f"median {med(pair):.2f}, range {pair[0]:.2f}-{pair[-1]:.2f}"
+    )
     return 0
 
 

@@ -26,19 +26,19 @@ sys.path.insert(0, str(ROOT))
 
 from playground.mapimport import occupied_polygons, read_ros_map  # noqa: E402
 
-FREE, UNKNOWN, OCCUPIED = 254, 205, 0   # the grey levels map savers write
+FREE, UNKNOWN, OCCUPIED = 254, 205, 0  # the grey levels map savers write
 
 
 def synthetic_map(size: int = 4000, seed: int = 0) -> np.ndarray:
     """A ``size`` x ``size`` uint8 map image (row 0 at the top) with realistic structure."""
     rng = np.random.default_rng(seed)
     img = np.full((size, size), UNKNOWN, np.uint8)
-    m = size // 20                                   # building margin
+    m = size // 20  # building margin
     img[m:-m, m:-m] = FREE
     wall = np.zeros((size, size), bool)
-    t = max(2, size // 1000)                         # wall thickness ~ 4 cells at 4000
-    wall[m:m + t, m:-m] = wall[-m - t:-m, m:-m] = True
-    wall[m:-m, m:m + t] = wall[m:-m, -m - t:-m] = True
+    t = max(2, size // 1000)  # wall thickness ~ 4 cells at 4000
+    wall[m : m + t, m:-m] = wall[-m - t : -m, m:-m] = True
+    wall[m:-m, m : m + t] = wall[m:-m, -m - t : -m] = True
     # interior walls on an irregular grid, with doorways
     for axis in (0, 1):
         pos = m
@@ -47,14 +47,14 @@ def synthetic_map(size: int = 4000, seed: int = 0) -> np.ndarray:
             if pos >= size - m - size // 32:
                 break
             line = np.zeros(size, bool)
-            line[m:size - m] = True
-            for _ in range(int(rng.integers(2, 6))):       # doorways, 20..60 cells wide
+            line[m : size - m] = True
+            for _ in range(int(rng.integers(2, 6))):  # doorways, 20..60 cells wide
                 d = int(rng.integers(m, size - m - 60))
-                line[d:d + int(rng.integers(20, 60))] = False
+                line[d : d + int(rng.integers(20, 60))] = False
             if axis == 0:
-                wall[pos:pos + t, :] |= line[None, :]
+                wall[pos : pos + t, :] |= line[None, :]
             else:
-                wall[:, pos:pos + t] |= line[:, None]
+                wall[:, pos : pos + t] |= line[:, None]
     # ragged wall edges: a third of the cells bordering a wall are occupied too
     border = np.zeros_like(wall)
     border[1:] |= wall[:-1]
@@ -89,8 +89,10 @@ def write_map(folder: Path, img: np.ndarray) -> Path:
     h, w = img.shape
     (folder / "bench.pgm").write_bytes(b"P5\n%d %d\n255\n" % (w, h) + img.tobytes())
     yaml = folder / "bench.yaml"
-    yaml.write_text("image: bench.pgm\nmode: trinary\nresolution: 0.05\norigin: [-100.0, -100.0, 0]\n"
-                    "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    yaml.write_text(
+        "image: bench.pgm\nmode: trinary\nresolution: 0.05\norigin: [-100.0, -100.0, 0]\n"
+        "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    )
     return yaml
 
 
@@ -117,14 +119,18 @@ def main() -> None:
             times["obstacle"].append(t2 - t1)
             times["free"].append(t3 - t2)
     med = {k: statistics.median(v) for k, v in times.items()}
-    print(f"map {args.size} x {args.size}: {occ_map.occupied.sum():,} occupied, {occ_map.unknown.sum():,} unknown "
-          f"cells; median of {args.repeats}")
+    print(
+        f"map {args.size} x {args.size}: {occ_map.occupied.sum():,} occupied, {occ_map.unknown.sum():,} unknown "
+        f"cells; median of {args.repeats}"
+    )
     print(f"  read_ros_map                       {med['read']:6.2f} s")
     for key, polys in (("obstacle", obstacle), ("free", free)):
         n_vertices = int(shapely.get_num_coordinates(np.asarray(polys, dtype=object)).sum()) if polys else 0
         n_holes = sum(len(p.interiors) for p in polys)
-        print(f"  occupied_polygons(unknown={key!r:10}) {med[key]:6.2f} s  ({len(polys):,} polygons, "
-              f"{n_holes:,} holes, {n_vertices:,} coordinates)")
+        print(
+            f"  occupied_polygons(unknown={key!r:10}) {med[key]:6.2f} s  ({len(polys):,} polygons, "
+            f"{n_holes:,} holes, {n_vertices:,} coordinates)"
+        )
         print(f"  read + polygons (unknown={key!r:10}) {med['read'] + med[key]:6.2f} s")
 
 

@@ -56,10 +56,14 @@ def main() -> int:
         n = app.steps
         tl = sum(h.timeline.nbytes() for _, _, h in app.runs)
         cps = sum(len(h.timeline.checkpoints) for _, _, h in app.runs)
-        print(f"{app.sim.scene.name}, model {a.model}{' + compare' if a.compare else ''}: {n} steps "
-              f"({n * app.sim.scene.sim.dt:.0f} s simulated, {app.sim.status}), run in {run_s:.1f} s")
-        print(f"memory held by the episode's history: {held / 1e6:.1f} MB (tracemalloc; budget 150 MB); "
-              f"{cps} checkpoints, {tl / 1e6:.2f} MB pickled")
+        print(
+            f"{app.sim.scene.name}, model {a.model}{' + compare' if a.compare else ''}: {n} steps "
+            f"({n * app.sim.scene.sim.dt:.0f} s simulated, {app.sim.status}), run in {run_s:.1f} s"
+        )
+        print(
+            f"memory held by the episode's history: {held / 1e6:.1f} MB (tracemalloc; budget 150 MB); "
+            f"{cps} checkpoints, {tl / 1e6:.2f} MB pickled"
+        )
         rng = random.Random(1)
         ks = [rng.randrange(0, n + 1) for _ in range(a.jumps)]
         seek_ms, push_ms = [], []

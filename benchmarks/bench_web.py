@@ -25,8 +25,16 @@ from playwright.sync_api import sync_playwright  # noqa: E402
 from playground.resources import default_scene_path  # noqa: E402
 from playground.web.app import App, free_port  # noqa: E402
 
-ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
-        "--disable-sync", "--no-first-run", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+]
 
 COUNTER_JS = """([uuids]) => {
   window.__benchCounts = {}; window.__benchLast = {};
@@ -53,8 +61,12 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--speed", type=float, default=1.0)
     ap.add_argument("--scene", default=str(default_scene_path()))
-    ap.add_argument("--scene-hz", type=float, default=None,
-                    help="3-D update rate (the page's '3-D updates'; default: the app's default)")
+    ap.add_argument(
+        "--scene-hz",
+        type=float,
+        default=None,
+        help="3-D update rate (the page's '3-D updates'; default: the app's default)",
+    )
     a = ap.parse_args()
     from playground.malloc_tuning import keep_freed_memory
 
@@ -71,7 +83,8 @@ def main() -> int:
             uuids = [h._impl.uuid for h in app.controls.plots.values()]
             end = time.time() + 20
             while time.time() < end and not page.evaluate(
-                    "(us) => us.every(u => ((window.__viserTestpoints || {}).uplots || {})[u])", uuids):
+                "(us) => us.every(u => ((window.__viserTestpoints || {}).uplots || {})[u])", uuids
+            ):
                 time.sleep(0.1)
             page.evaluate(COUNTER_JS, [uuids])
             app.reset()
@@ -92,13 +105,19 @@ def main() -> int:
             browser.close()
         panel_pushes, scene_pushes = app.panel_pushes - panel0, app.scene_pushes - scene0
         per_s = [(s1 - s0) / (w1 - w0) for (w0, s0), (w1, s1) in zip([(0.0, 0.0)] + samples[:-1], samples)]
-        print(f"scene: {app.sim.scene.name}, speed x{a.speed:g}, window {wall:.1f} s wall "
-              f"(episode {'ended' if app.sim.done else 'still running'}: {app.sim.status})")
-        print(f"real-time factor (sim time / wall time / speed): {sim_s / wall / a.speed:.3f}  "
-              f"[{sim_s:.2f} s simulated in {wall:.2f} s]; per-second median {statistics.median(per_s) / a.speed:.3f}, "
-              f"min {min(per_s) / a.speed:.3f}")
-        print(f"server: panel updates sent {panel_pushes / wall:.1f} Hz, 3-D scene updates sent "
-              f"{scene_pushes / wall:.1f} Hz (3-D limit {app.scene_hz:g} Hz)")
+        print(
+            f"scene: {app.sim.scene.name}, speed x{a.speed:g}, window {wall:.1f} s wall "
+            f"(episode {'ended' if app.sim.done else 'still running'}: {app.sim.status})"
+        )
+        print(
+            f"real-time factor (sim time / wall time / speed): {sim_s / wall / a.speed:.3f}  "
+            f"[{sim_s:.2f} s simulated in {wall:.2f} s]; per-second median {statistics.median(per_s) / a.speed:.3f}, "
+            f"min {min(per_s) / a.speed:.3f}"
+        )
+        print(
+            f"server: panel updates sent {panel_pushes / wall:.1f} Hz, 3-D scene updates sent "
+            f"{scene_pushes / wall:.1f} Hz (3-D limit {app.scene_hz:g} Hz)"
+        )
         names = list(app.controls.plots)
         for name, u in zip(names, uuids):
             print(f"browser chart updates, {name}: {counts.get(u, 0) / wall:.1f} Hz ({counts.get(u, 0)})")

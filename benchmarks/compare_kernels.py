@@ -46,8 +46,11 @@ def main() -> int:
         total["numpy"] += t_ref
         total["compiled"] += t_new
         tr, tn = ref.trajectory, new.trajectory
-        same_end = ((ref.status, ref.collided_with, ref.collided_part)
-                    == (new.status, new.collided_with, new.collided_part))
+        same_end = (ref.status, ref.collided_with, ref.collided_part) == (
+            new.status,
+            new.collided_with,
+            new.collided_part,
+        )
         if tr.shape != tn.shape:
             print(f"{p.name}: {len(tr)} vs {len(tn)} poses, {ref.status} vs {new.status}")
             bad += 1
@@ -60,11 +63,16 @@ def main() -> int:
         mc = abs(ref.metrics()["min_clearance_m"] - new.metrics()["min_clearance_m"])
         flag = "" if (same_end and not len(off)) else "   <-- DIFFERS"
         bad += bool(flag)
-        print(f"{p.relative_to(ROOT / 'playground' / 'scenes')!s:<36} {ref.status:<9} {len(tr) - 1:>5} steps  "
-              f"max |Δpose| {err.max():.1e}  |Δ min clearance| {mc:.1e}  numpy {t_ref:6.2f} s  compiled {t_new:6.2f} s"
-              + (f"  steps over tol: {off[:10].tolist()}" if len(off) else "") + flag)
-    print(f"{len(paths)} scenes, {bad} differ; worst |Δpose| {worst:.1e}; "
-          f"wall: numpy {total['numpy']:.1f} s, compiled {total['compiled']:.1f} s")
+        print(
+            f"{p.relative_to(ROOT / 'playground' / 'scenes')!s:<36} {ref.status:<9} {len(tr) - 1:>5} steps  "
+            f"max |Δpose| {err.max():.1e}  |Δ min clearance| {mc:.1e}  numpy {t_ref:6.2f} s  compiled {t_new:6.2f} s"
+            + (f"  steps over tol: {off[:10].tolist()}" if len(off) else "")
+            + flag
+        )
+    print(
+        f"{len(paths)} scenes, {bad} differ; worst |Δpose| {worst:.1e}; "
+        f"wall: numpy {total['numpy']:.1f} s, compiled {total['compiled']:.1f} s"
+    )
     return 1 if bad else 0
 
 

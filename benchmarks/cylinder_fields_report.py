@@ -63,13 +63,23 @@ def run_one(job: tuple[str, str | None, int, int, bool]) -> dict:
     wall = time.perf_counter() - t0
     run, total = chatter(np.asarray(phi))
     dt = scene.sim.dt
-    return {"model": model, "world": name, "status": sim.status, "time_s": round(sim.t_s, 2), "steps": len(phi),
-            "max_chatter_s": round(run * dt, 2), "reversal_steps": total, "wall_s": round(wall, 2)}
+    return {
+        "model": model,
+        "world": name,
+        "status": sim.status,
+        "time_s": round(sim.t_s, 2),
+        "steps": len(phi),
+        "max_chatter_s": round(run * dt, 2),
+        "reversal_steps": total,
+        "wall_s": round(wall, 2),
+    }
 
 
 def table(rows: list[dict], models: list[str]) -> str:
-    head = ("| model | worlds | reached | timeout | collided | max chatter run | worlds with a run >= 1 s | "
-            "reversing steps (all worlds) | mean time to goal |")
+    head = (
+        "| model | worlds | reached | timeout | collided | max chatter run | worlds with a run >= 1 s | "
+        "reversing steps (all worlds) | mean time to goal |"
+    )
     out = [head, "|---|---|---|---|---|---|---|---|---|"]
     for m in models:
         rs = [r for r in rows if r["model"] == m]
@@ -79,10 +89,12 @@ def table(rows: list[dict], models: list[str]) -> str:
         reached_t = [r["time_s"] for r in rs if r["status"] == "reached"]
         worst = max(rs, key=lambda r: r["max_chatter_s"])
         mean_t = f"{np.mean(reached_t):.1f} s" if reached_t else "-"
-        out.append(f"| `{m}` | {len(rs)} | {n['reached']} | {n['timeout']} | {n['collided']} | "
-                   f"{worst['max_chatter_s']:.2f} s ({worst['world']}) | "
-                   f"{sum(r['max_chatter_s'] >= 1.0 for r in rs)} | {sum(r['reversal_steps'] for r in rs)} | "
-                   f"{mean_t} |")
+        out.append(
+            f"| `{m}` | {len(rs)} | {n['reached']} | {n['timeout']} | {n['collided']} | "
+            f"{worst['max_chatter_s']:.2f} s ({worst['world']}) | "
+            f"{sum(r['max_chatter_s'] >= 1.0 for r in rs)} | {sum(r['reversal_steps'] for r in rs)} | "
+            f"{mean_t} |"
+        )
     return "\n".join(out)
 
 
@@ -101,8 +113,9 @@ def main(argv: list[str] | None = None) -> None:
     if not a.generate:
         missing = [s for s in seeds if not (Path(a.dir) / f"field_{s:03d}.yaml").is_file()]
         if missing:
-            sys.exit(f"error: {len(missing)} worlds missing in {a.dir} (first: field_{missing[0]:03d}.yaml); "
-                     f"use --generate")
+            sys.exit(
+                f"error: {len(missing)} worlds missing in {a.dir} (first: field_{missing[0]:03d}.yaml); use --generate"
+            )
     jobs = [(m, a.dir, k, s, a.generate) for m in models for k, s in enumerate(seeds)]
     t0 = time.perf_counter()
     rows = []
@@ -117,8 +130,10 @@ def main(argv: list[str] | None = None) -> None:
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
-    print(f"cylinder fields: {a.count} worlds (seeds {a.seeds_from}-{a.seeds_from + a.count - 1}), "
-          f"{len(jobs)} episodes in {time.perf_counter() - t0:.0f} s with {a.workers} workers")
+    print(
+        f"cylinder fields: {a.count} worlds (seeds {a.seeds_from}-{a.seeds_from + a.count - 1}), "
+        f"{len(jobs)} episodes in {time.perf_counter() - t0:.0f} s with {a.workers} workers"
+    )
     print(table(rows, models))
 
 

@@ -45,22 +45,31 @@ def _ca_grid(rng: np.random.Generator, nx: int, ny: int, fill: float, steps: int
     g = rng.random((nx, ny)) < fill
     for _ in range(steps):
         p = np.pad(g.astype(int), 1)
-        n = sum(p[1 + dx: 1 + dx + nx, 1 + dy: 1 + dy + ny] for dx in (-1, 0, 1) for dy in (-1, 0, 1))
+        n = sum(p[1 + dx : 1 + dx + nx, 1 + dy : 1 + dy + ny] for dx in (-1, 0, 1) for dy in (-1, 0, 1))
         g = n >= 5
         g |= rng.random((nx, ny)) < fill * 0.5  # keep it a clutter, not a few blobs
     return g
 
 
-def _has_passage(posts: list[tuple[float, float, float]], start: tuple[float, float], goal: tuple[float, float],
-                 half_m: float, res: float = 0.05) -> bool:
+def _has_passage(
+    posts: list[tuple[float, float, float]],
+    start: tuple[float, float],
+    goal: tuple[float, float],
+    half_m: float,
+    res: float = 0.05,
+) -> bool:
     """A disk of radius ``half_m`` can slide from start to goal between posts (squares, side 2·h) and walls."""
     from scipy import ndimage
 
     xs = np.arange(FIELD_X[0] + res / 2, FIELD_X[1], res)
     ys = np.arange(FIELD_Y[0] + res / 2, FIELD_Y[1], res)
     X, Y = np.meshgrid(xs, ys, indexing="ij")
-    free = ((X - FIELD_X[0] >= half_m) & (FIELD_X[1] - X >= half_m) & (Y - FIELD_Y[0] >= half_m)
-            & (FIELD_Y[1] - Y >= half_m))
+    free = (
+        (X - FIELD_X[0] >= half_m)
+        & (FIELD_X[1] - X >= half_m)
+        & (Y - FIELD_Y[0] >= half_m)
+        & (FIELD_Y[1] - Y >= half_m)
+    )
     for px, py, h, _ in posts:  # distance from a point to an axis-aligned square
         dx = np.maximum(np.abs(X - px) - h, 0.0)
         dy = np.maximum(np.abs(Y - py) - h, 0.0)
@@ -71,8 +80,9 @@ def _has_passage(posts: list[tuple[float, float, float]], start: tuple[float, fl
     return lab[i0] != 0 and lab[i0] == lab[i1]
 
 
-def posts_mapping(seed: int, model: str = "by_height", max_time_s: float = 60.0, fill: float = FILL,
-                  controller: dict | None = None) -> dict:
+def posts_mapping(
+    seed: int, model: str = "by_height", max_time_s: float = 60.0, fill: float = FILL, controller: dict | None = None
+) -> dict:
     """The scene mapping of one seeded world (regenerated with the same rng until it has a passage)."""
     rng = np.random.default_rng(seed)
     nx = int(round(6.0 / CELL_M))  # posts for x in [2.0, 8.0]
@@ -104,15 +114,33 @@ def posts_mapping(seed: int, model: str = "by_height", max_time_s: float = 60.0,
     for k, (x, y, h, tall) in enumerate(posts):
         obstacles.append({"name": f"post_{k}", "box": [2 * h, 2 * h, tall], "x": x, "y": y})
     yaw = math.degrees(math.atan2(goal[1] - start[1], goal[0] - start[0]))
-    ctrl = {"model": model, "d_s": 0.2, "d_r": 0.2, "eta": 0.3, "epsilon": 0.5, "zeta_deg": 10, "influence": 2.0,
-            "lookahead": 2.0, "grid_deg": 1.0}
+    ctrl = {
+        "model": model,
+        "d_s": 0.2,
+        "d_r": 0.2,
+        "eta": 0.3,
+        "epsilon": 0.5,
+        "zeta_deg": 10,
+        "influence": 2.0,
+        "lookahead": 2.0,
+        "grid_deg": 1.0,
+    }
     ctrl.update(controller or {})
-    robot = {"start": {"x": start[0], "y": start[1], "yaw_deg": round(yaw, 2)}, "goal": {"x": goal[0], "y": goal[1]},
-             **PAPER_ROBOT, "limits": {"v_max": 0.5, "v_min": 0.0, "omega_max": 1.0, "omega_min": 0.0}}
-    return {"name": f"posts seed {seed}", "description": "cellular-automaton clutter of thin posts",
-            "robot": robot, "sensors": SENSORS, "controller": ctrl,
-            "sim": {"dt": 0.05, "max_time": max_time_s, "goal_tolerance": 0.1, "seed": seed},
-            "obstacles": obstacles}
+    robot = {
+        "start": {"x": start[0], "y": start[1], "yaw_deg": round(yaw, 2)},
+        "goal": {"x": goal[0], "y": goal[1]},
+        **PAPER_ROBOT,
+        "limits": {"v_max": 0.5, "v_min": 0.0, "omega_max": 1.0, "omega_min": 0.0},
+    }
+    return {
+        "name": f"posts seed {seed}",
+        "description": "cellular-automaton clutter of thin posts",
+        "robot": robot,
+        "sensors": SENSORS,
+        "controller": ctrl,
+        "sim": {"dt": 0.05, "max_time": max_time_s, "goal_tolerance": 0.1, "seed": seed},
+        "obstacles": obstacles,
+    }
 
 
 def chatter_stats(phi_out: np.ndarray, dt: float) -> tuple[float, int]:
@@ -140,10 +168,19 @@ def run_one(args: tuple) -> dict:
     phi = rows[:, 5] if len(rows) else np.zeros(0)
     run_s, n_rev = chatter_stats(phi, scene.sim.dt)
     traj = ep.trajectory
-    return {"seed": seed, "model": model, "status": m["status"], "collided_with": m["collided_with"],
-            "time_s": m["time_s"], "chatter_s": run_s, "reversals": n_rev,
-            "final_goal_m": float(math.hypot(traj[-1, 1] - scene.robot.goal[0], traj[-1, 2] - scene.robot.goal[1])),
-            "min_clearance_m": m["min_clearance_m"], "stuck_s": m.get("stuck_s"), "recoveries": m.get("recoveries")}
+    return {
+        "seed": seed,
+        "model": model,
+        "status": m["status"],
+        "collided_with": m["collided_with"],
+        "time_s": m["time_s"],
+        "chatter_s": run_s,
+        "reversals": n_rev,
+        "final_goal_m": float(math.hypot(traj[-1, 1] - scene.robot.goal[0], traj[-1, 2] - scene.robot.goal[1])),
+        "min_clearance_m": m["min_clearance_m"],
+        "stuck_s": m.get("stuck_s"),
+        "recoveries": m.get("recoveries"),
+    }
 
 
 def parse_seeds(s: str) -> list[int]:
@@ -165,14 +202,18 @@ def parse_value(v: str):
 
 
 def summarise(results: list[dict], modes: list[str]) -> str:
-    lines = [f"{'mode':10s} {'n':>4s} {'reached':>8s} {'timeout':>8s} {'collided':>8s} {'max chatter s':>14s}"
-             f" {'runs>2s':>8s} {'mean rev':>9s}"]
+    lines = [
+        f"{'mode':10s} {'n':>4s} {'reached':>8s} {'timeout':>8s} {'collided':>8s} {'max chatter s':>14s}"
+        f" {'runs>2s':>8s} {'mean rev':>9s}"
+    ]
     for mode in modes:
         rs = [r for r in results if r["model"] == mode]
         c = Counter(r["status"] for r in rs)
-        lines.append(f"{mode:10s} {len(rs):4d} {c['reached']:8d} {c['timeout']:8d} {c['collided']:8d} "
-                     f"{max(r['chatter_s'] for r in rs):14.2f} {sum(r['chatter_s'] > 2 for r in rs):8d} "
-                     f"{np.mean([r['reversals'] for r in rs]):9.1f}")
+        lines.append(
+            f"{mode:10s} {len(rs):4d} {c['reached']:8d} {c['timeout']:8d} {c['collided']:8d} "
+            f"{max(r['chatter_s'] for r in rs):14.2f} {sum(r['chatter_s'] > 2 for r in rs):8d} "
+            f"{np.mean([r['reversals'] for r in rs]):9.1f}"
+        )
     return "\n".join(lines)
 
 

@@ -14,7 +14,9 @@ scene = load_scene(sys.argv[1] if len(sys.argv) > 1 else "paper_situation_c")
 episode = Simulator(scene).run()
 m = episode.metrics()
 print(f"{m['scene']}: {m['status']} after {m['time_s']:.2f} s")
-print(f"  path {m['path_length_m']:.2f} m, min 3-D clearance {m['min_clearance_m']:.3f} m, "
-      f"turned {m['total_abs_dyaw_deg']:.0f} deg in all")
+print(
+    f"  path {m['path_length_m']:.2f} m, min 3-D clearance {m['min_clearance_m']:.3f} m, "
+    f"turned {m['total_abs_dyaw_deg']:.0f} deg in all"
+)
 x, y = episode.trajectory[-1, 1:3]
 print(f"  final position ({x:.2f}, {y:.2f}) m, goal {scene.robot.goal}")

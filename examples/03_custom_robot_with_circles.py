@@ -35,5 +35,7 @@ base = loads_scene(SCENE, "tray robot")
 for mode in ("circle", "footprint", "by_height"):
     scene = base.with_params(controller={"model": mode})
     m = Simulator(scene).run().metrics()
-    print(f"{mode:10s} {m['status']:8s} time {m['time_s']:5.1f} s  max |yaw| {m['max_abs_yaw_deg']:5.1f} deg  "
-          f"min clearance {m['min_clearance_m']:.3f} m")
+    print(
+        f"{mode:10s} {m['status']:8s} time {m['time_s']:5.1f} s  max |yaw| {m['max_abs_yaw_deg']:5.1f} deg  "
+        f"min clearance {m['min_clearance_m']:.3f} m"
+    )

@@ -240,7 +240,7 @@ def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
             lo -= k
         lev = _LOG2[ln] if ln < len(_LOG2) else _floor_log2(ln)
         while n_lev <= lev:  # first use of a level: zero it
-            table[n_lev * size: (n_lev + 1) * size] = 0.0
+            table[n_lev * size : (n_lev + 1) * size] = 0.0
             n_lev += 1
         a = depth[i]
         j = lev * size + row[i] * width + lo
@@ -251,8 +251,8 @@ def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
             table[j] = a
     for lev in range(n_lev - 1, 0, -1):
         half = 1 << (lev - 1)
-        below = table[(lev - 1) * size: lev * size]
-        this = table[lev * size: (lev + 1) * size]
+        below = table[(lev - 1) * size : lev * size]
+        this = table[lev * size : (lev + 1) * size]
         for j in range(size):
             v = this[j]
             b = below[j]
@@ -507,8 +507,12 @@ def _segment_segment(ax, ay, bx, by, cx, cy, dx, dy):
     o4 = _orient(cx, cy, dx, dy, bx, by)
     if o1 * o2 < 0 and o3 * o4 < 0:
         return 0.0
-    if (o1 == 0 and _on_segment(ax, ay, bx, by, cx, cy)) or (o2 == 0 and _on_segment(ax, ay, bx, by, dx, dy)) \
-            or (o3 == 0 and _on_segment(cx, cy, dx, dy, ax, ay)) or (o4 == 0 and _on_segment(cx, cy, dx, dy, bx, by)):
+    if (
+        (o1 == 0 and _on_segment(ax, ay, bx, by, cx, cy))
+        or (o2 == 0 and _on_segment(ax, ay, bx, by, dx, dy))
+        or (o3 == 0 and _on_segment(cx, cy, dx, dy, ax, ay))
+        or (o4 == 0 and _on_segment(cx, cy, dx, dy, bx, by))
+    ):
         return 0.0
     d = _point_segment(ax, ay, cx, cy, dx, dy)
     d = min(d, _point_segment(bx, by, cx, cy, dx, dy))
@@ -559,8 +563,12 @@ def _edges_cross(axy, a0, a1, bxy, b0, b1):
         ax, ay, bx, by = axy[q, 0], axy[q, 1], axy[q + 1, 0], axy[q + 1, 1]
         for e in range(b0, b1 - 1):
             cx, cy, dx, dy = bxy[e, 0], bxy[e, 1], bxy[e + 1, 0], bxy[e + 1, 1]
-            if max(ax, bx) < min(cx, dx) or max(cx, dx) < min(ax, bx) or max(ay, by) < min(cy, dy) \
-                    or max(cy, dy) < min(ay, by):
+            if (
+                max(ax, bx) < min(cx, dx)
+                or max(cx, dx) < min(ax, bx)
+                or max(ay, by) < min(cy, dy)
+                or max(cy, dy) < min(ay, by)
+            ):
                 continue
             if _segment_segment(ax, ay, bx, by, cx, cy, dx, dy) == 0.0:
                 return True

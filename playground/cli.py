@@ -12,19 +12,25 @@ import sys
 from pathlib import Path
 
 from .fileio import atomic_write
-from .mapimport import MapError
 from .malloc_tuning import keep_freed_memory
+from .mapimport import MapError
 from .resources import bundled_scene_names, copy_bundled_scenes, default_scene_path, find_scene
 from .scene import SceneError, load_scene
 
 
 def _summary(m: dict) -> str:
-    outcome = {"reached": "reached the goal", "collided": f"COLLIDED with {m['collided_with']}",
-               "timeout": "did not reach the goal (time out)", "running": "still running"}[m["status"]]
-    return (f"{m['scene']}: {outcome} after {m['time_s']:.2f} s\n"
-            f"  path {m['path_length_m']:.2f} m, min clearance {m['min_clearance_m']:.3f} m, "
-            f"max |yaw| {m['max_abs_yaw_deg']:.1f} deg, total |dyaw| {m['total_abs_dyaw_deg']:.1f} deg\n"
-            f"  {m['steps']} steps in {m['wall_time_s']:.3f} s wall, controller median {m['controller_ms_median']:.3f} ms")
+    outcome = {
+        "reached": "reached the goal",
+        "collided": f"COLLIDED with {m['collided_with']}",
+        "timeout": "did not reach the goal (time out)",
+        "running": "still running",
+    }[m["status"]]
+    return (
+        f"{m['scene']}: {outcome} after {m['time_s']:.2f} s\n"
+        f"  path {m['path_length_m']:.2f} m, min clearance {m['min_clearance_m']:.3f} m, "
+        f"max |yaw| {m['max_abs_yaw_deg']:.1f} deg, total |dyaw| {m['total_abs_dyaw_deg']:.1f} deg\n"
+        f"  {m['steps']} steps in {m['wall_time_s']:.3f} s wall, controller median {m['controller_ms_median']:.3f} ms"
+    )
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -69,18 +75,29 @@ def cmd_scenes(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="playground", description="FPM Playground: reactive obstacle avoidance by heights")
+    ap = argparse.ArgumentParser(
+        prog="playground", description="FPM Playground: reactive obstacle avoidance by heights"
+    )
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run one episode headless and print its metrics")
     run.add_argument("scene", help="scene YAML file, or a bundled scene's name (see `playground scenes`)")
     run.add_argument("--json", action="store_true", help="print one JSON object with the metrics")
     run.add_argument("--out", help="write the trajectory as CSV")
-    run.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                     help="override a scene field by its path, e.g. controller.d_s=0.3 (repeatable)")
+    run.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override a scene field by its path, e.g. controller.d_s=0.3 (repeatable)",
+    )
     run.set_defaults(func=cmd_run)
     srv = sub.add_parser("serve", help="start the web playground")
-    srv.add_argument("scene", nargs="?", default=str(default_scene_path()),
-                     help="scene YAML file or bundled scene name (default: paper situation C)")
+    srv.add_argument(
+        "scene",
+        nargs="?",
+        default=str(default_scene_path()),
+        help="scene YAML file or bundled scene name (default: paper situation C)",
+    )
     srv.add_argument("--host", default="127.0.0.1")
     srv.add_argument("--port", type=int, default=8080)
     srv.set_defaults(func=cmd_serve)

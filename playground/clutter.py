@@ -21,8 +21,15 @@ PAPER_ROBOT = {
 HEIGHTS_M = (0.4, 0.8, 1.0)  # below the arms, above them, above the baggage
 
 
-def clutter_mapping(seed: int, n_boxes: int = 8, length_m: float = 12.0, width_m: float = 6.0,
-                    model: str = "by_height", max_time_s: float = 120.0, min_gap_m: float = 0.3) -> dict:
+def clutter_mapping(
+    seed: int,
+    n_boxes: int = 8,
+    length_m: float = 12.0,
+    width_m: float = 6.0,
+    model: str = "by_height",
+    max_time_s: float = 120.0,
+    min_gap_m: float = 0.3,
+) -> dict:
     """A scene mapping (docs/scene-format.md): start at (0, 0), goal at (length, 0), walls around, boxes between."""
     rng = np.random.default_rng(seed)
     boxes: list[dict] = []
@@ -43,8 +50,15 @@ def clutter_mapping(seed: int, n_boxes: int = 8, length_m: float = 12.0, width_m
             continue
         placed.append((x, y, r))
         h = float(rng.choice(HEIGHTS_M))
-        boxes.append({"name": f"box_{len(boxes)}", "box": [round(float(sx), 3), round(float(sy), 3), h],
-                      "x": round(float(x), 3), "y": round(float(y), 3), "yaw_deg": round(float(yaw), 1)})
+        boxes.append(
+            {
+                "name": f"box_{len(boxes)}",
+                "box": [round(float(sx), 3), round(float(sy), 3), h],
+                "x": round(float(x), 3),
+                "y": round(float(y), 3),
+                "yaw_deg": round(float(yaw), 1),
+            }
+        )
     wall = 0.1
     walls = [
         {"name": "wall_left", "box": [length_m + 4, wall, 1.5], "x": length_m / 2, "y": width_m / 2 + wall / 2},

@@ -66,7 +66,6 @@ class ControlRecord:
     v_cmd: float = 0.0  # the commanded speed: v and φ_out after the acceleration limit (§7.9)
     phi_cmd_rad: float = 0.0  # the commanded travel direction, robot frame
 
-
     @property
     def turn_limited(self) -> bool:
         return self.turn_factor < 1.0
@@ -79,8 +78,14 @@ class ControlRecord:
 class Controller:
     """FPM with translational and rotational motion by heights. Holds only the orientation memory."""
 
-    def __init__(self, params: ControllerParams, robot: RobotModel, heights_m: list[float], limits: Limits,
-                 dt_s: float | None = None):
+    def __init__(
+        self,
+        params: ControllerParams,
+        robot: RobotModel,
+        heights_m: list[float],
+        limits: Limits,
+        dt_s: float | None = None,
+    ):
         self.p = params
         self.limits = limits
         self.dt_s = dt_s  # the control period, for the acceleration limits (None: from the step times)
@@ -109,8 +114,9 @@ class Controller:
         self._rot_circles = [self.all_circles] if mode == "footprint" else per_height
         self._rot_multi = [mode != "circle" and c.is_multi for c in self._rot_circles]
         # L_r facing the goal is the model's own left-right width: n·R(φ_g)o = o_y (scene-only, cached)
-        self._width_facing = [float(np.max(c.xy[:, 1] + c.r) - np.min(c.xy[:, 1] - c.r)) if len(c) else 0.0
-                              for c in self._rot_circles]
+        self._width_facing = [
+            float(np.max(c.xy[:, 1] + c.r) - np.min(c.xy[:, 1] - c.r)) if len(c) else 0.0 for c in self._rot_circles
+        ]
         # a single centred circle sweeps nothing when it turns: no turning limit to check there
         self._turn_matters = [c.is_multi for c in self._rot_circles]
         self._width_facing_arr = np.array(self._width_facing)
@@ -131,8 +137,13 @@ class Controller:
         self._t_prev: float | None = None
 
     # -----------------------------------------------------------------------------------------
-    def step(self, scans: list[Scan], goal_robot_m: tuple[float, float],
-             pose: tuple[float, float, float] = (0.0, 0.0, 0.0), t_s: float = 0.0) -> ControlRecord:
+    def step(
+        self,
+        scans: list[Scan],
+        goal_robot_m: tuple[float, float],
+        pose: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        t_s: float = 0.0,
+    ) -> ControlRecord:
         """One control step from the scans (robot frame), the goal in the robot frame and the robot's
         odometry pose (used only by the short-term memory of what left the field of view)."""
         p, lim, phi = self.p, self.limits, self.phi
@@ -150,18 +161,28 @@ class Controller:
             taper = np.array([fpm.fov_taper(phi, s.fov_rad, p.fov_margin_rad) for s in scans])
             self._fov_taper = taper if (taper < 1.0).any() and p.fov_margin_rad > 0 else None
         stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
-        mu_o_h = fpm.mu_obstacle_heights(fpm.near_points(stacked, p.influence + self._model_reach),
-                                         self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
+        mu_o_h = fpm.mu_obstacle_heights(
+            fpm.near_points(stacked, p.influence + self._model_reach),
+            self._circle_rows,
+            phi,
+            self._outside_fov,
+            p.d_s,
+            p.influence,
+        )
         if self._fov_taper is not None:
             mu_o_h *= self._fov_taper  # travel along the FOV edge sweeps the model through the unseen
         mu_o = mu_o_h.min(axis=0)  # eq. (3), fpm.integrate
         mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
         mu_mix = np.minimum(mu_g, mu_o)
         stuck, recovery, started, weight = self._travel_hysteresis(mu_mix, phi_g, pose, t_s, dist)
-        prev = None if (self._travel_yaw is None or p.travel_tie_tolerance <= 0) else float(
-            fpm.wrap(self._travel_yaw - yaw_rad))
-        phi_out, v, _ = fpm.defuzzify_translation(mu_mix, phi, phi_g, lim.v_max, lim.v_min, p.travel_tie_tolerance,
-                                                  prev, weight)
+        prev = (
+            None
+            if (self._travel_yaw is None or p.travel_tie_tolerance <= 0)
+            else float(fpm.wrap(self._travel_yaw - yaw_rad))
+        )
+        phi_out, v, _ = fpm.defuzzify_translation(
+            mu_mix, phi, phi_g, lim.v_max, lim.v_min, p.travel_tie_tolerance, prev, weight
+        )
         self._travel_yaw = yaw_rad + phi_out if v > 0 else None
         if v > 0:
             self._hold_yaw = yaw_rad + phi_out
@@ -180,8 +201,9 @@ class Controller:
         rmu_o_g = np.ones((n_g, len(phi)))
         for i in need_g.nonzero()[0]:
             circ = self._rot_circles[i]
-            rmu_o_g[i] = fpm.mu_obstacle_rot(float(la_g[i]), fpm.robot_width(circ.xy, circ.r, phi, phi_g, self._cs_phi),
-                                             p.d_s, p.d_r)
+            rmu_o_g[i] = fpm.mu_obstacle_rot(
+                float(la_g[i]), fpm.robot_width(circ.xy, circ.r, phi, phi_g, self._cs_phi), p.d_s, p.d_r
+            )
         if n_g == n_h:
             la_h, lr_h, need_h, rmu_o_h = la_g, lr_g, need_g, rmu_o_g
         else:  # footprint: every height reports the one evaluation of all scans together
@@ -216,17 +238,41 @@ class Controller:
         omega = omega0 * factor
         v_cmd, phi_cmd, omega = self._accelerate(v, phi_out, omega, factor < 1.0, mu_o, yaw_rad, t_s)
         return ControlRecord(
-            phi_rad=phi, heights_m=self.heights_m, points_h=points_h, phi_goal_rad=phi_g, goal_distance_m=dist,
-            mu_obstacle_h=mu_o_h, mu_obstacle=mu_o, mu_goal=mu_g, mu_mix=mu_mix, phi_out_rad=phi_out, v=v,
-            movable_width_h=la_h, robot_width_h=lr_h, rotation_needed_h=need_h, rot_mu_obstacle_h=rmu_o_h,
-            rot_mu_obstacle=rmu_o, rot_mu_goal=rmu_g, rot_mu_mix=rmu_mix, h=h, psi_ori_rad=psi_ori,
-            omega_unlimited=omega0, turn_factor=factor, omega=omega, model=p.model,
-            travel_weight=weight, stuck=stuck, recovery=recovery, recovery_started=started, v_cmd=v_cmd,
+            phi_rad=phi,
+            heights_m=self.heights_m,
+            points_h=points_h,
+            phi_goal_rad=phi_g,
+            goal_distance_m=dist,
+            mu_obstacle_h=mu_o_h,
+            mu_obstacle=mu_o,
+            mu_goal=mu_g,
+            mu_mix=mu_mix,
+            phi_out_rad=phi_out,
+            v=v,
+            movable_width_h=la_h,
+            robot_width_h=lr_h,
+            rotation_needed_h=need_h,
+            rot_mu_obstacle_h=rmu_o_h,
+            rot_mu_obstacle=rmu_o,
+            rot_mu_goal=rmu_g,
+            rot_mu_mix=rmu_mix,
+            h=h,
+            psi_ori_rad=psi_ori,
+            omega_unlimited=omega0,
+            turn_factor=factor,
+            omega=omega,
+            model=p.model,
+            travel_weight=weight,
+            stuck=stuck,
+            recovery=recovery,
+            recovery_started=started,
+            v_cmd=v_cmd,
             phi_cmd_rad=phi_cmd,
         )
 
-    def _accelerate(self, v: float, phi_out: float, omega: float, turn_limited: bool, mu_o: np.ndarray,
-                    yaw: float, t_s: float) -> tuple[float, float, float]:
+    def _accelerate(
+        self, v: float, phi_out: float, omega: float, turn_limited: bool, mu_o: np.ndarray, yaw: float, t_s: float
+    ) -> tuple[float, float, float]:
         """The acceleration limits of the base (docs/method.md §7.9): the commanded velocity vector moves toward
         the FPM's (v, φ_out) by at most ``accel_max``·dt, ω toward its target by at most ``alpha_max``·dt.
         Braking for safety is never limited: the command's speed stays within eq. (4) of the obstacle grade
@@ -265,8 +311,9 @@ class Controller:
         self._omega = w
         return speed, phi_cmd, w
 
-    def _travel_hysteresis(self, mu_mix: np.ndarray, phi_g: float, pose: tuple[float, float, float], t_s: float,
-                           dist: float) -> tuple[bool, str, bool, np.ndarray | None]:
+    def _travel_hysteresis(
+        self, mu_mix: np.ndarray, phi_g: float, pose: tuple[float, float, float], t_s: float, dist: float
+    ) -> tuple[bool, str, bool, np.ndarray | None]:
         """The travel hysteresis and the stuck recovery (docs/method.md §7.9). Returns (stuck, recovery,
         recovery started, the weight for φ_out or None).
 
@@ -285,8 +332,11 @@ class Controller:
             while len(trail) > 1 and trail[1][0] <= t_s - p.stuck_window_s + 1e-9:
                 trail.popleft()
             t0, x0, y0 = trail[0]
-            stuck = (t_s - t0 >= p.stuck_window_s - 1e-9 and dist > 0.05
-                     and math.hypot(pose[0] - x0, pose[1] - y0) < p.stuck_progress_m)
+            stuck = (
+                t_s - t0 >= p.stuck_window_s - 1e-9
+                and dist > 0.05
+                and math.hypot(pose[0] - x0, pose[1] - y0) < p.stuck_progress_m
+            )
         recovery, started = "", False
         if stuck and t_s >= self._recovery_until and self._hold_yaw is not None:
             away = fpm.angular_distance(self.phi, float(fpm.wrap(self._hold_yaw - yaw))) > 0.5 * math.pi + 1e-9
@@ -309,8 +359,16 @@ class Controller:
             weight[back] *= 0.5
         return stuck, recovery, started, weight
 
-    def _choose_orientation(self, h: np.ndarray, phi_g: float, need_h: np.ndarray, la_h: np.ndarray,
-                            lr_h: np.ndarray, sides: tuple[np.ndarray, np.ndarray], yaw_rad: float) -> int:
+    def _choose_orientation(
+        self,
+        h: np.ndarray,
+        phi_g: float,
+        need_h: np.ndarray,
+        la_h: np.ndarray,
+        lr_h: np.ndarray,
+        sides: tuple[np.ndarray, np.ndarray],
+        yaw_rad: float,
+    ) -> int:
         """ψ_ori = argmax h (eq. 7, grades higher-is-better). Near-ties (within ``tie_tolerance`` of the best)
         go to the orientation closest to the previous step's choice; the side of the goal direction the
         front turns to is fixed when the turn starts: toward the nearer side of the gap (docs/method.md §7.2), and kept
@@ -368,15 +426,27 @@ class PointMemory:
         c, s = math.cos(yaw0 - yaw), math.sin(yaw0 - yaw)
         cy, sy = math.cos(yaw), math.sin(yaw)
         tx, ty = cy * (x0 - x) + sy * (y0 - y), cy * (y0 - y) - sy * (x0 - x)
-        keep2 = self.keep_radius_m ** 2
+        keep2 = self.keep_radius_m**2
         used = []
         compiled = kernels.get() if kernels.enabled() else None
         for i, scan in enumerate(scans):
             pts = scan.points_m
             if compiled is not None:  # the same, in one compiled call (playground/_kernels_nb.py remember)
-                cand, self._t[i] = compiled.remember(self._pts[i], self._t[i], pts, c, s, tx, ty, scan.range_m ** 2,
-                                                     scan.fov_rad < TWO_PI, math.cos(scan.fov_rad / 2), keep2,
-                                                     float(t_s), float(self.memory_s))
+                cand, self._t[i] = compiled.remember(
+                    self._pts[i],
+                    self._t[i],
+                    pts,
+                    c,
+                    s,
+                    tx,
+                    ty,
+                    scan.range_m**2,
+                    scan.fov_rad < TWO_PI,
+                    math.cos(scan.fov_rad / 2),
+                    keep2,
+                    float(t_s),
+                    float(self.memory_s),
+                )
                 if len(cand) == len(pts):
                     cand = pts
                 used.append(cand)
@@ -387,18 +457,18 @@ class PointMemory:
             rx, ry = c * px - s * py + tx, s * px + c * py + ty
             r2 = rx * rx + ry * ry
             # out of view: beyond the range, or |bearing| > fov/2, i.e. x < |p| cos(fov/2)
-            out = r2 >= scan.range_m ** 2
+            out = r2 >= scan.range_m**2
             if scan.fov_rad < TWO_PI:
                 out |= rx < np.sqrt(r2) * math.cos(scan.fov_rad / 2)
             unseen = (out & (r2 <= keep2) & ((t_s - self._t[i]) <= self.memory_s)).nonzero()[0]
             if len(unseen):
                 cand = np.empty((len(pts) + len(unseen), 2))
                 cand[: len(pts)] = pts
-                cand[len(pts):, 0] = rx.take(unseen)
-                cand[len(pts):, 1] = ry.take(unseen)
+                cand[len(pts) :, 0] = rx.take(unseen)
+                cand[len(pts) :, 1] = ry.take(unseen)
                 t = np.empty(len(cand))
                 t[: len(pts)] = t_s
-                t[len(pts):] = self._t[i].take(unseen)
+                t[len(pts) :] = self._t[i].take(unseen)
                 self._t[i] = t
             else:
                 cand = pts

@@ -128,8 +128,9 @@ class SceneDocument:
     """One scene being edited. Thread-safe; ``on_change`` listeners get ``(doc, what)`` after every committed
     change (``what``: the edit's name, ``undo``, ``redo``, ``load``, ``save``) so a web app can update every tab."""
 
-    def __init__(self, mapping: Any, path: str | Path | None = None, scenes_dir: str | Path | None = None,
-                 history: int = 100):
+    def __init__(
+        self, mapping: Any, path: str | Path | None = None, scenes_dir: str | Path | None = None, history: int = 100
+    ):
         #: where ``save as`` and uploads write; never inside the installed package
         self.scenes_dir = Path(scenes_dir) if scenes_dir is not None else user_scenes_dir()
         self.path = Path(path).resolve() if path is not None else None
@@ -147,8 +148,9 @@ class SceneDocument:
         """Read a scene file (SceneError if it is not a valid scene). New files go next to it, or, for a
         bundled scene, into the same sub-folder of ``./scenes/`` in the working folder."""
         path = Path(path)
-        return cls(read_scene_mapping(path), path, scenes_dir if scenes_dir is not None else save_folder_for(path),
-                   **kw)
+        return cls(
+            read_scene_mapping(path), path, scenes_dir if scenes_dir is not None else save_folder_for(path), **kw
+        )
 
     # ------------------------------------------------------------------ views
     @property
@@ -303,8 +305,9 @@ class SceneDocument:
         st, (gx, gy) = self.scene.robot.start, self.scene.robot.goal
         mx, my = (st.x_m + gx) / 2, (st.y_m + gy) / 2
         # the middle of the way, then beside it: a place that keeps the start and the goal free
-        return [(mx, my)] + [(mx + dx, my + dy) for d in (1.0, 2.0, 3.0) for dx, dy in
-                             ((0, d), (0, -d), (d, 0), (-d, 0))]
+        return [(mx, my)] + [
+            (mx + dx, my + dy) for d in (1.0, 2.0, 3.0) for dx, dy in ((0, d), (0, -d), (d, 0), (-d, 0))
+        ]
 
     # ------------------------------------------------------------------ edits
     def move_obstacle(self, name: str, x: float, y: float, yaw_deg: float | None = None) -> None:
@@ -314,12 +317,14 @@ class SceneDocument:
             _put(item, "y", _num(y))  # a polygon's points stay: x, y offset them
             if yaw_deg is not None:
                 _put(item, "yaw_deg", _num(yaw_deg))
+
         self._edit(f"move {name}", change, f"obstacles.{name}")
 
     def set_obstacle(self, name: str, /, **fields: Any) -> None:
         """Change fields of one obstacle: ``box=[sx, sy, sz]``, ``cylinder=[radius, height]``, ``polygon=[[x, y],
         ...]``, ``holes``, ``height`` (a polygon's), ``x``, ``y``, ``yaw_deg``, ``z_min``, ``scale``, ``mesh``,
         ``name`` (a rename). ``None`` removes the field (it takes its default)."""
+
         def change(m):
             _, item = self._find(m, name)
             for key, value in fields.items():
@@ -338,38 +343,68 @@ class SceneDocument:
                     item[key] = str(value)
                 else:
                     _put(item, key, _num(value) if _is_number(value) else value)
+
         self._edit(f"edit {name}", change, f"obstacles.{name}")
 
-    def add_box(self, x: float | None = None, y: float | None = None, size: tuple[float, float, float] =
-                (0.5, 0.5, 0.8), yaw_deg: float = 0.0, z_min: float | None = None, name: str = "box") -> str:
+    def add_box(
+        self,
+        x: float | None = None,
+        y: float | None = None,
+        size: tuple[float, float, float] = (0.5, 0.5, 0.8),
+        yaw_deg: float = 0.0,
+        z_min: float | None = None,
+        name: str = "box",
+    ) -> str:
         """A new box obstacle; without x, y it goes to a free spot near the middle of the way. Its name."""
-        item = CommentedMap([("name", self._unique_name(self.mapping, name)), ("box", _flow_seq(size)),
-                             ("x", 0.0), ("y", 0.0)])
+        item = CommentedMap(
+            [("name", self._unique_name(self.mapping, name)), ("box", _flow_seq(size)), ("x", 0.0), ("y", 0.0)]
+        )
         if yaw_deg:
             item["yaw_deg"] = _num(yaw_deg)
         if z_min is not None:
             item["z_min"] = _num(z_min)
         return self._free_spot(item, self._candidates(x, y), f"add {item['name']}")
 
-    def add_cylinder(self, x: float | None = None, y: float | None = None, radius: float = 0.25,
-                     height: float = 1.0, z_min: float | None = None, name: str = "cylinder") -> str:
+    def add_cylinder(
+        self,
+        x: float | None = None,
+        y: float | None = None,
+        radius: float = 0.25,
+        height: float = 1.0,
+        z_min: float | None = None,
+        name: str = "cylinder",
+    ) -> str:
         """A new vertical cylinder; without x, y it goes to a free spot near the middle of the way. Its name."""
-        item = CommentedMap([("name", self._unique_name(self.mapping, name)),
-                             ("cylinder", _flow_seq((radius, height))), ("x", 0.0), ("y", 0.0)])
+        item = CommentedMap(
+            [
+                ("name", self._unique_name(self.mapping, name)),
+                ("cylinder", _flow_seq((radius, height))),
+                ("x", 0.0),
+                ("y", 0.0),
+            ]
+        )
         if z_min is not None:
             item["z_min"] = _num(z_min)
         return self._free_spot(item, self._candidates(x, y), f"add {item['name']}")
 
-    def add_mesh(self, asset_name: str, x: float | None = None, y: float | None = None, yaw_deg: float = 0.0,
-                 scale: float | None = None) -> str:
+    def add_mesh(
+        self,
+        asset_name: str,
+        x: float | None = None,
+        y: float | None = None,
+        yaw_deg: float = 0.0,
+        scale: float | None = None,
+    ) -> str:
         """A new mesh obstacle from ``assets/`` (see :func:`list_assets`). Its name."""
         assets = list_assets()
         if asset_name not in assets:
-            raise self._fail("obstacles.mesh", f"expected one of the meshes in assets/ ({', '.join(assets)}), "
-                             f"got {asset_name!r}")
+            raise self._fail(
+                "obstacles.mesh", f"expected one of the meshes in assets/ ({', '.join(assets)}), got {asset_name!r}"
+            )
         base = Path(asset_name).stem
-        item = CommentedMap([("name", self._unique_name(self.mapping, base)), ("mesh", f"assets/{asset_name}"),
-                             ("x", 0.0), ("y", 0.0)])
+        item = CommentedMap(
+            [("name", self._unique_name(self.mapping, base)), ("mesh", f"assets/{asset_name}"), ("x", 0.0), ("y", 0.0)]
+        )
         if yaw_deg:
             item["yaw_deg"] = _num(yaw_deg)
         if scale is not None:
@@ -382,8 +417,9 @@ class SceneDocument:
             m = self.mapping
             _, item = self._find(m, name)
             # a fresh mapping with the same fields (the original's comments stay with the original)
-            new = CommentedMap((k, _seq(v, v.fa.flow_style()) if isinstance(v, CommentedSeq) else v)
-                               for k, v in item.items())
+            new = CommentedMap(
+                (k, _seq(v, v.fa.flow_style()) if isinstance(v, CommentedSeq) else v) for k, v in item.items()
+            )
             new["name"] = self._unique_name(m, f"{name}_copy")
             x, y = float(item.get("x", 0.0)), float(item.get("y", 0.0))  # a polygon's default 0
             offsets = [(0.5, 0.5), (0.5, -0.5), (-0.5, 0.5), (-0.5, -0.5), (1.0, 0.0), (0.0, 1.0)]
@@ -393,6 +429,7 @@ class SceneDocument:
         def change(m):
             i, _ = self._find(m, name)
             del self._obstacles(m)[i]
+
         self._edit(f"delete {name}", change)
 
     def set_start(self, x: float, y: float, yaw_deg: float | None = None) -> None:
@@ -401,12 +438,14 @@ class SceneDocument:
             st["x"], st["y"] = _num(x), _num(y)
             if yaw_deg is not None:
                 st["yaw_deg"] = _num(yaw_deg)
+
         self._edit("move start", change, "robot.start")
 
     def set_goal(self, x: float, y: float) -> None:
         def change(m):
             g = m["robot"]["goal"]
             g["x"], g["y"] = _num(x), _num(y)
+
         self._edit("move goal", change, "robot.goal")
 
     def set_field(self, path: str, value: Any) -> None:
@@ -416,8 +455,17 @@ class SceneDocument:
         self._edit(f"set {path}", lambda m: apply_overrides(m, [f"{path}={text}"], self.file_label))
 
     # ------------------------------------------------------------------ movers (people who walk)
-    def add_mover(self, path: list[tuple[float, float]] | None = None, *, speed: float = 1.0, radius: float = 0.25,
-                  height: float = 1.7, mode: str = "once", start_delay: float = 0.0, name: str = "person") -> str:
+    def add_mover(
+        self,
+        path: list[tuple[float, float]] | None = None,
+        *,
+        speed: float = 1.0,
+        radius: float = 0.25,
+        height: float = 1.7,
+        mode: str = "once",
+        start_delay: float = 0.0,
+        name: str = "person",
+    ) -> str:
         """A new mover (docs/scene-format.md, ``movers[i]``); without ``path``, a person walking across the
         scene in front of the robot: across the line from the start to the goal, 3 m ahead of the start (or half
         way when the goal is nearer), from 2 m on the left to 2 m on the right (the first of a few such crossings
@@ -430,16 +478,26 @@ class SceneDocument:
             paths = [list(path)]
         else:
             ahead = min(3.0, d / 2) if d > 1e-9 else 3.0
-            paths = [p for a in (ahead, 0.75 * ahead, 1.5 * ahead, 0.5 * ahead)
-                     if (p := self._crossing(st.x_m + a * ux, st.y_m + a * uy, -uy, ux, radius, height))]
+            paths = [
+                p
+                for a in (ahead, 0.75 * ahead, 1.5 * ahead, 0.5 * ahead)
+                if (p := self._crossing(st.x_m + a * ux, st.y_m + a * uy, -uy, ux, radius, height))
+            ]
         last: SceneError | None = None
         with self.lock:
             base = self.mapping
             mover_name = self._unique_name(base, name)
             for pts in paths:
                 new = self.mapping
-                item = _flow_map([("name", mover_name), ("path", _seq(pts, flow=True)), ("speed", _num(speed)),
-                                  ("radius", _num(radius)), ("height", _num(height))])
+                item = _flow_map(
+                    [
+                        ("name", mover_name),
+                        ("path", _seq(pts, flow=True)),
+                        ("speed", _num(speed)),
+                        ("radius", _num(radius)),
+                        ("height", _num(height)),
+                    ]
+                )
                 if mode != "once":
                     item["mode"] = str(mode)
                 if start_delay:
@@ -455,8 +513,9 @@ class SceneDocument:
         assert last is not None
         raise last
 
-    def _crossing(self, cx: float, cy: float, nx: float, ny: float, radius: float, height: float,
-                  reach: float = 2.0) -> list[tuple[float, float]] | None:
+    def _crossing(
+        self, cx: float, cy: float, nx: float, ny: float, radius: float, height: float, reach: float = 2.0
+    ) -> list[tuple[float, float]] | None:
         """A walk across (cx, cy) along (nx, ny), from up to ``reach`` on one side to up to ``reach`` on the
         other, kept off every obstacle lower parts of which a person of ``height`` would bump into (by its
         radius and 5 cm); None if (cx, cy) itself is not free or there is less than 0.5 m of room."""
@@ -485,6 +544,7 @@ class SceneDocument:
         """Change fields of one mover: ``speed``, ``mode``, ``start_delay``, ``radius``, ``height``, ``seed``,
         ``turn_every``, ``path=[[x, y], ...]``, ``region=[x0, y0, x1, y1]``, ``name``; ``None`` removes the field
         (it takes its default). Validated like a loaded file: a refused value changes nothing."""
+
         def change(m):
             _, item = self._find_mover(m, name)
             for key, value in fields.items():
@@ -500,10 +560,12 @@ class SceneDocument:
                     item[key] = int(value)
                 else:
                     item[key] = _num(value)
+
         self._edit(f"edit {name}", change, f"movers.{name}")
 
     def move_mover_waypoint(self, name: str, index: int, x: float, y: float) -> None:
         """Move waypoint ``index`` of a mover's path to (x, y)."""
+
         def change(m):
             _, item = self._find_mover(m, name)
             pts = item.get("path")
@@ -515,6 +577,7 @@ class SceneDocument:
                 pt[0], pt[1] = _num(x), _num(y)  # in place: keeps the list's style
             else:
                 pts[index] = _flow_seq((x, y))
+
         self._edit(f"move {name} waypoint {index}", change, f"movers.{name}.path")
 
     def delete_mover(self, name: str) -> None:
@@ -523,6 +586,7 @@ class SceneDocument:
             del m["movers"][i]
             if not m["movers"]:
                 del m["movers"]
+
         self._edit(f"delete {name}", change)
 
     # ------------------------------------------------------------------ history
@@ -604,11 +668,27 @@ def describe_obstacle(scene: Scene, name: str) -> dict[str, Any]:
     o = next((o for o in scene.obstacles if o.name == name), None)
     if o is None:
         raise SceneError(scene.source, f"obstacles.{name}", "no obstacle of that name")
-    height = {"box": o.box[2] if o.box is not None else None, "cylinder": o.cylinder[1] if o.cylinder else None,
-              "polygon": o.height_m, "mesh": None}[o.kind]
-    return {"kind": o.kind, "x": o.x_m, "y": o.y_m, "yaw_deg": math.degrees(o.yaw_rad), "z_min": o.z_min_m,
-            "box": o.box, "cylinder": o.cylinder, "radius": o.cylinder[0] if o.cylinder else None,
-            "height": height, "polygon": o.polygon, "holes": o.holes, "scale": o.scale, "mesh": o.mesh}
+    height = {
+        "box": o.box[2] if o.box is not None else None,
+        "cylinder": o.cylinder[1] if o.cylinder else None,
+        "polygon": o.height_m,
+        "mesh": None,
+    }[o.kind]
+    return {
+        "kind": o.kind,
+        "x": o.x_m,
+        "y": o.y_m,
+        "yaw_deg": math.degrees(o.yaw_rad),
+        "z_min": o.z_min_m,
+        "box": o.box,
+        "cylinder": o.cylinder,
+        "radius": o.cylinder[0] if o.cylinder else None,
+        "height": height,
+        "polygon": o.polygon,
+        "holes": o.holes,
+        "scale": o.scale,
+        "mesh": o.mesh,
+    }
 
 
 def describe_mover(scene: Scene, name: str) -> dict[str, Any]:
@@ -617,6 +697,15 @@ def describe_mover(scene: Scene, name: str) -> dict[str, Any]:
     m = next((m for m in scene.movers if m.name == name), None)
     if m is None:
         raise SceneError(scene.source, f"movers.{name}", "no mover of that name")
-    return {"name": m.name, "speed": m.speed_mps, "radius": m.radius_m, "height": m.height_m, "mode": m.mode,
-            "start_delay": m.start_delay_s, "path": m.path, "region": m.region, "seed": m.seed,
-            "turn_every": m.turn_every_s}
+    return {
+        "name": m.name,
+        "speed": m.speed_mps,
+        "radius": m.radius_m,
+        "height": m.height_m,
+        "mode": m.mode,
+        "start_delay": m.start_delay_s,
+        "path": m.path,
+        "region": m.region,
+        "seed": m.seed,
+        "turn_every": m.turn_every_s,
+    }

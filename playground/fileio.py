@@ -21,8 +21,9 @@ from .specs import SceneError
 
 
 def atomic_write(path: str | Path, data: str | bytes) -> None:
-    """Write ``data`` (text as UTF-8, or bytes) to ``path`` through a temporary file in the same folder (flush, fsync, rename): a
-    crash at any point leaves either the old file or the new one, whole, and no temporary file."""
+    """Write ``data`` (text as UTF-8, or bytes) to ``path`` through a temporary file in the same folder (flush,
+    fsync, rename): a crash at any point leaves either the old file or the new one, whole, and no temporary
+    file."""
     path = Path(path)
     mode = path.stat().st_mode & 0o777 if path.exists() else 0o644
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")

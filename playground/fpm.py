@@ -29,8 +29,9 @@ def angular_distance(a_rad, b_rad):
 
 def _is_vector(a) -> bool:
     """Whether ``a`` is what the compiled kernels take as a vector: a C-contiguous, writable float64 array."""
-    return type(a) is np.ndarray and a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous \
-        and a.flags.writeable
+    return (
+        type(a) is np.ndarray and a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable
+    )
 
 
 def direction_grid(grid_rad: float) -> np.ndarray:
@@ -73,7 +74,9 @@ class CircleRows:
     def __init__(self, centres: list[np.ndarray], radii: list[np.ndarray]):
         self.n_heights = len(radii)
         counts = [len(r) for r in radii]
-        self.xy = np.vstack([np.asarray(c, dtype=float).reshape(-1, 2) for c in centres]) if sum(counts) else np.empty((0, 2))
+        self.xy = (
+            np.vstack([np.asarray(c, dtype=float).reshape(-1, 2) for c in centres]) if sum(counts) else np.empty((0, 2))
+        )
         self.r = np.concatenate([np.asarray(r, dtype=float).reshape(-1) for r in radii]) if sum(counts) else np.empty(0)
         self.height = np.repeat(np.arange(self.n_heights), counts)
         #: the heights that have circles, and where each one's rows start (for the min over a height's circles)
@@ -86,8 +89,7 @@ class CircleRows:
         self.all_present = len(self.heights_present) == self.n_heights
         #: (H, 2) the (start, end) rows of every height, end = start where it has none (the compiled kernel)
         ends = np.cumsum(counts, dtype=np.int64)
-        self.block_rows = np.ascontiguousarray(
-            np.column_stack([ends - counts, ends]).astype(np.int64).reshape(-1, 2))
+        self.block_rows = np.ascontiguousarray(np.column_stack([ends - counts, ends]).astype(np.int64).reshape(-1, 2))
         self.xy = np.ascontiguousarray(self.xy, dtype=float)
         self.r = np.ascontiguousarray(self.r, dtype=float)
 
@@ -95,8 +97,9 @@ class CircleRows:
         return len(self.r)
 
 
-def notch_intervals(points_m: np.ndarray, circles: CircleRows, d_s: float, influence_m: float
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def notch_intervals(
+    points_m: np.ndarray, circles: CircleRows, d_s: float, influence_m: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """For the (point, circle) pairs of a batch of heights (at least every pair that matters, of depth > 0):
     the blocked directions' centre β and half-width w, the point's depth a(p), and the height index. A circle
     moving along φ comes within d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (docs/method.md §5.3).
@@ -128,8 +131,7 @@ def notch_intervals(points_m: np.ndarray, circles: CircleRows, d_s: float, influ
         # no gathering; a pair of depth 0 paints nothing
         with np.errstate(divide="ignore"):
             w = np.arcsin(np.minimum(1.0, reach / rho))
-        return (np.arctan2(dy, dx).reshape(-1), w.reshape(-1), depth.reshape(-1),
-                circles.height.repeat(n_p))
+        return (np.arctan2(dy, dx).reshape(-1), w.reshape(-1), depth.reshape(-1), circles.height.repeat(n_p))
     pair = (depth > 0).ravel().nonzero()[0]  # flat (row, point) indices of the pairs that matter
     r_row = pair // n_p
     beta = np.arctan2(dy.take(pair), dx.take(pair))
@@ -158,8 +160,9 @@ def _zeroed_table(n_lev: int, length: int) -> np.ndarray:
     return table
 
 
-def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np.ndarray | None = None,
-              n_rows: int = 1) -> np.ndarray:
+def paint_max(
+    lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np.ndarray | None = None, n_rows: int = 1
+) -> np.ndarray:
     """(n_rows, k): per row, the max of ``value`` over all intervals [lo, hi] of bins covering each bin, on a
     circle of k bins.
 
@@ -192,7 +195,7 @@ def paint_max(lo: np.ndarray, hi: np.ndarray, value: np.ndarray, k: int, row: np
         np.maximum(below, this, out=below)
         np.maximum(below[half:], this[:-half], out=below[half:])
     bins = table[0].reshape(n_rows, width)
-    return np.maximum(np.maximum(bins[:, :k], bins[:, k:2 * k]), bins[:, 2 * k:3 * k])
+    return np.maximum(np.maximum(bins[:, :k], bins[:, k : 2 * k]), bins[:, 2 * k : 3 * k])
 
 
 #: where padding puts the points it adds: beyond any influence distance and any look-ahead
@@ -234,8 +237,14 @@ def pad_points(points: list[np.ndarray], within_m: float = math.inf) -> np.ndarr
     return near_points(stacked, within_m) if math.isfinite(within_m) else stacked
 
 
-def mu_obstacle_heights(points_m: np.ndarray, circles: CircleRows, phi_rad: np.ndarray, outside_fov: np.ndarray,
-                        d_s: float, influence_m: float) -> np.ndarray:
+def mu_obstacle_heights(
+    points_m: np.ndarray,
+    circles: CircleRows,
+    phi_rad: np.ndarray,
+    outside_fov: np.ndarray,
+    d_s: float,
+    influence_m: float,
+) -> np.ndarray:
     """Obstacle PMFs tμ_o^{hi} of a batch of heights (H, K): min over points of 1 − a(p)·Blocked(p, φ)
     (docs/method.md §5.3); 0 where ``outside_fov`` (H, K) (what the robot cannot see is not free)."""
     if kernels.enabled():
@@ -274,14 +283,27 @@ def _paint_workspace(n_rows: int, k: int) -> np.ndarray:
 
 def _mu_obstacle_heights_compiled(points_m, circles, k, outside_fov, d_s, influence_m):
     kn = kernels.get()
-    dx, dy, ratio, depth, row = kn.notch_pairs(np.ascontiguousarray(points_m, dtype=float), circles.xy, circles.r,
-                                               circles.block_rows, float(d_s), float(influence_m))
+    dx, dy, ratio, depth, row = kn.notch_pairs(
+        np.ascontiguousarray(points_m, dtype=float),
+        circles.xy,
+        circles.r,
+        circles.block_rows,
+        float(d_s),
+        float(influence_m),
+    )
     # β and w from numpy's arctan2 and arcsin, the very functions of the reference (notch_intervals)
     beta = np.arctan2(dy, dx)
     w = np.arcsin(ratio)
-    return kn.paint_notches(beta, w, depth, row, k, circles.n_heights,
-                            np.ascontiguousarray(outside_fov, dtype=np.bool_),
-                            _paint_workspace(circles.n_heights, k))
+    return kn.paint_notches(
+        beta,
+        w,
+        depth,
+        row,
+        k,
+        circles.n_heights,
+        np.ascontiguousarray(outside_fov, dtype=np.bool_),
+        _paint_workspace(circles.n_heights, k),
+    )
 
 
 def fov_mask(phi_rad: np.ndarray, fov_rad: float) -> np.ndarray:
@@ -291,8 +313,15 @@ def fov_mask(phi_rad: np.ndarray, fov_rad: float) -> np.ndarray:
     return np.abs(phi_rad) > fov_rad / 2 + 1e-9
 
 
-def mu_obstacle(points_m: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray, phi_rad: np.ndarray,
-                fov_rad: float, d_s: float, influence_m: float) -> np.ndarray:
+def mu_obstacle(
+    points_m: np.ndarray,
+    centres_m: np.ndarray,
+    radii_m: np.ndarray,
+    phi_rad: np.ndarray,
+    fov_rad: float,
+    d_s: float,
+    influence_m: float,
+) -> np.ndarray:
     """Obstacle PMF tμ_o^{hi} at one height (K,), see :func:`mu_obstacle_heights`."""
     pts = pad_points([np.asarray(points_m, dtype=float).reshape(-1, 2)])
     circles = CircleRows([np.asarray(centres_m, dtype=float).reshape(-1, 2)], [np.asarray(radii_m, dtype=float)])
@@ -304,10 +333,16 @@ def integrate(pmfs) -> np.ndarray:
     return np.min(np.asarray(pmfs), axis=0)
 
 
-def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad: float, v_max: float,
-                          v_min: float, tie_tolerance: float = 0.0,
-                          phi_prev_rad: float | None = None,
-                          weight: np.ndarray | None = None) -> tuple[float, float, int]:
+def defuzzify_translation(
+    mu_mix: np.ndarray,
+    phi_rad: np.ndarray,
+    phi_goal_rad: float,
+    v_max: float,
+    v_min: float,
+    tie_tolerance: float = 0.0,
+    phi_prev_rad: float | None = None,
+    weight: np.ndarray | None = None,
+) -> tuple[float, float, int]:
     """φ_out = argmax tμ_mix and eq. (4) v_out = tμ_mix(φ_out)(v_max − v_min) + v_min.
 
     ``weight`` (the travel hysteresis, :func:`travel_weight`): φ_out = argmax tμ_mix·weight instead; v is
@@ -320,8 +355,9 @@ def defuzzify_translation(mu_mix: np.ndarray, phi_rad: np.ndarray, phi_goal_rad:
     return float(phi_rad[k]), float(mu_mix[k] * (v_max - v_min) + v_min), k
 
 
-def best_direction(score: np.ndarray, phi_rad: np.ndarray, ref_rad: float, tie_tolerance: float = 0.0,
-                   goal_rad: float | None = None) -> int:
+def best_direction(
+    score: np.ndarray, phi_rad: np.ndarray, ref_rad: float, tie_tolerance: float = 0.0, goal_rad: float | None = None
+) -> int:
     """The index of the best ``score``, mirror-symmetrically: ties (within ``tie_tolerance``, relative) go to
     the direction closest to ``ref_rad``; two equally close (one each side of it) to the one on the goal's side
     of it (``goal_rad``, default ``ref_rad``), then to the side whose scores sum higher (more open), and only
@@ -353,8 +389,9 @@ def fov_taper(phi_rad: np.ndarray, fov_rad: float, margin_rad: float) -> np.ndar
     return np.clip((fov_rad / 2 - np.abs(phi_rad)) / margin_rad, 0.0, 1.0)
 
 
-def travel_weight(phi_rad: np.ndarray, phi_prev_rad: float, hold: float, hold_half_width_rad: float,
-                  reverse_penalty: float) -> np.ndarray:
+def travel_weight(
+    phi_rad: np.ndarray, phi_prev_rad: float, hold: float, hold_half_width_rad: float, reverse_penalty: float
+) -> np.ndarray:
     """The travel hysteresis (docs/method.md, "Chatter"): 1 + hold·max(0, 1 − d/half_width) − reverse_penalty
     where d = |φ − φ_prev| > 90°, d the angle to the previous step's travel direction. Multiplied into tμ_mix
     only to choose φ_out: a direction the obstacles close (grade 0) stays 0, the speed of eq. (4) stays
@@ -372,8 +409,9 @@ def travel_weight(phi_rad: np.ndarray, phi_prev_rad: float, hold: float, hold_ha
 # Rotational motion (paper §3.2)
 
 
-def movable_widths(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float,
-                   range_m: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def movable_widths(
+    points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float, range_m: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """L_a^{hi} of a batch of point sets (G, P, 2), padded far away (:func:`stack_points`): the width of the gap
     around the path ahead (docs/method.md §6.2). Returns (L_a, left, right), each (G,): the nearest lateral distance of
     points with along-track s in (0, lookahead] on each side (α, the sensor's range, where none)."""
@@ -396,23 +434,35 @@ def movable_widths(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float
     return left + right, left, right
 
 
-def movable_width(points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float,
-                  range_m: float) -> tuple[float, float, float]:
+def movable_width(
+    points_m: np.ndarray, phi_goal_rad: float, lookahead_m: float, range_m: float
+) -> tuple[float, float, float]:
     """L_a^{hi} of one point set (N, 2), see :func:`movable_widths`. Returns (L_a, left, right)."""
-    la, left, right = movable_widths(np.asarray(points_m, dtype=float).reshape(1, -1, 2), phi_goal_rad,
-                                     lookahead_m, range_m)
+    la, left, right = movable_widths(
+        np.asarray(points_m, dtype=float).reshape(1, -1, 2), phi_goal_rad, lookahead_m, range_m
+    )
     return float(la[0]), float(left[0]), float(right[0])
 
 
-def robot_width(centres_m: np.ndarray, radii_m: np.ndarray, psi_rad: np.ndarray, phi_goal_rad: float,
-                cos_sin_psi: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+def robot_width(
+    centres_m: np.ndarray,
+    radii_m: np.ndarray,
+    psi_rad: np.ndarray,
+    phi_goal_rad: float,
+    cos_sin_psi: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """L_r^{hi}(ψ): the model's extent across the goal direction when its front is turned to ψ (docs/method.md §6.3),
     max_c(n·R(ψ)o_c + r_c) − min_c(n·R(ψ)o_c − r_c), n the unit normal of φ_g. ``cos_sin_psi``: cos ψ and
     sin ψ, when the caller has them (a fixed grid)."""
     if kernels.enabled() and cos_sin_psi is not None and _is_vector(cos_sin_psi[0]) and _is_vector(cos_sin_psi[1]):
-        return kernels.get().robot_width(np.ascontiguousarray(centres_m, dtype=float),
-                                         np.ascontiguousarray(radii_m, dtype=float), cos_sin_psi[0],
-                                         cos_sin_psi[1], -math.sin(phi_goal_rad), math.cos(phi_goal_rad))
+        return kernels.get().robot_width(
+            np.ascontiguousarray(centres_m, dtype=float),
+            np.ascontiguousarray(radii_m, dtype=float),
+            cos_sin_psi[0],
+            cos_sin_psi[1],
+            -math.sin(phi_goal_rad),
+            math.cos(phi_goal_rad),
+        )
     psi = np.atleast_1d(psi_rad)
     cos_psi, sin_psi = cos_sin_psi if cos_sin_psi is not None else (np.cos(psi), np.sin(psi))
     nx, ny = -math.sin(phi_goal_rad), math.cos(phi_goal_rad)
@@ -449,7 +499,7 @@ def orientation_score(mu_mix: np.ndarray, zeta_rad: float) -> np.ndarray:
         return mu_mix * step
     ext = np.concatenate([mu_mix[-n:], mu_mix, mu_mix[:n]])
     c = np.concatenate([[0.0], ext.cumsum()])
-    return (c[2 * n + 1:] - c[: k]) * step
+    return (c[2 * n + 1 :] - c[:k]) * step
 
 
 def angular_speed(psi_ori_rad: float, omega_max: float, omega_min: float, grid_rad: float) -> float:
@@ -459,8 +509,9 @@ def angular_speed(psi_ori_rad: float, omega_max: float, omega_min: float, grid_r
     return math.copysign(abs(psi_ori_rad) / math.pi * (omega_max - omega_min) + omega_min, psi_ori_rad)
 
 
-def turn_clearance(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndarray,
-                   angles_rad: np.ndarray) -> np.ndarray:
+def turn_clearance(
+    centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndarray, angles_rad: np.ndarray
+) -> np.ndarray:
     """Clearance of the model turned in place by each angle to a set of points: min_{c,p}|p − R(θ)o_c| − r_c."""
     if len(points_m) == 0 or len(radii_m) == 0:
         return np.full(len(angles_rad), np.inf)
@@ -477,8 +528,14 @@ def turn_clearance(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndar
 _TURN_ANGLES: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}  # (sweep, step) -> cos, sin
 
 
-def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.ndarray, sweep_rad: float,
-                      clearance_m: float, step_rad: float = math.radians(1.0)) -> float:
+def turn_limit_factor(
+    centres_m: np.ndarray,
+    radii_m: np.ndarray,
+    points_m: np.ndarray,
+    sweep_rad: float,
+    clearance_m: float,
+    step_rad: float = math.radians(1.0),
+) -> float:
     """Safe turning (docs/method.md §7.4): the share of ``sweep_rad`` the model can turn before its clearance to the
     points falls below ``clearance_m`` (or below what it has now, if that is less). 1 = no limit."""
     if sweep_rad == 0 or len(points_m) == 0 or len(radii_m) == 0:
@@ -492,9 +549,14 @@ def turn_limit_factor(centres_m: np.ndarray, radii_m: np.ndarray, points_m: np.n
             if len(_TURN_ANGLES) > 4096:
                 _TURN_ANGLES.clear()
             cs = _TURN_ANGLES[key] = (np.cos(angles), np.sin(angles))
-        return kernels.get().turn_limit(np.ascontiguousarray(centres_m, dtype=float),
-                                        np.ascontiguousarray(radii_m, dtype=float),
-                                        np.ascontiguousarray(points_m, dtype=float), cs[0], cs[1], float(clearance_m))
+        return kernels.get().turn_limit(
+            np.ascontiguousarray(centres_m, dtype=float),
+            np.ascontiguousarray(radii_m, dtype=float),
+            np.ascontiguousarray(points_m, dtype=float),
+            cs[0],
+            cs[1],
+            float(clearance_m),
+        )
     reach = float(np.max(np.hypot(centres_m[:, 0], centres_m[:, 1]) + radii_m)) + clearance_m
     # a point farther than ``reach`` from the centre keeps at least clearance_m from the model at every angle
     # (turning moves no circle farther from the centre), so it can limit nothing: leave it out (whether a

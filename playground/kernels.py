@@ -70,8 +70,11 @@ def cache_dir() -> Path:
     env = os.environ.get("NUMBA_CACHE_DIR")
     if env:
         return Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or (
-        os.environ.get("LOCALAPPDATA") if sys.platform == "win32" else None) or str(Path.home() / ".cache")
+    base = (
+        os.environ.get("XDG_CACHE_HOME")
+        or (os.environ.get("LOCALAPPDATA") if sys.platform == "win32" else None)
+        or str(Path.home() / ".cache")
+    )
     return Path(base) / "fpm-playground" / "numba"
 
 
@@ -94,8 +97,11 @@ def get():
 
 
 def _announce() -> None:
-    print(f"fpm-playground: compiling the numba kernels (once, some seconds; cached in {cache_dir()})",
-          file=sys.stderr, flush=True)
+    print(
+        f"fpm-playground: compiling the numba kernels (once, some seconds; cached in {cache_dir()})",
+        file=sys.stderr,
+        flush=True,
+    )
 
 
 __all__ = ["MODES", "cache_dir", "enabled", "get", "mode", "set_mode", "using"]

@@ -36,6 +36,8 @@ def keep_freed_memory(trim_threshold_bytes: int = 64 << 20, mmap_threshold_bytes
         return False
     mallopt.argtypes = (ctypes.c_int, ctypes.c_int)
     mallopt.restype = ctypes.c_int
-    _done = (mallopt(M_TRIM_THRESHOLD, int(trim_threshold_bytes)) == 1
-             and mallopt(M_MMAP_THRESHOLD, int(mmap_threshold_bytes)) == 1)
+    _done = (
+        mallopt(M_TRIM_THRESHOLD, int(trim_threshold_bytes)) == 1
+        and mallopt(M_MMAP_THRESHOLD, int(mmap_threshold_bytes)) == 1
+    )
     return _done

@@ -44,8 +44,13 @@ import shapely
 from shapely.geometry import Polygon
 
 __all__ = [
-    "MapError", "OccupancyMap", "RouteGraph", "read_ros_map", "occupied_polygons",
-    "polygons_from_mask", "read_route_graph",
+    "MapError",
+    "OccupancyMap",
+    "RouteGraph",
+    "read_ros_map",
+    "occupied_polygons",
+    "polygons_from_mask",
+    "read_route_graph",
 ]
 
 MODES = ("trinary", "scale", "raw")
@@ -82,7 +87,7 @@ class OccupancyMap:
     unknown: np.ndarray
     values: np.ndarray
     resolution_m: float
-    origin: tuple[float, float, float]   # x_m, y_m, yaw_rad of the lower-left corner of the map
+    origin: tuple[float, float, float]  # x_m, y_m, yaw_rad of the lower-left corner of the map
     mode: str = "trinary"
     negate: bool = False
     occupied_thresh: float = 0.65
@@ -106,14 +111,16 @@ class OccupancyMap:
         x, y = self.grid_to_world(col + 0.5, self.shape[0] - row - 0.5)
         return float(x), float(y)
 
-    def polygons(self, unknown: Literal["obstacle", "free"] = "obstacle",
-                 simplify_m: float | None = None) -> list[Polygon]:
+    def polygons(
+        self, unknown: Literal["obstacle", "free"] = "obstacle", simplify_m: float | None = None
+    ) -> list[Polygon]:
         """Same as :func:`occupied_polygons` on this map."""
         return occupied_polygons(self, unknown, simplify_m)
 
 
-def _classify(shade: np.ndarray, mode: str, negate: bool, occupied_thresh: float,
-              free_thresh: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _classify(
+    shade: np.ndarray, mode: str, negate: bool, occupied_thresh: float, free_thresh: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """map_server's cell value, occupied and free flags for each pixel shade (brightness in [0, 1])."""
     if mode == "raw":
         raw = np.rint(shade * 255.0)
@@ -152,8 +159,11 @@ def read_ros_map(yaml_path: str | Path) -> OccupancyMap:
     if not (resolution > 0 and math.isfinite(resolution)):
         raise MapError(path, "resolution", f"expected a positive number, got {doc['resolution']!r}")
     origin = doc["origin"]
-    if (not isinstance(origin, (list, tuple)) or len(origin) != 3
-            or not all(_is_number(v) and math.isfinite(v) for v in origin)):
+    if (
+        not isinstance(origin, (list, tuple))
+        or len(origin) != 3
+        or not all(_is_number(v) and math.isfinite(v) for v in origin)
+    ):
         raise MapError(path, "origin", f"expected a list of 3 numbers [x, y, yaw], got {origin!r}")
     negate = doc["negate"]
     if negate not in (0, 1) or not isinstance(negate, (int, bool)):
@@ -165,9 +175,12 @@ def read_ros_map(yaml_path: str | Path) -> OccupancyMap:
     if not 0.0 <= occ_th <= 1.0:
         raise MapError(path, "occupied_thresh", f"expected a number in (0, 1], got {doc['occupied_thresh']!r}")
     if not free_th < occ_th:
-        raise MapError(path, "free_thresh",
-                       f"expected 0 <= free_thresh < occupied_thresh <= 1, got free_thresh {free_th!r} "
-                       f"and occupied_thresh {occ_th!r}")
+        raise MapError(
+            path,
+            "free_thresh",
+            f"expected 0 <= free_thresh < occupied_thresh <= 1, got free_thresh {free_th!r} "
+            f"and occupied_thresh {occ_th!r}",
+        )
     mode = doc.get("mode", "trinary")
     if mode not in MODES:
         raise MapError(path, "mode", f"expected one of {', '.join(MODES)}, got {mode!r}")
@@ -177,16 +190,23 @@ def read_ros_map(yaml_path: str | Path) -> OccupancyMap:
         image_path = path.parent / image_path
     total, n_channels, maxval, opaque = _read_image(path, image_path, average_alpha=mode == "trinary")
     # every possible channel sum through map_server's arithmetic once, then a table look-up per pixel
-    table = _classify(np.arange(n_channels * maxval + 1) / (n_channels * maxval), mode, bool(negate),
-                      occ_th, free_th)
+    table = _classify(np.arange(n_channels * maxval + 1) / (n_channels * maxval), mode, bool(negate), occ_th, free_th)
     values, occupied, free = (t[total] for t in table)
-    if mode == "scale" and opaque is not None:                    # a pixel that is not opaque is unknown
+    if mode == "scale" and opaque is not None:  # a pixel that is not opaque is unknown
         values[~opaque], occupied[~opaque], free[~opaque] = -1, False, False
     unknown = ~(occupied | free)
     return OccupancyMap(
-        occupied=occupied, free=free, unknown=unknown, values=values, resolution_m=float(resolution),
-        origin=(float(origin[0]), float(origin[1]), float(origin[2])), mode=mode, negate=bool(negate),
-        occupied_thresh=float(occ_th), free_thresh=float(free_th), source=str(path),
+        occupied=occupied,
+        free=free,
+        unknown=unknown,
+        values=values,
+        resolution_m=float(resolution),
+        origin=(float(origin[0]), float(origin[1]), float(origin[2])),
+        mode=mode,
+        negate=bool(negate),
+        occupied_thresh=float(occ_th),
+        free_thresh=float(free_th),
+        source=str(path),
     )
 
 
@@ -210,8 +230,9 @@ def _read_yaml(path: Path) -> dict:
     return doc
 
 
-def _read_image(yaml_path: Path, image_path: Path,
-                average_alpha: bool) -> tuple[np.ndarray, int, int, np.ndarray | None]:
+def _read_image(
+    yaml_path: Path, image_path: Path, average_alpha: bool
+) -> tuple[np.ndarray, int, int, np.ndarray | None]:
     """The image as map_server sees it: ``(channel_sum, n_channels, maxval, opaque)``.
 
     ``channel_sum`` (int array, ``(height, width)``) adds R, G and B (a grey level counts three times, so grey
@@ -229,12 +250,13 @@ def _read_image(yaml_path: Path, image_path: Path,
             return _channel_sum(im, average_alpha)
     except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as e:
         detail = " ".join(str(e).split()) or type(e).__name__
-        raise MapError(yaml_path, "image", f"expected a readable PGM/PNG image, {image_path} is not ({detail})") \
-            from None
+        raise MapError(
+            yaml_path, "image", f"expected a readable PGM/PNG image, {image_path} is not ({detail})"
+        ) from None
 
 
 def _channel_sum(im: Any, average_alpha: bool) -> tuple[np.ndarray, int, int, np.ndarray | None]:
-    if im.mode in ("I;16", "I;16B", "I;16L", "I;16N", "I"):       # 16-bit grey
+    if im.mode in ("I;16", "I;16B", "I;16L", "I;16N", "I"):  # 16-bit grey
         return np.clip(np.asarray(im, dtype=np.int64), 0, 65535), 1, 65535, None
     if im.mode == "P":
         im = im.convert("RGBA" if "transparency" in im.info else "RGB")
@@ -270,8 +292,9 @@ def _number(path: Path, field: str, v: Any, expected: str) -> float:
 # Polygons
 
 
-def occupied_polygons(occ_map: OccupancyMap, unknown: Literal["obstacle", "free"] = "obstacle",
-                      simplify_m: float | None = None) -> list[Polygon]:
+def occupied_polygons(
+    occ_map: OccupancyMap, unknown: Literal["obstacle", "free"] = "obstacle", simplify_m: float | None = None
+) -> list[Polygon]:
     """Merge the map's occupied cells into polygons in world coordinates (metres), holes kept.
 
     ``unknown="obstacle"`` counts unknown cells as occupied, ``"free"`` leaves them out. Outlines are simplified
@@ -283,9 +306,12 @@ def occupied_polygons(occ_map: OccupancyMap, unknown: Literal["obstacle", "free"
     return polygons_from_mask(mask, occ_map.resolution_m, occ_map.origin, simplify_m)
 
 
-def polygons_from_mask(mask: np.ndarray, resolution_m: float = 1.0,
-                       origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
-                       simplify_m: float | None = None) -> list[Polygon]:
+def polygons_from_mask(
+    mask: np.ndarray,
+    resolution_m: float = 1.0,
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    simplify_m: float | None = None,
+) -> list[Polygon]:
     """Polygons covering the True cells of a boolean ``(height, width)`` mask (row 0 at the top).
 
     The result is the union of the cells, found by tracing the outlines of the mask (vectorised, see
@@ -307,11 +333,12 @@ def polygons_from_mask(mask: np.ndarray, resolution_m: float = 1.0,
         raise ValueError(f"simplify_m: expected a number >= 0, got {simplify_m!r}")
     polys = _assemble_polygons(*_outline_rings(mask))
     if tolerance > 0:
-        complex_ = shapely.get_num_coordinates(polys) > 5         # a rectangle stays as it is
+        complex_ = shapely.get_num_coordinates(polys) > 5  # a rectangle stays as it is
         polys[complex_] = shapely.simplify(polys[complex_], tolerance, preserve_topology=True)
     polys = polys[~shapely.is_empty(polys) & (shapely.area(polys) > 0)]
-    polys = shapely.transform(polys, lambda uv: np.column_stack(
-        _grid_to_world(uv[:, 0], uv[:, 1], resolution_m, origin)))
+    polys = shapely.transform(
+        polys, lambda uv: np.column_stack(_grid_to_world(uv[:, 0], uv[:, 1], resolution_m, origin))
+    )
     return list(polys)
 
 
@@ -322,9 +349,9 @@ def _assemble_polygons(xy: np.ndarray, ring_of_vertex: np.ndarray, n_rings: int)
         return np.empty(0, dtype=object)
     starts = np.flatnonzero(np.r_[True, ring_of_vertex[1:] != ring_of_vertex[:-1]])
     following = np.arange(1, len(xy) + 1)
-    following[np.r_[starts[1:] - 1, len(xy) - 1]] = starts      # each vertex's successor along its ring
+    following[np.r_[starts[1:] - 1, len(xy) - 1]] = starts  # each vertex's successor along its ring
     x, y = xy[:, 0], xy[:, 1]
-    area2 = np.add.reduceat(x * y[following] - x[following] * y, starts)   # twice the signed area
+    area2 = np.add.reduceat(x * y[following] - x[following] * y, starts)  # twice the signed area
     shell = area2 > 0
     shell_ids, hole_ids = np.flatnonzero(shell), np.flatnonzero(~shell)
     rings = shapely.linearrings(xy, indices=ring_of_vertex)
@@ -342,7 +369,7 @@ def _assemble_polygons(xy: np.ndarray, ring_of_vertex: np.ndarray, n_rings: int)
         first_of_hole = np.r_[True, hole_at[1:] != hole_at[:-1]]
         parent[hole_ids[hole_at[first_of_hole]]] = shell_ids[shell_at[first_of_hole]]
     ring_ids = np.flatnonzero(parent >= 0)
-    ring_ids = ring_ids[np.lexsort((~shell[ring_ids], parent[ring_ids]))]   # each shell, then its holes
+    ring_ids = ring_ids[np.lexsort((~shell[ring_ids], parent[ring_ids]))]  # each shell, then its holes
     poly_index = np.unique(parent[ring_ids], return_inverse=True)[1]
     return shapely.polygons(rings[ring_ids], indices=poly_index)
 
@@ -352,8 +379,8 @@ _CODES = np.arange(16)
 _SW, _SE, _NW, _NE = ((_CODES >> b) & 1 > 0 for b in range(4))
 # Outline edges leaving a vertex, with the occupied cells on their left, along E, N, W, S (anticlockwise order)
 _OUT = np.stack([_NE & ~_SE, _NW & ~_NE, _SW & ~_NW, _SE & ~_SW], axis=1)
-_SADDLE = (_CODES == 6) | (_CODES == 9)                           # two diagonal cells occupied
-_CORNER = ~np.isin(_CODES, (0, 3, 5, 10, 12, 15))                 # the outline turns (or meets itself) here
+_SADDLE = (_CODES == 6) | (_CODES == 9)  # two diagonal cells occupied
+_CORNER = ~np.isin(_CODES, (0, 3, 5, 10, 12, 15))  # the outline turns (or meets itself) here
 
 
 def _outline_rings(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
@@ -373,7 +400,7 @@ def _outline_rings(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
     p = np.zeros((h + 2, w + 2), np.uint8)
     p[1:-1, 1:-1] = mask[::-1]
     code = p[:-1, :-1] | (p[:-1, 1:] << 1) | (p[1:, :-1] << 2) | (p[1:, 1:] << 3)
-    cy, cx = np.nonzero(_CORNER[code])                            # corners in row-major order
+    cy, cx = np.nonzero(_CORNER[code])  # corners in row-major order
     ccode = code[cy, cx]
     n = len(cy)
     if n == 0:
@@ -385,10 +412,10 @@ def _outline_rings(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
     s_corner, s_dir = np.nonzero(_OUT[ccode])
     m = len(s_corner)
     target = np.empty(m, np.int64)
-    for d, shift in ((0, 1), (2, -1)):                            # E, W: next/previous corner in its row
+    for d, shift in ((0, 1), (2, -1)):  # E, W: next/previous corner in its row
         sel = s_dir == d
         target[sel] = s_corner[sel] + shift
-    for d, shift in ((1, 1), (3, -1)):                            # N, S: next/previous corner in its column
+    for d, shift in ((1, 1), (3, -1)):  # N, S: next/previous corner in its column
         sel = s_dir == d
         target[sel] = by_column[column_rank[s_corner[sel]] + shift]
     # the state leaving the target corner: its only one, or at a saddle the left turn -- the saddle's states
@@ -409,7 +436,7 @@ def _outline_rings(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
 
     # rings that pass the same saddle twice: split them there
     saddle = _SADDLE[ccode[s_corner]]
-    sad_states = np.flatnonzero(saddle)                           # in pairs, the two states of one saddle
+    sad_states = np.flatnonzero(saddle)  # in pairs, the two states of one saddle
     twice = label[sad_states[0::2]] == label[sad_states[1::2]]
     bad = np.isin(label_seq, label[sad_states[0::2][twice]])
     pieces = [corner_seq[~bad]]
@@ -461,17 +488,18 @@ def _split_walk(walk: list[int]) -> list[list[int]]:
         if i is None:
             at[v] = len(path)
             path.append(v)
-        else:                                                      # back at v: the loop since then is a ring
+        else:  # back at v: the loop since then is a ring
             rings.append(path[i:])
-            for u in path[i + 1:]:
+            for u in path[i + 1 :]:
                 del at[u]
-            del path[i + 1:]
+            del path[i + 1 :]
     rings.append(path)
     return rings
 
 
-def _grid_to_world(u: np.ndarray, v: np.ndarray, resolution_m: float,
-                   origin: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+def _grid_to_world(
+    u: np.ndarray, v: np.ndarray, resolution_m: float, origin: tuple[float, float, float]
+) -> tuple[np.ndarray, np.ndarray]:
     ox, oy, yaw = origin
     if yaw == 0.0:
         return ox + resolution_m * u, oy + resolution_m * v
@@ -509,8 +537,7 @@ def read_route_graph(geojson_path: str | Path) -> RouteGraph:
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as e:
-        raise MapError(path, "(file)", f"expected valid JSON ({e.msg} at line {e.lineno} column {e.colno})") \
-            from None
+        raise MapError(path, "(file)", f"expected valid JSON ({e.msg} at line {e.lineno} column {e.colno})") from None
     if not isinstance(doc, dict) or doc.get("type") != "FeatureCollection":
         got = doc.get("type") if isinstance(doc, dict) else type(doc).__name__
         raise MapError(path, "type", f"expected a GeoJSON FeatureCollection, got {got!r}")
@@ -534,8 +561,11 @@ def read_route_graph(geojson_path: str | Path) -> RouteGraph:
         if kind == "Point":
             node_id = _graph_id(path, f"{where}.properties.id", props.get("id"))
             coords = geometry.get("coordinates")
-            if (not isinstance(coords, list) or len(coords) not in (2, 3)
-                    or not all(_is_number(c) and math.isfinite(c) for c in coords)):
+            if (
+                not isinstance(coords, list)
+                or len(coords) not in (2, 3)
+                or not all(_is_number(c) and math.isfinite(c) for c in coords)
+            ):
                 raise MapError(path, f"{where}.geometry.coordinates", f"expected [x, y] numbers, got {coords!r}")
             if node_id in nodes:
                 raise MapError(path, f"{where}.properties.id", f"expected a unique node id, got {node_id} again")
@@ -545,8 +575,11 @@ def read_route_graph(geojson_path: str | Path) -> RouteGraph:
             end = _graph_id(path, f"{where}.properties.endid", props.get("endid"))
             raw_edges.append((where, start, end))
         else:
-            raise MapError(path, f"{where}.geometry.type",
-                           f"expected Point (node), LineString or MultiLineString (edge), got {kind!r}")
+            raise MapError(
+                path,
+                f"{where}.geometry.type",
+                f"expected Point (node), LineString or MultiLineString (edge), got {kind!r}",
+            )
     for where, start, end in raw_edges:
         for key, node_id in (("startid", start), ("endid", end)):
             if node_id not in nodes:

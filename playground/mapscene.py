@@ -36,8 +36,13 @@ def robot_reach_m(robot: str) -> float:
     from .robot import RobotModel
     from .scene import scene_from_mapping
 
-    spec = scene_from_mapping({"name": robot, "robot": {"start": {"x": 0, "y": 0}, "goal": {"x": 1, "y": 0},
-                                                        **ROBOTS[robot]}, "obstacles": []}).robot
+    spec = scene_from_mapping(
+        {
+            "name": robot,
+            "robot": {"start": {"x": 0, "y": 0}, "goal": {"x": 1, "y": 0}, **ROBOTS[robot]},
+            "obstacles": [],
+        }
+    ).robot
     return float(RobotModel.from_spec(spec).enclosing.r[0])
 
 
@@ -56,12 +61,13 @@ def _ring(coords, flow: bool = False) -> CommentedSeq:
     return ring
 
 
-def _free_component_points(occ: OccupancyMap, blocked: np.ndarray, polys, clearance_m: float,
-                           step_m: float = 0.25) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _free_component_points(
+    occ: OccupancyMap, blocked: np.ndarray, polys, clearance_m: float, step_m: float = 0.25
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sample points on a grid over the map's free cells: (xy (N, 2), clearance (N,), free-cell component (N,))."""
     h, w = blocked.shape
     stride = max(1, int(round(step_m / occ.resolution_m)))
-    rows, cols = np.mgrid[stride // 2:h:stride, stride // 2:w:stride]
+    rows, cols = np.mgrid[stride // 2 : h : stride, stride // 2 : w : stride]
     rows, cols = rows.ravel(), cols.ravel()
     keep = ~blocked[rows, cols]
     rows, cols = rows[keep], cols[keep]
@@ -78,14 +84,19 @@ def _free_component_points(occ: OccupancyMap, blocked: np.ndarray, polys, cleara
     idx[free] = np.arange(int(free.sum()))
     right = free[:, :-1] & free[:, 1:]
     down = free[:-1, :] & free[1:, :]
-    edges = np.concatenate([np.column_stack([idx[:, :-1][right], idx[:, 1:][right]]),
-                            np.column_stack([idx[:-1, :][down], idx[1:, :][down]])])
+    edges = np.concatenate(
+        [
+            np.column_stack([idx[:, :-1][right], idx[:, 1:][right]]),
+            np.column_stack([idx[:-1, :][down], idx[1:, :][down]]),
+        ]
+    )
     label = connected_components(edges, int(free.sum()))
     return xy, np.asarray(dist), label[idx[rows, cols]]
 
 
-def default_start_goal(occ: OccupancyMap, polys, unknown: str, reach_m: float,
-                       source: str) -> tuple[tuple[float, float, float], tuple[float, float]]:
+def default_start_goal(
+    occ: OccupancyMap, polys, unknown: str, reach_m: float, source: str
+) -> tuple[tuple[float, float, float], tuple[float, float]]:
     """The start with the most clearance and the reachable goal farthest from it (see the module's docstring)."""
     blocked = occ.occupied | (occ.unknown if unknown == "obstacle" else np.zeros_like(occ.occupied))
     xy, clear, comp = _free_component_points(occ, blocked, polys, reach_m)
@@ -94,8 +105,12 @@ def default_start_goal(occ: OccupancyMap, polys, unknown: str, reach_m: float,
     s = int(np.argmax(clear))
     ok = (comp == comp[s]) & (clear >= reach_m + 0.2)
     if ok.sum() < 2 or clear[s] < reach_m + 0.2:
-        raise MapError(source, "--start", f"expected a free place with {reach_m + 0.2:.2f} m clearance for the "
-                       "robot; none found: give --start and --goal")
+        raise MapError(
+            source,
+            "--start",
+            f"expected a free place with {reach_m + 0.2:.2f} m clearance for the "
+            "robot; none found: give --start and --goal",
+        )
     d = np.where(ok, np.hypot(*(xy - xy[s]).T), -1.0)
     g = int(np.argmax(d))
     sx, sy = xy[s]
@@ -103,10 +118,16 @@ def default_start_goal(occ: OccupancyMap, polys, unknown: str, reach_m: float,
     return (float(sx), float(sy), math.degrees(math.atan2(gy - sy, gx - sx))), (float(gx), float(gy))
 
 
-def map_scene_mapping(map_yaml: str | Path, name: str | None = None, height_m: float = 1.5,
-                      unknown: Literal["obstacle", "free"] = "obstacle",
-                      start: tuple[float, float, float] | None = None, goal: tuple[float, float] | None = None,
-                      robot: str = "long", max_time_s: float | None = None) -> CommentedMap:
+def map_scene_mapping(
+    map_yaml: str | Path,
+    name: str | None = None,
+    height_m: float = 1.5,
+    unknown: Literal["obstacle", "free"] = "obstacle",
+    start: tuple[float, float, float] | None = None,
+    goal: tuple[float, float] | None = None,
+    robot: str = "long",
+    max_time_s: float | None = None,
+) -> CommentedMap:
     """The scene mapping of a ROS map (nothing written). Raises :class:`MapError` for a bad map."""
     map_yaml = Path(map_yaml)
     if not height_m > 0:
@@ -130,12 +151,15 @@ def map_scene_mapping(map_yaml: str | Path, name: str | None = None, height_m: f
     dist = math.hypot(goal[0] - start[0], goal[1] - start[1])
     m = CommentedMap()
     m["name"] = name or map_yaml.stem
-    m["description"] = (f"imported from {map_yaml.name}: {occ.shape[1]} x {occ.shape[0]} cells at "
-                        f"{occ.resolution_m:g} m, unknown cells as {'obstacles' if unknown == 'obstacle' else 'free'}, "
-                        f"walls {height_m:g} m tall")
-    m["robot"] = CommentedMap(start=CommentedMap(x=round(start[0], 3), y=round(start[1], 3),
-                                                 yaw_deg=round(start[2], 1)),
-                              goal=CommentedMap(x=round(goal[0], 3), y=round(goal[1], 3)))
+    m["description"] = (
+        f"imported from {map_yaml.name}: {occ.shape[1]} x {occ.shape[0]} cells at "
+        f"{occ.resolution_m:g} m, unknown cells as {'obstacles' if unknown == 'obstacle' else 'free'}, "
+        f"walls {height_m:g} m tall"
+    )
+    m["robot"] = CommentedMap(
+        start=CommentedMap(x=round(start[0], 3), y=round(start[1], 3), yaw_deg=round(start[2], 1)),
+        goal=CommentedMap(x=round(goal[0], 3), y=round(goal[1], 3)),
+    )
     for k in ("start", "goal"):
         m["robot"][k].fa.set_flow_style()
     for k, v in ROBOTS[robot].items():
@@ -173,9 +197,18 @@ def route_overrides(graph_path: str | Path) -> list[tuple[str, list[str]]]:
     for a, b in graph.edges:
         (ax, ay), (bx, by) = graph.nodes[a], graph.nodes[b]
         yaw = math.degrees(math.atan2(by - ay, bx - ax))
-        out.append((f"{a}->{b}", [f"robot.start.x={ax:.6g}", f"robot.start.y={ay:.6g}",
-                                  f"robot.start.yaw_deg={yaw:.6g}", f"robot.goal.x={bx:.6g}",
-                                  f"robot.goal.y={by:.6g}"]))
+        out.append(
+            (
+                f"{a}->{b}",
+                [
+                    f"robot.start.x={ax:.6g}",
+                    f"robot.start.y={ay:.6g}",
+                    f"robot.start.yaw_deg={yaw:.6g}",
+                    f"robot.goal.x={bx:.6g}",
+                    f"robot.goal.y={by:.6g}",
+                ],
+            )
+        )
     return out
 
 
@@ -195,8 +228,12 @@ def add_parser(sub: Any) -> None:
     p.add_argument("map", help="the map's YAML file")
     p.add_argument("--out", required=True, help="the scene file to write, e.g. scenes/depot.yaml")
     p.add_argument("--height", type=float, default=1.5, help="height of the walls in metres (default 1.5)")
-    p.add_argument("--unknown", choices=("obstacle", "free"), default="obstacle",
-                   help="unknown cells as obstacles (default) or as free space")
+    p.add_argument(
+        "--unknown",
+        choices=("obstacle", "free"),
+        default="obstacle",
+        help="unknown cells as obstacles (default) or as free space",
+    )
     p.add_argument("--start", help="x,y[,yaw_deg] of the robot's start (default: the most open place)")
     p.add_argument("--goal", help="x,y of the goal (default: the reachable place farthest from the start)")
     p.add_argument("--robot", choices=tuple(ROBOTS), default="long", help="the robot (default: long baggage)")
@@ -211,8 +248,9 @@ def cmd_import_map(args) -> int:
         if start is not None and len(start) == 2:
             start = (*start, 0.0)
         goal = _floats(args.goal, (2,), "--goal") if args.goal else None
-        out = import_map(args.map, args.out, height_m=args.height, unknown=args.unknown, start=start, goal=goal,
-                         robot=args.robot)
+        out = import_map(
+            args.map, args.out, height_m=args.height, unknown=args.unknown, start=start, goal=goal, robot=args.robot
+        )
     except MapError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

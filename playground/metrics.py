@@ -35,43 +35,112 @@ _CONTROLLER_STEP = "wall time of one `Controller.step` (control only, no sensing
 
 METRICS: tuple[Metric, ...] = (
     Metric("scene", "", str, "the scene's `name`"),
-    Metric("status", "", str, "`reached`, `collided` or `timeout` (§9); `running` only for an episode not run to its "
-           "end"),
+    Metric(
+        "status", "", str, "`reached`, `collided` or `timeout` (§9); `running` only for an episode not run to its end"
+    ),
     Metric("reached", "bool", bool, "status is `reached`"),
     Metric("collided", "bool", bool, "status is `collided`"),
-    Metric("collided_with", "", str, "name of the obstacle (or mover) nearest the robot at the collision step; "
-           "`null` otherwise"),
-    Metric("collided_by_mover", "bool", bool, "the collision was a mover's doing: it walked into the place where "
-           "the robot stood before that step's move (§9)"),
-    Metric("time_s", "s", float, "the simulated duration: steps × dt, the time of the final pose (rounded to 1e-6 "
-           "s); the time to the goal when reached"),
-    Metric("path_length_m", "m", float, "sum of the straight distances between successive trajectory positions "
-           "(start … final)"),
-    Metric("min_clearance_m", "m", float, "smallest 3-D clearance (§2.4) over the clearances (start and after every "
-           "move); `null` in JSON when it is +∞ (no obstacle shares a z-range with a part)"),
-    Metric("min_mover_clearance_m", "m", float, "smallest 3-D clearance to a mover after every move; `null` in JSON "
-           "in a scene without movers"),
-    Metric("time_within_d_s", "fraction 0–1", float, "the fraction of steps whose 3-D clearance after the move is "
-           "below d_s (strictly; the start pose is not counted); every step lasting dt, also the share of the "
-           "simulated time; 0 for an episode without steps. Not seconds, despite the name"),
-    Metric("total_abs_dyaw_deg", "deg", float, "sum of |wrap(yaw_{k+1} − yaw_k)| over the trajectory: the total "
-           "rotation, either way"),
-    Metric("max_abs_yaw_deg", "deg", float, "largest |yaw| over the trajectory, yaw being the world yaw in "
-           "[−180°, 180°) (relative to the world's +x, not to the start)"),
-    Metric("max_goal_bearing_err_deg", "deg", float, "largest |φ_g| over the steps: the angle between the robot's "
-           "front and the direction to the goal when it sensed"),
+    Metric(
+        "collided_with",
+        "",
+        str,
+        "name of the obstacle (or mover) nearest the robot at the collision step; `null` otherwise",
+    ),
+    Metric(
+        "collided_by_mover",
+        "bool",
+        bool,
+        "the collision was a mover's doing: it walked into the place where "
+        "the robot stood before that step's move (§9)",
+    ),
+    Metric(
+        "time_s",
+        "s",
+        float,
+        "the simulated duration: steps × dt, the time of the final pose (rounded to 1e-6 "
+        "s); the time to the goal when reached",
+    ),
+    Metric(
+        "path_length_m",
+        "m",
+        float,
+        "sum of the straight distances between successive trajectory positions (start … final)",
+    ),
+    Metric(
+        "min_clearance_m",
+        "m",
+        float,
+        "smallest 3-D clearance (§2.4) over the clearances (start and after every "
+        "move); `null` in JSON when it is +∞ (no obstacle shares a z-range with a part)",
+    ),
+    Metric(
+        "min_mover_clearance_m",
+        "m",
+        float,
+        "smallest 3-D clearance to a mover after every move; `null` in JSON in a scene without movers",
+    ),
+    Metric(
+        "time_within_d_s",
+        "fraction 0–1",
+        float,
+        "the fraction of steps whose 3-D clearance after the move is "
+        "below d_s (strictly; the start pose is not counted); every step lasting dt, also the share of the "
+        "simulated time; 0 for an episode without steps. Not seconds, despite the name",
+    ),
+    Metric(
+        "total_abs_dyaw_deg",
+        "deg",
+        float,
+        "sum of |wrap(yaw_{k+1} − yaw_k)| over the trajectory: the total rotation, either way",
+    ),
+    Metric(
+        "max_abs_yaw_deg",
+        "deg",
+        float,
+        "largest |yaw| over the trajectory, yaw being the world yaw in "
+        "[−180°, 180°) (relative to the world's +x, not to the start)",
+    ),
+    Metric(
+        "max_goal_bearing_err_deg",
+        "deg",
+        float,
+        "largest |φ_g| over the steps: the angle between the robot's "
+        "front and the direction to the goal when it sensed",
+    ),
     Metric("turn_limited_steps", "steps", int, "number of steps where the turning limit (§7.4) scaled ω down"),
-    Metric("stuck_s", "s", float, "simulated time the controller reported itself stuck (less than "
-           "`stuck_progress` net motion over the last `stuck_window`, §7.9): stuck steps × dt"),
-    Metric("recoveries", "", int, "number of stuck recoveries (§7.9) started; one recovery spans consecutive "
-           "steps whose record names one"),
-    Metric("direction_reversals", "steps", int, "number of steps whose φ_out (world frame) turned by more than "
-           "90° since the step before"),
-    Metric("chatter_max_s", "s", float, "longest run of consecutive direction reversals × dt: how long φ_out "
-           "chattered at most"),
+    Metric(
+        "stuck_s",
+        "s",
+        float,
+        "simulated time the controller reported itself stuck (less than "
+        "`stuck_progress` net motion over the last `stuck_window`, §7.9): stuck steps × dt",
+    ),
+    Metric(
+        "recoveries",
+        "",
+        int,
+        "number of stuck recoveries (§7.9) started; one recovery spans consecutive steps whose record names one",
+    ),
+    Metric(
+        "direction_reversals",
+        "steps",
+        int,
+        "number of steps whose φ_out (world frame) turned by more than 90° since the step before",
+    ),
+    Metric(
+        "chatter_max_s",
+        "s",
+        float,
+        "longest run of consecutive direction reversals × dt: how long φ_out chattered at most",
+    ),
     Metric("steps", "steps", int, "number of control steps"),
-    Metric("wall_time_s", "s", float, "wall-clock time of `Simulator.run()`'s loop (sense, control, move, truth, "
-           "recording); not deterministic", deterministic=False),
+    Metric(
+        "wall_time_s",
+        "s",
+        float,
+        "wall-clock time of `Simulator.run()`'s loop (sense, control, move, truth, recording); not deterministic",
+        deterministic=False,
+    ),
     Metric("controller_ms_median", "ms", float, f"median {_CONTROLLER_STEP}", deterministic=False),
     Metric("controller_ms_mean", "ms", float, f"mean {_CONTROLLER_STEP}", deterministic=False),
     Metric("controller_ms_max", "ms", float, f"maximum {_CONTROLLER_STEP}", deterministic=False),
@@ -79,12 +148,27 @@ METRICS: tuple[Metric, ...] = (
 METRIC_NAMES: tuple[str, ...] = tuple(m.name for m in METRICS)
 
 
-def episode_metrics(*, scene_name: str, status: str, collided_with: str | None, trajectory: np.ndarray,
-                    clearances: Sequence[float], controller_s: Sequence[float],
-                    goal_bearing_err_rad: Sequence[float], turn_limited_steps: int, steps: int, d_s: float,
-                    wall_time_s: float, dt: float = 0.0, stuck_steps: int = 0, recoveries: int = 0,
-                    phi_out_rad: Sequence[float] = (), yaw_rad: Sequence[float] = (),
-                    min_mover_clearance_m: float = float("inf"), collided_by_mover: bool = False) -> dict[str, Any]:
+def episode_metrics(
+    *,
+    scene_name: str,
+    status: str,
+    collided_with: str | None,
+    trajectory: np.ndarray,
+    clearances: Sequence[float],
+    controller_s: Sequence[float],
+    goal_bearing_err_rad: Sequence[float],
+    turn_limited_steps: int,
+    steps: int,
+    d_s: float,
+    wall_time_s: float,
+    dt: float = 0.0,
+    stuck_steps: int = 0,
+    recoveries: int = 0,
+    phi_out_rad: Sequence[float] = (),
+    yaw_rad: Sequence[float] = (),
+    min_mover_clearance_m: float = float("inf"),
+    collided_by_mover: bool = False,
+) -> dict[str, Any]:
     """Every metric of :data:`METRICS`, in its order, from what an episode recorded: ``trajectory`` (N+1, 4)
     as t, x, y, yaw; the clearances (start, then after every move); the controller's wall time per step (s);
     |φ_g| per step (rad); the FPM's φ_out per step (rad, robot frame) and the yaw it was chosen at."""

@@ -94,8 +94,9 @@ class Movers:
         """(M, 2) world positions at time ``t_s``."""
         return np.array([tr.position(t_s) for tr in self.tracks], dtype=float).reshape(-1, 2)
 
-    def clearance(self, robot, pose: tuple[float, float, float],
-                  xy: np.ndarray) -> tuple[float, str | None, str | None]:
+    def clearance(
+        self, robot, pose: tuple[float, float, float], xy: np.ndarray
+    ) -> tuple[float, str | None, str | None]:
         """The smallest distance between a robot part and a mover whose height it overlaps, with the part's and
         the mover's names (0 or less: they touch)."""
         if not len(self.specs):
@@ -113,8 +114,12 @@ class Movers:
         return d, robot.parts[i].name, self.names[j]
 
 
-def cast_circles(origin_xy: tuple[float, float], angles_rad: np.ndarray, centres: np.ndarray, radii: np.ndarray,
-                 ) -> np.ndarray:
+def cast_circles(
+    origin_xy: tuple[float, float],
+    angles_rad: np.ndarray,
+    centres: np.ndarray,
+    radii: np.ndarray,
+) -> np.ndarray:
     """Range along each beam (world angles ``angles_rad`` from ``origin_xy``) to the nearest of the circles,
     +inf where a beam meets none. A beam starting inside a circle has range 0."""
     if not len(radii):

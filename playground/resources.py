@@ -63,8 +63,11 @@ def save_folder_for(path: str | Path) -> Path:
 def bundled_scene_names() -> list[str]:
     """Every bundled scene by name: its path below the scenes folder, without the suffix (``suite/door_100``)."""
     root = bundled_scenes_dir()
-    return sorted(p.relative_to(root).with_suffix("").as_posix() for p in root.rglob("*")
-                  if p.suffix in SCENE_SUFFIXES and p.is_file())
+    return sorted(
+        p.relative_to(root).with_suffix("").as_posix()
+        for p in root.rglob("*")
+        if p.suffix in SCENE_SUFFIXES and p.is_file()
+    )
 
 
 def scene_candidates(name: str | Path) -> list[Path]:
@@ -90,8 +93,7 @@ def find_scene(name: str | Path) -> Path:
         if c.is_file():
             return c
     shown = ", ".join(str(c) for c in dict.fromkeys(cands))
-    raise SceneError(name, "", f"file not found (looked at: {shown}; `playground scenes` lists the bundled "
-                     "scenes)")
+    raise SceneError(name, "", f"file not found (looked at: {shown}; `playground scenes` lists the bundled scenes)")
 
 
 def default_scene_path() -> Path:

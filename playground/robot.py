@@ -82,8 +82,14 @@ def robot_parts(spec: RobotSpec) -> list[Part]:
             hands = hand_positions(spec)
             length = b.length_m if b.length_m is not None else float(hands[0, 1] - hands[1, 1])
             cx = float(hands[0, 0])
-            parts.append(Part("baggage", box(cx - b.depth_m / 2, -length / 2, cx + b.depth_m / 2, length / 2),
-                              b.z_min_m, b.z_max_m))
+            parts.append(
+                Part(
+                    "baggage",
+                    box(cx - b.depth_m / 2, -length / 2, cx + b.depth_m / 2, length / 2),
+                    b.z_min_m,
+                    b.z_max_m,
+                )
+            )
     return parts
 
 
@@ -146,8 +152,10 @@ class RobotModel:
         self._scratch: np.ndarray | None = None  # see posed_parts(reuse=True)
         #: the outlines as flat arrays for the compiled ground truth: vertices (robot frame) and where each
         #: part's closed ring starts (part i: rows ring[i] … ring[i + 1] − 1)
-        self.outline_arrays = (np.ascontiguousarray(self._coords[:, :2], dtype=float),
-                               np.concatenate([[0], np.cumsum([len(c) for c in coords])]).astype(np.int64))
+        self.outline_arrays = (
+            np.ascontiguousarray(self._coords[:, :2], dtype=float),
+            np.concatenate([[0], np.cumsum([len(c) for c in coords])]).astype(np.int64),
+        )
         slabs: dict[tuple[float, float], list[int]] = {}
         for i, p in enumerate(parts):
             slabs.setdefault((p.z_min_m, p.z_max_m), []).append(i)

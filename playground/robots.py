@@ -30,5 +30,9 @@ ROBOTS: dict[str, dict[str, Any]] = {
     # the body alone, 0.6 m across at every height
     "body": {"body": {"radius": 0.3, "height": 1.2}},
 }
-ROBOT_TEXT = {"long": "long baggage (1.2 m wide at 0.60 m)", "short": "short baggage (0.8 m wide at 0.60 m)",
-              "low": "a 0.7 m tall body with long baggage", "body": "the body alone (0.6 m across)"}
+ROBOT_TEXT = {
+    "long": "long baggage (1.2 m wide at 0.60 m)",
+    "short": "short baggage (0.8 m wide at 0.60 m)",
+    "low": "a 0.7 m tall body with long baggage",
+    "body": "the body alone (0.6 m across)",
+}

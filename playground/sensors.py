@@ -112,8 +112,9 @@ class LrfArray:
         # for the compiled cast (playground.kernels): contiguous float arrays, every segment a candidate
         self.segments = np.ascontiguousarray(self.segments, dtype=float)
         self.seg_side = np.ascontiguousarray(self.seg_side, dtype=float)
-        self._reach = np.ascontiguousarray(np.column_stack([self.reach_x0, self.reach_y0, self.reach_x1,
-                                                            self.reach_y1]), dtype=float).reshape(-1, 4)
+        self._reach = np.ascontiguousarray(
+            np.column_stack([self.reach_x0, self.reach_y0, self.reach_x1, self.reach_y1]), dtype=float
+        ).reshape(-1, 4)
         self._all_segments = np.arange(len(self.segments), dtype=np.int64)
         self._beam_offsets = np.ascontiguousarray(self.offsets, dtype=np.int64)
 
@@ -132,8 +133,12 @@ class LrfArray:
         starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
         return dict(zip(keys[starts].tolist(), np.split(seg, starts[1:])))
 
-    def scan(self, pose: tuple[float, float, float], rng: np.random.Generator | None,
-             movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> tuple[Scan, ...]:
+    def scan(
+        self,
+        pose: tuple[float, float, float],
+        rng: np.random.Generator | None,
+        movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    ) -> tuple[Scan, ...]:
         """Every LRF's scan at a pose. ``movers``: (centres (M, 2), radii (M,), heights (M,)) of the people
         walking now (``playground.movers``), seen by each LRF below their height."""
         if kernels.enabled():
@@ -146,9 +151,13 @@ class LrfArray:
                 rel = self.segments.take(cand, axis=0) - np.array([x, y, x, y])
                 cross = rel[:, 0] * self.seg_ey.take(cand) - rel[:, 1] * self.seg_ex.take(cand)
                 side = self.seg_side.take(cand)
-                ok = ((self.reach_x0.take(cand) <= x) & (self.reach_x1.take(cand) >= x)
-                      & (self.reach_y0.take(cand) <= y) & (self.reach_y1.take(cand) >= y)
-                      & ((cross * side < 0) | (side == 0))).nonzero()[0]
+                ok = (
+                    (self.reach_x0.take(cand) <= x)
+                    & (self.reach_x1.take(cand) >= x)
+                    & (self.reach_y0.take(cand) <= y)
+                    & (self.reach_y1.take(cand) >= y)
+                    & ((cross * side < 0) | (side == 0))
+                ).nonzero()[0]
                 if len(ok):
                     self._cast(cand.take(ok), rel.take(ok, axis=0), cross.take(ok), yaw, ranges)
         elif len(self.segments):
@@ -156,8 +165,13 @@ class LrfArray:
             # a ray from outside enters a closed solid through a segment that faces it: skip the others
             # (a × e > 0 with the solid on the left: the sensor is behind the segment)
             cross = rel[:, 0] * self.seg_ey - rel[:, 1] * self.seg_ex
-            near = ((self.reach_x0 <= x) & (self.reach_x1 >= x) & (self.reach_y0 <= y) & (self.reach_y1 >= y)
-                    & ((cross * self.seg_side < 0) | self.seg_any_side)).nonzero()[0]
+            near = (
+                (self.reach_x0 <= x)
+                & (self.reach_x1 >= x)
+                & (self.reach_y0 <= y)
+                & (self.reach_y1 >= y)
+                & ((cross * self.seg_side < 0) | self.seg_any_side)
+            ).nonzero()[0]
             if len(near):
                 self._cast(near, rel.take(near, axis=0), cross.take(near), yaw, ranges)
         self._movers(ranges, x, y, yaw, movers)
@@ -171,8 +185,14 @@ class LrfArray:
         cut = beam.searchsorted(self.offsets)  # each sensor's hits: pts[cut[i]:cut[i + 1]]
         return self._scans(ranges, hit, pts, cut)
 
-    def _movers(self, ranges: np.ndarray, x: float, y: float, yaw: float,
-                movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None) -> None:
+    def _movers(
+        self,
+        ranges: np.ndarray,
+        x: float,
+        y: float,
+        yaw: float,
+        movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
+    ) -> None:
         """The people walking now (playground.movers), cast into ``ranges`` by each LRF below their height."""
         if movers is not None and len(movers[1]):
             from .movers import cast_circles
@@ -181,19 +201,23 @@ class LrfArray:
             for i, lrf in enumerate(self.lrfs):
                 seen = heights >= lrf.spec.height_m
                 if seen.any():
-                    r = ranges[self.offsets[i]: self.offsets[i + 1]]
+                    r = ranges[self.offsets[i] : self.offsets[i + 1]]
                     np.minimum(r, cast_circles((x, y), yaw + lrf.angles_rad, centres[seen], radii[seen]), out=r)
 
     def _noise(self, ranges: np.ndarray, rng: np.random.Generator | None) -> None:
         if rng is not None and self.noisy:
             for i, lrf in enumerate(self.lrfs):
                 if lrf.spec.noise_std_m > 0:
-                    r = ranges[self.offsets[i]: self.offsets[i + 1]]
+                    r = ranges[self.offsets[i] : self.offsets[i + 1]]
                     noise = rng.normal(0.0, lrf.spec.noise_std_m, len(r))  # every beam: same stream whatever is hit
                     r[:] = np.where(np.isfinite(r), np.maximum(r + noise, 0.0), r)
 
-    def _scan_compiled(self, pose: tuple[float, float, float], rng: np.random.Generator | None,
-                       movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> tuple[Scan, ...]:
+    def _scan_compiled(
+        self,
+        pose: tuple[float, float, float],
+        rng: np.random.Generator | None,
+        movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    ) -> tuple[Scan, ...]:
         """:meth:`scan` through the compiled kernels: one call casts, one makes the hits (the same numbers)."""
         x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
         kn = kernels.get()
@@ -203,8 +227,21 @@ class LrfArray:
         else:
             cand = self._all_segments
         if cand is not None and len(cand):
-            kn.lrf_cast(x, y, yaw, cand, self.segments, self.seg_ex, self.seg_ey, self.seg_side, self._reach,
-                        self.seg_params, self.cos, self.sin, ranges)
+            kn.lrf_cast(
+                x,
+                y,
+                yaw,
+                cand,
+                self.segments,
+                self.seg_ex,
+                self.seg_ey,
+                self.seg_side,
+                self._reach,
+                self.seg_params,
+                self.cos,
+                self.sin,
+                ranges,
+            )
         self._movers(ranges, x, y, yaw, movers)
         self._noise(ranges, rng)
         ranges, hit, pts, cut = kn.lrf_finish(ranges, self.beam_range, self.cos, self.sin, self._beam_offsets)
@@ -215,8 +252,18 @@ class LrfArray:
         for i, lrf in enumerate(self.lrfs):
             spec = lrf.spec
             a, e = self.offsets[i], self.offsets[i + 1]
-            out.append(Scan(spec.name, spec.height_m, spec.range_m, spec.fov_rad, lrf.angles_rad, ranges[a:e],
-                            hit[a:e], pts[cut[i]: cut[i + 1]]))
+            out.append(
+                Scan(
+                    spec.name,
+                    spec.height_m,
+                    spec.range_m,
+                    spec.fov_rad,
+                    lrf.angles_rad,
+                    ranges[a:e],
+                    hit[a:e],
+                    pts[cut[i] : cut[i + 1]],
+                )
+            )
         return tuple(out)
 
     def _cast(self, near: np.ndarray, rel: np.ndarray, cross: np.ndarray, yaw: float, ranges: np.ndarray) -> None:

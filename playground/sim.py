@@ -47,8 +47,9 @@ class StepRecord:
         return self.pose[2] + self.control.phi_goal_rad
 
 
-def integrate_se2(pose: tuple[float, float, float], v: float, phi: float, omega: float,
-                  dt: float) -> tuple[float, float, float]:
+def integrate_se2(
+    pose: tuple[float, float, float], v: float, phi: float, omega: float, dt: float
+) -> tuple[float, float, float]:
     """Exact motion under a constant body twist (v cos φ, v sin φ, ω) for dt (docs/method.md §8.2)."""
     x, y, yaw = pose
     vx, vy = v * math.cos(phi), v * math.sin(phi)
@@ -83,8 +84,9 @@ class Simulator:
         self.sections = [self.world.section(s.height_m) for s in sc.sensors]
         self.lrf_array = LrfArray(self.lrfs, self.sections)
         self.movers = Movers(sc.movers, horizon_s=sc.sim.max_time + 1.0)
-        self.controller = Controller(sc.controller, self.robot, [s.height_m for s in sc.sensors],
-                                     sc.robot.limits, dt_s=sc.sim.dt)
+        self.controller = Controller(
+            sc.controller, self.robot, [s.height_m for s in sc.sensors], sc.robot.limits, dt_s=sc.sim.dt
+        )
         if keep_state:
             self._update_ground_truth()
         else:
@@ -95,10 +97,13 @@ class Simulator:
         mode, grid) rebuild the caches; parameter-only changes (controller gains, limits, sim) just apply.
         The robot keeps its pose and time either way; ``reset()`` restarts the episode."""
         old = self.scene
-        same_geometry = (scene.obstacles == old.obstacles and scene.sensors == old.sensors
-                         and replace(scene.robot, limits=old.robot.limits) == old.robot
-                         and scene.controller.model == old.controller.model
-                         and scene.controller.grid_rad == old.controller.grid_rad)
+        same_geometry = (
+            scene.obstacles == old.obstacles
+            and scene.sensors == old.sensors
+            and replace(scene.robot, limits=old.robot.limits) == old.robot
+            and scene.controller.model == old.controller.model
+            and scene.controller.grid_rad == old.controller.grid_rad
+        )
         if not same_geometry:
             self.rebuild(scene, keep_state=True)
             return
@@ -183,9 +188,23 @@ class Simulator:
             self.status = "timeout"
         if not last and to_goal <= sc.sim.waypoint_tolerance:
             self.goal_index += 1  # a waypoint passed: head for the next goal from the next step on
-        return StepRecord(self.steps - 1, (self.steps - 1) * sc.sim.dt, pose, scans, rec, ctrl_s, new_pose,
-                          self.clearance_m, self.nearest_part, self.nearest_obstacle, self.status, heading_for,
-                          mover_xy, mover_clear, by_mover)
+        return StepRecord(
+            self.steps - 1,
+            (self.steps - 1) * sc.sim.dt,
+            pose,
+            scans,
+            rec,
+            ctrl_s,
+            new_pose,
+            self.clearance_m,
+            self.nearest_part,
+            self.nearest_obstacle,
+            self.status,
+            heading_for,
+            mover_xy,
+            mover_clear,
+            by_mover,
+        )
 
     def run(self, keep_records: bool = False) -> Episode:
         """Run the episode to its end; the metrics are computed from the step records."""
@@ -228,8 +247,7 @@ class Episode:
 
     def add(self, r: StepRecord, keep: bool = False) -> None:
         c = r.control
-        self.rows.append((r.t_s, *r.pose, c.v_cmd, c.phi_cmd_rad, c.omega, self._clearances[-1],
-                          int(c.turn_limited)))
+        self.rows.append((r.t_s, *r.pose, c.v_cmd, c.phi_cmd_rad, c.omega, self._clearances[-1], int(c.turn_limited)))
         self.phi_out.append(c.phi_out_rad)
         self._clearances.append(r.clearance_m)
         self.controller_s.append(r.controller_s)
@@ -270,13 +288,25 @@ class Episode:
     def metrics(self) -> dict:
         """Every metric of :data:`playground.metrics.METRICS`, in its order."""
         return episode_metrics(
-            scene_name=self.scene.name, status=self.status, collided_with=self.collided_with,
-            trajectory=self.trajectory, clearances=self._clearances, controller_s=self.controller_s,
-            goal_bearing_err_rad=self.goal_bearing_err, turn_limited_steps=self.turn_limited_steps,
-            steps=len(self.rows), d_s=self.scene.controller.d_s, wall_time_s=self.wall_time_s,
-            dt=self.scene.sim.dt, stuck_steps=self.stuck_steps, recoveries=self.recoveries,
-            phi_out_rad=self.phi_out, yaw_rad=[row[3] for row in self.rows],
-            min_mover_clearance_m=self.min_mover_clearance_m, collided_by_mover=self.collided_by_mover)
+            scene_name=self.scene.name,
+            status=self.status,
+            collided_with=self.collided_with,
+            trajectory=self.trajectory,
+            clearances=self._clearances,
+            controller_s=self.controller_s,
+            goal_bearing_err_rad=self.goal_bearing_err,
+            turn_limited_steps=self.turn_limited_steps,
+            steps=len(self.rows),
+            d_s=self.scene.controller.d_s,
+            wall_time_s=self.wall_time_s,
+            dt=self.scene.sim.dt,
+            stuck_steps=self.stuck_steps,
+            recoveries=self.recoveries,
+            phi_out_rad=self.phi_out,
+            yaw_rad=[row[3] for row in self.rows],
+            min_mover_clearance_m=self.min_mover_clearance_m,
+            collided_by_mover=self.collided_by_mover,
+        )
 
 
 def run_scene(scene: Scene, keep_records: bool = False) -> Episode:

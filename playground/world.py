@@ -204,8 +204,9 @@ class MeshSolid(Solid):
         one's side (:meth:`Solid.sides_at`, from its face's normal)."""
         if not (self.z_min_m < height_m < self.z_max_m):
             return np.empty((0, 4)), np.empty(0, dtype=int), np.empty(0)
-        lines, faces = self._trimesh.intersections.mesh_plane(self.mesh, [0.0, 0.0, 1.0], [0.0, 0.0, height_m],
-                                                               return_faces=True)
+        lines, faces = self._trimesh.intersections.mesh_plane(
+            self.mesh, [0.0, 0.0, 1.0], [0.0, 0.0, height_m], return_faces=True
+        )
         if len(lines) == 0:
             return np.empty((0, 4)), np.empty(0, dtype=int), np.empty(0)
         seg = np.round(np.asarray(lines)[:, :, :2].reshape(-1, 4), _ROUND_XY)
@@ -323,8 +324,14 @@ class Section:
     @cached_property
     def bounds(self) -> np.ndarray:  # (M, 4) xmin, ymin, xmax, ymax
         s = self.segments
-        return np.column_stack([np.minimum(s[:, 0], s[:, 2]), np.minimum(s[:, 1], s[:, 3]),
-                                np.maximum(s[:, 0], s[:, 2]), np.maximum(s[:, 1], s[:, 3])])
+        return np.column_stack(
+            [
+                np.minimum(s[:, 0], s[:, 2]),
+                np.minimum(s[:, 1], s[:, 3]),
+                np.maximum(s[:, 0], s[:, 2]),
+                np.maximum(s[:, 1], s[:, 3]),
+            ]
+        )
 
 
 TILE_M = 4.0  # a footprint with more vertices than TILE_VERTICES is cut into tiles this wide
@@ -377,7 +384,7 @@ class PackedPieces:
         for g in geoms:
             n_rings = 0
             for part in shapely.get_parts(g):
-                for sub in (shapely.get_parts(part) if part.geom_type == "GeometryCollection" else [part]):
+                for sub in shapely.get_parts(part) if part.geom_type == "GeometryCollection" else [part]:
                     if sub.is_empty:
                         continue
                     if sub.geom_type == "Polygon":
@@ -397,9 +404,13 @@ class PackedPieces:
                         n_rings += 1
             piece.append(piece[-1] + n_rings)
             boxes.append(g.bounds if not g.is_empty else (math.inf, math.inf, -math.inf, -math.inf))
-        return cls(np.ascontiguousarray(np.vstack(coords) if coords else np.empty((0, 2)), dtype=float),
-                   np.array(ring, dtype=np.int64), np.array(piece, dtype=np.int64), np.array(area, dtype=np.bool_),
-                   np.ascontiguousarray(np.array(boxes, dtype=float).reshape(-1, 4)))
+        return cls(
+            np.ascontiguousarray(np.vstack(coords) if coords else np.empty((0, 2)), dtype=float),
+            np.array(ring, dtype=np.int64),
+            np.array(piece, dtype=np.int64),
+            np.array(area, dtype=np.bool_),
+            np.ascontiguousarray(np.array(boxes, dtype=float).reshape(-1, 4)),
+        )
 
 
 class World:
@@ -421,8 +432,11 @@ class World:
             except ValueError as e:
                 if o.mesh is None:
                     raise
-                raise SceneError(scene.source, f"obstacles[{i}].mesh", f"expected a mesh file trimesh can read "
-                                 f"(GLB, glTF, STL, OBJ, PLY), but {o.mesh}: {e}") from None
+                raise SceneError(
+                    scene.source,
+                    f"obstacles[{i}].mesh",
+                    f"expected a mesh file trimesh can read (GLB, glTF, STL, OBJ, PLY), but {o.mesh}: {e}",
+                ) from None
         return cls(solids)
 
     def section(self, height_m: float) -> Section:
@@ -437,10 +451,12 @@ class World:
                     segs.append(seg)
                     owners.append(np.full(len(seg), i))
                     sides.append(s.sides_at(height_m))
-            sec = Section(height_m,
-                          np.vstack(segs) if segs else np.empty((0, 4)),
-                          np.concatenate(owners) if owners else np.empty(0, dtype=int),
-                          np.concatenate(sides) if sides else np.empty(0))
+            sec = Section(
+                height_m,
+                np.vstack(segs) if segs else np.empty((0, 4)),
+                np.concatenate(owners) if owners else np.empty(0, dtype=int),
+                np.concatenate(sides) if sides else np.empty(0),
+            )
             self._sections[key] = sec
         return sec
 
@@ -485,8 +501,10 @@ class World:
         cached = self._packed_cache
         if cached is not None and cached[0] is robot.parts_by_slab:
             return cached[1]
-        packed = [(slab, np.ascontiguousarray(idx, dtype=np.int64), PackedPieces.of(slab.geoms))
-                  for slab, idx in self._queries(robot)]
+        packed = [
+            (slab, np.ascontiguousarray(idx, dtype=np.int64), PackedPieces.of(slab.geoms))
+            for slab, idx in self._queries(robot)
+        ]
         self._packed_cache = (robot.parts_by_slab, packed)
         return packed
 

@@ -69,8 +69,12 @@ def test_sweep_gives_one_row_per_combination_with_every_metric(tiny: Path, tmp_p
     rows = read_rows(out)
     assert len(rows) == 8
     combos = {(r["overrides"], r["seed"]) for r in rows}
-    assert combos == {(f"controller.d_s={d};controller.model={m}", s)
-                      for d in ("0.15", "0.25") for m in ("circle", "by_height") for s in (0, 1)}
+    assert combos == {
+        (f"controller.d_s={d};controller.model={m}", s)
+        for d in ("0.15", "0.25")
+        for m in ("circle", "by_height")
+        for s in (0, 1)
+    }
     for r in rows:
         assert r["model"] == r["overrides"].split("model=")[1]
         for c in METRIC_COLUMNS:
@@ -99,15 +103,31 @@ def test_dask_local_cluster_gives_the_same_rows_as_local_processes(tiny: Path, t
 
     jobs = make_jobs([tiny], parse_grid(GRID), seeds=1)
     sweep(jobs, tmp_path / "local.csv", workers=2, progress=False)
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp",
-                                  dashboard_address=None) as cl:
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, protocol="tcp", dashboard_address=None
+    ) as cl:
         assert cl.scheduler_address.startswith("tcp://")
         res = sweep(jobs, tmp_path / "dask.csv", scheduler=cl.scheduler_address, progress=False)
         # the command line, from another process, against the same scheduler
         grid_flags = [a for g in GRID for a in ("--grid", g)]
-        cli = subprocess.run([sys.executable, "-m", "playground", "sweep", str(tiny), *grid_flags, "--scheduler",
-                              cl.scheduler_address, "--no-progress", "--out", str(tmp_path / "cli.csv")],
-                             capture_output=True, text=True, timeout=120)
+        cli = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "playground",
+                "sweep",
+                str(tiny),
+                *grid_flags,
+                "--scheduler",
+                cl.scheduler_address,
+                "--no-progress",
+                "--out",
+                str(tmp_path / "cli.csv"),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
     assert res.ran == len(jobs) == 4
     assert cli.returncode == 0, cli.stderr
     assert "4 episodes run" in cli.stdout and "success" in cli.stdout
@@ -145,9 +165,22 @@ def test_interrupted_sweep_resumes_without_duplicates(tiny: Path, tmp_path: Path
 
 def test_ctrl_c_on_the_command_line_keeps_rows_and_resumes(tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "cli.csv"
-    cmd = [sys.executable, "-m", "playground", "sweep", str(tiny), "--grid",
-           "controller.d_s=0.1,0.12,0.14,0.16,0.18,0.2,0.22,0.24", "--seeds", "2", "--workers", "2",
-           "--no-progress", "--out", str(out)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "playground",
+        "sweep",
+        str(tiny),
+        "--grid",
+        "controller.d_s=0.1,0.12,0.14,0.16,0.18,0.2,0.22,0.24",
+        "--seeds",
+        "2",
+        "--workers",
+        "2",
+        "--no-progress",
+        "--out",
+        str(out),
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and proc.poll() is None:
@@ -169,11 +202,13 @@ def test_ctrl_c_on_the_command_line_keeps_rows_and_resumes(tiny: Path, tmp_path:
     assert len(rows) == 16 and len({_key(r) for r in rows}) == 16
 
 
-def test_an_error_in_a_worker_reaches_the_caller_whole_and_keeps_the_rows(tiny: Path, tmp_path: Path,
-                                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+def test_an_error_in_a_worker_reaches_the_caller_whole_and_keeps_the_rows(
+    tiny: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The workers are forked, so a patched run_job (the function sweep() hands to its runner) runs in them:
     the third job fails there."""
     import playground.batch.sweep as sw
+
     real = sw.run_job
 
     def third_fails(job):
@@ -195,10 +230,15 @@ def test_a_worker_that_dies_is_an_error_not_a_hang(tiny: Path, tmp_path: Path, m
     import os
 
     import playground.batch.sweep as sw
+
     monkeypatch.setattr(sw, "run_job", lambda job: os._exit(3))
     with pytest.raises(RuntimeError, match=r"worker process died \(exit code 3\)"):
-        sweep(make_jobs([tiny], parse_grid(["controller.d_s=0.1,0.15,0.2"])), tmp_path / "d.csv", workers=2,
-              progress=False)
+        sweep(
+            make_jobs([tiny], parse_grid(["controller.d_s=0.1,0.15,0.2"])),
+            tmp_path / "d.csv",
+            workers=2,
+            progress=False,
+        )
 
 
 def test_a_line_cut_short_is_dropped_on_resume(tiny: Path, tmp_path: Path) -> None:
@@ -216,8 +256,12 @@ def test_a_line_cut_short_is_dropped_on_resume(tiny: Path, tmp_path: Path) -> No
 
 def test_sweep_errors_name_the_file_and_field(tiny: Path, tmp_path: Path) -> None:
     with pytest.raises(SceneError, match=r"tiny\.yaml.*controller\.model.*expected one of"):
-        sweep(make_jobs([tiny], parse_grid(["controller.model=circle,bogus"])), tmp_path / "x.csv",
-              workers=1, progress=False)
+        sweep(
+            make_jobs([tiny], parse_grid(["controller.model=circle,bogus"])),
+            tmp_path / "x.csv",
+            workers=1,
+            progress=False,
+        )
     assert not (tmp_path / "x.csv").exists()  # validated before anything ran or was written
     other = tmp_path / "other.csv"
     other.write_text("a,b,c\n1,2,3\n")
@@ -225,8 +269,21 @@ def test_sweep_errors_name_the_file_and_field(tiny: Path, tmp_path: Path) -> Non
         sweep(make_jobs([tiny], []), other, workers=1, progress=False)
     with pytest.raises(SceneError, match="--grid"):
         parse_grid(["controller.d_s"])
-    r = subprocess.run([sys.executable, "-m", "playground", "sweep", str(tiny), "--grid", "controller.d_s=x",
-                        "--out", str(tmp_path / "y.csv")], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "playground",
+            "sweep",
+            str(tiny),
+            "--grid",
+            "controller.d_s=x",
+            "--out",
+            str(tmp_path / "y.csv"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "controller.d_s" in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
@@ -237,8 +294,11 @@ def test_generator_is_deterministic_per_seed_and_every_scene_validates(tmp_path:
     assert a == b
     assert [t for _, t in a] != [t for _, t in c]
     assert {n.split("_", 3)[-1][:-5] for n, _ in a} == set(families.FAMILIES)
-    r = subprocess.run([sys.executable, "-m", "playground", "generate", "--seed", "11", "--count", "27", "--out",
-                        str(tmp_path / "g")], capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "playground", "generate", "--seed", "11", "--count", "27", "--out", str(tmp_path / "g")],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     files = sorted((tmp_path / "g").glob("*.yaml"))
     assert [f.name for f in files] == sorted(n for n, _ in a)
@@ -253,14 +313,33 @@ def test_heatmap_of_a_sweep(tiny: Path, tmp_path: Path) -> None:
     from playground.batch.report import heatmap
 
     out = tmp_path / "res.csv"
-    sweep(make_jobs([tiny], parse_grid(["controller.d_s=0.15,0.25", "controller.model=circle,by_height"])), out,
-          workers=2, progress=False)
+    sweep(
+        make_jobs([tiny], parse_grid(["controller.d_s=0.15,0.25", "controller.model=circle,by_height"])),
+        out,
+        workers=2,
+        progress=False,
+    )
     png = heatmap(out, "controller.d_s", "controller.model", tmp_path / "fig")
     data = png.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
     assert not list((tmp_path / "fig").glob("*.tmp*"))
-    r = subprocess.run([sys.executable, "-m", "playground", "report", "--no-paper", "--scene", str(tiny), "--set",
-                        "controller.model=footprint", "--out", str(tmp_path / "fig")], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "playground",
+            "report",
+            "--no-paper",
+            "--scene",
+            str(tiny),
+            "--set",
+            "controller.model=footprint",
+            "--out",
+            str(tmp_path / "fig"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     top = tmp_path / "fig" / "topview_tiny.png"
     assert top.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and f"wrote {top}" in r.stdout

@@ -41,9 +41,13 @@ def posts_row(controller: dict, model: str = "by_height") -> dict:
     ]
     for k, y in enumerate(np.arange(-1.8, 1.8 + 1e-9, 0.3)):
         obstacles.append({"name": f"post_{k}", "box": [0.25, 0.25, 1.0], "x": 2.0, "y": round(float(y), 3)})
-    return {"name": "posts row", "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0}, "goal": {"x": 7.0, "y": 0.3},
-                                           **robot(controller)},
-            "controller": {"model": model, **controller}, "sim": {"max_time": 40.0}, "obstacles": obstacles}
+    return {
+        "name": "posts row",
+        "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0}, "goal": {"x": 7.0, "y": 0.3}, **robot(controller)},
+        "controller": {"model": model, **controller},
+        "sim": {"max_time": 40.0},
+        "obstacles": obstacles,
+    }
 
 
 @pytest.mark.parametrize("model", ["by_height", "circle"])
@@ -71,10 +75,13 @@ def blind_sector(controller: dict) -> dict:
     g, b = math.radians(140.0), math.radians(170.0)
     goal = {"x": 6 * math.cos(g), "y": 6 * math.sin(g)}
     behind = {"name": "box_behind", "box": [0.3, 0.3, 1.0], "x": 0.9 * math.cos(b), "y": 0.9 * math.sin(b)}
-    return {"name": "blind sector", "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0}, "goal": goal,
-                                              **robot(controller)},
-            "controller": {"model": "by_height", **controller}, "sim": {"max_time": 20.0},
-            "obstacles": [behind, {"name": "post_front", "box": [0.3, 0.3, 1.0], "x": 1.2, "y": 0.0}]}
+    return {
+        "name": "blind sector",
+        "robot": {"start": {"x": 0, "y": 0, "yaw_deg": 0}, "goal": goal, **robot(controller)},
+        "controller": {"model": "by_height", **controller},
+        "sim": {"max_time": 20.0},
+        "obstacles": [behind, {"name": "post_front", "box": [0.3, 0.3, 1.0], "x": 1.2, "y": 0.0}],
+    }
 
 
 def test_travel_along_the_view_edge_backed_into_an_unseen_box_and_the_margin_keeps_off_it():
@@ -107,6 +114,7 @@ def test_fov_taper_falls_to_zero_at_the_view_edge():
 def test_the_stuck_recovery_is_recorded():
     # the paper's situation A robot cannot pass anywhere: it gets stuck, and says so
     from playground import load_scene
+
     scene = load_scene("paper_situation_a")
     ep = Simulator(scene).run(keep_records=True)
     m = ep.metrics()
@@ -114,9 +122,18 @@ def test_the_stuck_recovery_is_recorded():
     assert any(r.control.recovery == "switch" for r in ep.records)
 
 
-@pytest.mark.parametrize("key,value", [("travel_hold", 1.5), ("accel_max", -1.0), ("reverse_penalty", -0.1),
-                                       ("fov_margin_deg", 120), ("stuck_window", -1), ("recovery", 100),
-                                       ("travel_hold_deg", 0)])
+@pytest.mark.parametrize(
+    "key,value",
+    [
+        ("travel_hold", 1.5),
+        ("accel_max", -1.0),
+        ("reverse_penalty", -0.1),
+        ("fov_margin_deg", 120),
+        ("stuck_window", -1),
+        ("recovery", 100),
+        ("travel_hold_deg", 0),
+    ],
+)
 def test_new_parameters_are_validated(key, value):
     mp = posts_row({} if key == "accel_max" else {key: value})
     if key == "accel_max":

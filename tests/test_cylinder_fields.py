@@ -79,7 +79,8 @@ def _row_field(pitch_m: float, radius_m: float = 0.1) -> dict:
             {"name": "wall_right", "box": [11.0, 0.1, 1.5], "x": 4.0, "y": -2.05},
             {"name": "wall_back", "box": [0.1, 4.0, 1.5], "x": -1.5, "y": 0.0},
             {"name": "wall_front", "box": [0.1, 4.0, 1.5], "x": 9.5, "y": 0.0},
-        ] + [{"name": f"cyl_{k}", "cylinder": [radius_m, 1.0], "x": 4.0, "y": round(y, 3)} for k, y in enumerate(ys)],
+        ]
+        + [{"name": f"cyl_{k}", "cylinder": [radius_m, 1.0], "x": 4.0, "y": round(y, 3)} for k, y in enumerate(ys)],
     }
 
 
@@ -104,8 +105,10 @@ def test_generator_refuses_when_no_passage_can_be_made():
 def test_fields_scale_with_the_robot():
     body = cylinder_field_mapping(2, robot="body", length_m=8.0)
     long = cylinder_field_mapping(2, robot="long", length_m=8.0)
-    pitch = {name: sorted({o["x"] for o in m["obstacles"] if "cylinder" in o}) for name, m in
-             (("body", body), ("long", long))}
+    pitch = {
+        name: sorted({o["x"] for o in m["obstacles"] if "cylinder" in o})
+        for name, m in (("body", body), ("long", long))
+    }
     assert pitch["body"][1] - pitch["body"][0] == pytest.approx(0.3, abs=1e-6)  # cells: half the robot's width
     assert pitch["long"][1] - pitch["long"][0] == pytest.approx(0.6, abs=1e-6)
     assert check_passage(body).ok and check_passage(long).ok

@@ -81,13 +81,20 @@ def test_comments_and_key_order_survive_an_edit(doc, folder):
     doc.save()
     text = (folder / "s.yaml").read_text()
     assert "obstacles:\n  # a comment above the first obstacle\n  - {name: b1," in text  # still in its place
-    assert text.endswith("  - name: box\n    box: [0.5, 0.5, 0.8]\n    x: 1.0\n    y: 1.5\n"
-                         "sim: {dt: 0.05, max_time: 30.0}\n")  # block style, like the obstacle before it
-    for comment in ("# top comment: keep me", "# the name", "# a comment above the first obstacle",
-                    "# beside b1", "# above b2", "# y before x: the order is the user's"):
+    assert text.endswith(
+        "  - name: box\n    box: [0.5, 0.5, 0.8]\n    x: 1.0\n    y: 1.5\nsim: {dt: 0.05, max_time: 30.0}\n"
+    )  # block style, like the obstacle before it
+    for comment in (
+        "# top comment: keep me",
+        "# the name",
+        "# a comment above the first obstacle",
+        "# beside b1",
+        "# above b2",
+        "# y before x: the order is the user's",
+    ):
         assert comment in text, comment
     assert "  - {name: b1, box: [0.7, 0.6, 0.9], x: 3.0, y: -0.6}" in text  # flow style kept, edited in place
-    b2 = text[text.index("name: b2"):]
+    b2 = text[text.index("name: b2") :]
     assert b2.index("y: 1.25") < b2.index("x: 4.5") < b2.index("yaw_deg: 30.0")
     keys = [line.split(":")[0] for line in text.splitlines() if line and line[0].isalpha()]
     assert keys == ["name", "robot", "obstacles", "sim"]
@@ -123,8 +130,24 @@ def test_interrupted_save_leaves_the_old_file_whole(doc, folder, monkeypatch):
     assert sorted(files(folder)) == ["s.yaml"]
 
 
-@pytest.mark.parametrize("name", ["../x", "../x.yaml", "/tmp/x.yaml", "sub/x.yaml", "..\\x.yaml", "..", ".",
-                                  "", "   ", ".hidden.yaml", "x.txt", "x.yaml.sh", "a\x00.yaml"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "../x",
+        "../x.yaml",
+        "/tmp/x.yaml",
+        "sub/x.yaml",
+        "..\\x.yaml",
+        "..",
+        ".",
+        "",
+        "   ",
+        ".hidden.yaml",
+        "x.txt",
+        "x.yaml.sh",
+        "a\x00.yaml",
+    ],
+)
 def test_traversal_and_bad_names_are_refused(doc, folder, name):
     before = files(folder)
     with pytest.raises(SceneError, match="file name"):
@@ -163,23 +186,26 @@ def test_valid_upload_loads_and_saves_under_its_name(doc, folder):
     assert "# top comment: keep me" in (folder / "up.yaml").read_text()
 
 
-@pytest.mark.parametrize("edit, field", [
-    (lambda d: d.set_obstacle("b1", box=[-0.5, 0.6, 0.8]), "obstacles[0].box[0]"),
-    (lambda d: d.set_obstacle("b1", box=[0.5, 0.6, 0.0]), "obstacles[0].box[2]"),
-    (lambda d: d.set_start(3.0, -0.6), "robot.start"),  # inside b1
-    (lambda d: d.move_obstacle("b1", 0.2, 0.0), "robot.start"),  # onto the robot
-    (lambda d: d.set_goal(4.0, 1.0), "robot.goal"),  # inside b2
-    (lambda d: d.move_obstacle("nope", 1.0, 1.0), "obstacles.nope"),
-    (lambda d: d.delete("nope"), "obstacles.nope"),
-    (lambda d: d.set_obstacle("b1", name="b2"), "obstacles[1].name"),  # the second b2
-    (lambda d: d.set_obstacle("b1", scale=2.0), "obstacles[0].scale"),  # scale is for meshes
-    (lambda d: d.set_obstacle("b1", z_min=-1.0), "obstacles[0].z_min"),
-    (lambda d: d.set_field("controller.d_s", -1), "controller.d_s"),
-    (lambda d: d.add_mesh("nope.glb", 1, 1, 0), "obstacles.mesh"),
-    (lambda d: d.move_obstacle("b1", float("nan"), 0.0), "obstacles[0].x"),
-    (lambda d: d.move_obstacle("b1", "left", 0.0), "obstacles.b1"),
-    (lambda d: d.set_start(None, 0.0), "robot.start"),
-])
+@pytest.mark.parametrize(
+    "edit, field",
+    [
+        (lambda d: d.set_obstacle("b1", box=[-0.5, 0.6, 0.8]), "obstacles[0].box[0]"),
+        (lambda d: d.set_obstacle("b1", box=[0.5, 0.6, 0.0]), "obstacles[0].box[2]"),
+        (lambda d: d.set_start(3.0, -0.6), "robot.start"),  # inside b1
+        (lambda d: d.move_obstacle("b1", 0.2, 0.0), "robot.start"),  # onto the robot
+        (lambda d: d.set_goal(4.0, 1.0), "robot.goal"),  # inside b2
+        (lambda d: d.move_obstacle("nope", 1.0, 1.0), "obstacles.nope"),
+        (lambda d: d.delete("nope"), "obstacles.nope"),
+        (lambda d: d.set_obstacle("b1", name="b2"), "obstacles[1].name"),  # the second b2
+        (lambda d: d.set_obstacle("b1", scale=2.0), "obstacles[0].scale"),  # scale is for meshes
+        (lambda d: d.set_obstacle("b1", z_min=-1.0), "obstacles[0].z_min"),
+        (lambda d: d.set_field("controller.d_s", -1), "controller.d_s"),
+        (lambda d: d.add_mesh("nope.glb", 1, 1, 0), "obstacles.mesh"),
+        (lambda d: d.move_obstacle("b1", float("nan"), 0.0), "obstacles[0].x"),
+        (lambda d: d.move_obstacle("b1", "left", 0.0), "obstacles.b1"),
+        (lambda d: d.set_start(None, 0.0), "robot.start"),
+    ],
+)
 def test_invalid_edits_are_refused_and_change_nothing(doc, folder, edit, field):
     before, text, scene, rev = files(folder), doc.to_yaml(), doc.scene, doc.revision
     with pytest.raises(SceneError) as e:
@@ -354,8 +380,10 @@ def test_move_a_polygon_offsets_its_points_and_keeps_them_as_written(kinds):
     assert after.equals(shapely.affinity.translate(before, 0.5, -0.25))  # the footprint moved, hole and all
     text = kinds.to_yaml()
     # the new placement keys go before the point list, the comment stays on its line
-    assert ("  - name: yard\n    height: 0.7   # below the arms' LRF\n    x: 0.5\n    y: -0.25\n    yaw_deg: 0.0\n"
-            "    z_min: 0.05\n    polygon:\n      - [4.5, -2.5]\n") in text
+    assert (
+        "  - name: yard\n    height: 0.7   # below the arms' LRF\n    x: 0.5\n    y: -0.25\n    yaw_deg: 0.0\n"
+        "    z_min: 0.05\n    polygon:\n      - [4.5, -2.5]\n"
+    ) in text
     assert load_scene(kinds.path) != kinds.scene  # nothing written until saved
     kinds.save()
     assert load_scene(kinds.path) == kinds.scene and "# a cylinder and a polygon prism" in kinds.path.read_text()
@@ -381,19 +409,22 @@ def test_duplicate_a_polygon_copies_its_points_and_holes(kinds):
     assert (copy.x_m, copy.y_m) == (0.5, 0.5) and copy.height_m == yard.height_m
 
 
-@pytest.mark.parametrize("edit, field", [
-    (lambda d: d.set_obstacle("post", cylinder=[-0.3, 1.0]), "obstacles[0].cylinder[0]"),  # a negative radius
-    (lambda d: d.set_obstacle("post", cylinder=[0.0, 1.0]), "obstacles[0].cylinder[0]"),
-    (lambda d: d.set_obstacle("post", cylinder=[0.3, "tall"]), "obstacles.post"),  # not a number
-    (lambda d: d.set_obstacle("post", cylinder=[3.0, 1.0]), "robot.start"),  # grows over the robot
-    (lambda d: d.set_obstacle("post", height=1.0), "obstacles[0].height"),  # a polygon's field
-    (lambda d: d.set_obstacle("yard", height=-0.5), "obstacles[1].height"),
-    (lambda d: d.set_obstacle("yard", height=None), "obstacles[1].height"),  # required with a polygon
-    (lambda d: d.set_obstacle("yard", polygon=[[0, 0], [1, 1], [1, 0], [0, 1]]), "obstacles[1].polygon"),  # crossed
-    (lambda d: d.move_obstacle("yard", -4.5, 1.7), "robot.start"),  # the yard's ring onto the robot
-    (lambda d: d.add_cylinder(0.0, 0.0), "robot.start"),
-    (lambda d: d.add_cylinder(6.0, 3.0, radius=-1.0), "obstacles[2].cylinder[0]"),
-])
+@pytest.mark.parametrize(
+    "edit, field",
+    [
+        (lambda d: d.set_obstacle("post", cylinder=[-0.3, 1.0]), "obstacles[0].cylinder[0]"),  # a negative radius
+        (lambda d: d.set_obstacle("post", cylinder=[0.0, 1.0]), "obstacles[0].cylinder[0]"),
+        (lambda d: d.set_obstacle("post", cylinder=[0.3, "tall"]), "obstacles.post"),  # not a number
+        (lambda d: d.set_obstacle("post", cylinder=[3.0, 1.0]), "robot.start"),  # grows over the robot
+        (lambda d: d.set_obstacle("post", height=1.0), "obstacles[0].height"),  # a polygon's field
+        (lambda d: d.set_obstacle("yard", height=-0.5), "obstacles[1].height"),
+        (lambda d: d.set_obstacle("yard", height=None), "obstacles[1].height"),  # required with a polygon
+        (lambda d: d.set_obstacle("yard", polygon=[[0, 0], [1, 1], [1, 0], [0, 1]]), "obstacles[1].polygon"),  # crossed
+        (lambda d: d.move_obstacle("yard", -4.5, 1.7), "robot.start"),  # the yard's ring onto the robot
+        (lambda d: d.add_cylinder(0.0, 0.0), "robot.start"),
+        (lambda d: d.add_cylinder(6.0, 3.0, radius=-1.0), "obstacles[2].cylinder[0]"),
+    ],
+)
 def test_invalid_cylinder_and_polygon_edits_are_refused(kinds, edit, field):
     text, scene, rev = kinds.to_yaml(), kinds.scene, kinds.revision
     with pytest.raises(SceneError) as e:
@@ -422,8 +453,12 @@ def test_add_mover_keeps_off_the_obstacles(tmp_path):
     doc = SceneDocument.open(bundled_scenes_dir() / "paper_situation_c.yaml", scenes_dir=tmp_path)
     doc.add_mover()
     (x0, y0), (x1, y1) = doc.scene.movers[0].path
-    walls_and_boxes = shapely.union_all([shapely.box(o.x_m - o.box[0] / 2, o.y_m - o.box[1] / 2, o.x_m + o.box[0] / 2,
-                                                     o.y_m + o.box[1] / 2) for o in doc.scene.obstacles])
+    walls_and_boxes = shapely.union_all(
+        [
+            shapely.box(o.x_m - o.box[0] / 2, o.y_m - o.box[1] / 2, o.x_m + o.box[0] / 2, o.y_m + o.box[1] / 2)
+            for o in doc.scene.obstacles
+        ]
+    )
     assert shapely.LineString([(x0, y0), (x1, y1)]).distance(walls_and_boxes) >= 0.25
 
 

@@ -12,8 +12,9 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
 def run_example(name: str, *args: str, cwd: Path) -> str:
-    p = subprocess.run([sys.executable, str(EXAMPLES / name), *args], capture_output=True, text=True, timeout=300,
-                       cwd=cwd)
+    p = subprocess.run(
+        [sys.executable, str(EXAMPLES / name), *args], capture_output=True, text=True, timeout=300, cwd=cwd
+    )
     assert p.returncode == 0, p.stderr
     return p.stdout
 
@@ -38,8 +39,10 @@ def test_02_stops_where_the_arms_sensor_asks_for_a_turn(tmp_path):
 
 
 def test_03_one_circle_cannot_pass_the_door_the_circles_can(tmp_path):
-    rows = {line.split()[0]: line.split()[1] for line in run_example("03_custom_robot_with_circles.py",
-                                                                      cwd=tmp_path).splitlines()}
+    rows = {
+        line.split()[0]: line.split()[1]
+        for line in run_example("03_custom_robot_with_circles.py", cwd=tmp_path).splitlines()
+    }
     assert rows == {"circle": "timeout", "footprint": "reached", "by_height": "reached"}
 
 

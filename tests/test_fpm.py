@@ -199,7 +199,8 @@ def test_h_integrates_over_plus_minus_zeta():
     wrap = np.zeros(360)
     wrap[0] = 1.0  # -180 deg: the window wraps round to +170..179
     assert np.flatnonzero(fpm.orientation_score(wrap, math.radians(10))).tolist() == list(range(0, 11)) + list(
-        range(350, 360))
+        range(350, 360)
+    )
 
 
 def test_eq8_angular_speed_signs_and_size():

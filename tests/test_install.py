@@ -35,16 +35,25 @@ def installed(tmp_path_factory) -> tuple[Path, Path]:
     """(the virtual environment's bin folder, an empty working folder)."""
     root = tmp_path_factory.mktemp("install")
     wheels = root / "wheels"
-    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(REPO_ROOT)],
-                           capture_output=True, text=True, timeout=600)
+    build = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(REPO_ROOT)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert build.returncode == 0, build.stderr
     (wheel,) = wheels.glob("fpm_playground-*.whl")
     env_dir = root / "venv"
     venv.EnvBuilder(with_pip=True, clear=True).create(env_dir)
     bin_dir = env_dir / "bin"
     # without PYTHONPATH: a checkout on it (with its fpm_playground.egg-info) would count as installed already
-    inst = subprocess.run([str(bin_dir / "python"), "-m", "pip", "install", "-q", f"{wheel}[web]"],
-                          capture_output=True, text=True, timeout=900, env=_clean_env())
+    inst = subprocess.run(
+        [str(bin_dir / "python"), "-m", "pip", "install", "-q", f"{wheel}[web]"],
+        capture_output=True,
+        text=True,
+        timeout=900,
+        env=_clean_env(),
+    )
     assert inst.returncode == 0, inst.stderr
     work = root / "empty"
     work.mkdir()
@@ -62,13 +71,25 @@ def _clean_env(cache: Path | None = None) -> dict:
 
 def test_the_wheel_holds_the_scenes_and_runs_one_by_name(installed):
     bin_dir, work = installed
-    where = subprocess.run([str(bin_dir / "python"), "-c", "import playground, sys; print(playground.__file__)"],
-                           capture_output=True, text=True, cwd=work, env=_clean_env(), timeout=60)
+    where = subprocess.run(
+        [str(bin_dir / "python"), "-c", "import playground, sys; print(playground.__file__)"],
+        capture_output=True,
+        text=True,
+        cwd=work,
+        env=_clean_env(),
+        timeout=60,
+    )
     assert where.returncode == 0, where.stderr
     assert str(bin_dir.parent) in where.stdout, f"imported the checkout, not the wheel: {where.stdout}"
     cache = work.parent / "user-cache"
-    p = subprocess.run([str(bin_dir / "playground"), "run", "paper_situation_c", "--json"], capture_output=True,
-                       text=True, cwd=work, env=_clean_env(cache), timeout=300)
+    p = subprocess.run(
+        [str(bin_dir / "playground"), "run", "paper_situation_c", "--json"],
+        capture_output=True,
+        text=True,
+        cwd=work,
+        env=_clean_env(cache),
+        timeout=300,
+    )
     assert p.returncode == 0, p.stderr
     m = json.loads(p.stdout)
     assert m["scene"] == "Paper situation C" and m["status"] == "reached"
@@ -77,12 +98,19 @@ def test_the_wheel_holds_the_scenes_and_runs_one_by_name(installed):
         said = [ln for ln in p.stderr.splitlines() if "compiling the numba kernels" in ln]
         assert len(said) == 1 and str(cache / "fpm-playground" / "numba") in said[0], p.stderr
     # a mesh scene: the meshes ship too
-    q = subprocess.run([str(bin_dir / "playground"), "run", "suite/mesh_table_side", "--json", "--set",
-                        "sim.max_time=1"], capture_output=True, text=True, cwd=work, env=_clean_env(cache), timeout=300)
+    q = subprocess.run(
+        [str(bin_dir / "playground"), "run", "suite/mesh_table_side", "--json", "--set", "sim.max_time=1"],
+        capture_output=True,
+        text=True,
+        cwd=work,
+        env=_clean_env(cache),
+        timeout=300,
+    )
     assert q.returncode == 0, q.stderr
     assert "compiling" not in q.stderr  # the second loads them from the cache
-    names = subprocess.run([str(bin_dir / "playground"), "scenes"], capture_output=True, text=True, cwd=work,
-                           env=_clean_env(), timeout=60).stdout.split()
+    names = subprocess.run(
+        [str(bin_dir / "playground"), "scenes"], capture_output=True, text=True, cwd=work, env=_clean_env(), timeout=60
+    ).stdout.split()
     assert "suite/door_100" in names and len(names) >= 40
     assert list(work.iterdir()) == []  # running writes nothing into the working folder
 
@@ -90,8 +118,14 @@ def test_the_wheel_holds_the_scenes_and_runs_one_by_name(installed):
 def test_serve_from_an_empty_folder_answers(installed):
     bin_dir, work = installed
     port = _free_port()
-    proc = subprocess.Popen([str(bin_dir / "playground"), "serve", "--port", str(port)], cwd=work,
-                            env=_clean_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        [str(bin_dir / "playground"), "serve", "--port", str(port)],
+        cwd=work,
+        env=_clean_env(),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
         deadline = time.monotonic() + 90
         status = None

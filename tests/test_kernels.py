@@ -99,8 +99,11 @@ def test_obstacle_pmf_is_the_reference_bit_for_bit(seed, n_heights, k, fov):
 
 def test_a_notch_narrower_than_a_bin_and_a_point_on_a_centre():
     phi = fpm.direction_grid(math.radians(1.0))
-    for pts, c, r in [([[3.9, 0.0013]], [[0.0, 0.0]], [0.001]), ([[0.0, 0.0]], [[0.0, 0.0]], [0.3]),
-                      ([[0.2, 0.1]], [[0.2, 0.1]], [0.1])]:
+    for pts, c, r in [
+        ([[3.9, 0.0013]], [[0.0, 0.0]], [0.001]),
+        ([[0.0, 0.0]], [[0.0, 0.0]], [0.3]),
+        ([[0.2, 0.1]], [[0.2, 0.1]], [0.1]),
+    ]:
         ref, new = both(fpm.mu_obstacle, np.array(pts), np.array(c), np.array(r), phi, math.radians(240), 0.01, 4.0)
         assert_same(ref, new)
 
@@ -172,9 +175,14 @@ def test_the_memory_is_the_reference(seed):
         pts = rng.uniform(-3, 3, (n, 2))
         return Scan("s", 0.5, 4.0, math.radians(240), np.zeros(1), np.zeros(1), np.zeros(1, bool), pts)
 
-    steps = [([scan(int(rng.integers(0, 80))), scan(int(rng.integers(0, 80)))],
-              (float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(-3, 3))), 0.05 * i)
-             for i in range(6)]
+    steps = [
+        (
+            [scan(int(rng.integers(0, 80))), scan(int(rng.integers(0, 80)))],
+            (float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(-3, 3))),
+            0.05 * i,
+        )
+        for i in range(6)
+    ]
     out = {}
     for m in kernels.MODES:
         with kernels.using(m):
@@ -195,14 +203,18 @@ def random_world(rng, n=12) -> World:
         z = float(rng.choice([0.0, 0.0, 0.5]))
         if kind == 0:
             sx, sy = rng.uniform(0.05, 2.0, 2)
-            lines.append(f"  - {{name: o{i}, box: [{sx}, {sy}, {rng.uniform(0.2, 1.5)}], x: {x}, y: {y}, z_min: {z}, "
-                         f"yaw_deg: {rng.uniform(-180, 180)}}}")
+            lines.append(
+                f"  - {{name: o{i}, box: [{sx}, {sy}, {rng.uniform(0.2, 1.5)}], x: {x}, y: {y}, z_min: {z}, "
+                f"yaw_deg: {rng.uniform(-180, 180)}}}"
+            )
         elif kind == 1:
             lines.append(f"  - {{name: o{i}, cylinder: [{rng.uniform(0.05, 0.6)}, 1.0], x: {x}, y: {y}, z_min: {z}}}")
         else:
-            lines.append(f"  - {{name: o{i}, polygon: [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]], holes: "
-                         f"[[[0.2, 0.2], [0.6, 0.2], [0.6, 0.6], [0.2, 0.6]]], height: 1.0, x: {x}, y: {y}, "
-                         f"yaw_deg: {rng.uniform(-180, 180)}}}")
+            lines.append(
+                f"  - {{name: o{i}, polygon: [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]], holes: "
+                f"[[[0.2, 0.2], [0.6, 0.2], [0.6, 0.6], [0.2, 0.6]]], height: 1.0, x: {x}, y: {y}, "
+                f"yaw_deg: {rng.uniform(-180, 180)}}}"
+            )
     text = f"""
 name: random world
 robot:
@@ -268,8 +280,12 @@ def test_ground_truth_is_shapely_distance(seed):
         if d0 > 0:
             # unique nearest pair: the names agree
             fresh = robot.posed_parts(pose)
-            dists = sorted(float(shapely.distance(fresh[i], g)) for (z0, z1), idx in robot.parts_by_slab
-                           for i in idx for g in world.slab(z0, z1).geoms)
+            dists = sorted(
+                float(shapely.distance(fresh[i], g))
+                for (z0, z1), idx in robot.parts_by_slab
+                for i in idx
+                for g in world.slab(z0, z1).geoms
+            )
             if len(dists) > 1 and dists[1] - dists[0] > 1e-9:
                 assert (p1, o1) == (p0, o0)
 
@@ -300,8 +316,17 @@ obstacles:
 # whole scenes: the same trajectory on both paths (every scene: benchmarks/compare_kernels.py)
 
 
-@pytest.mark.parametrize("name", ["paper_situation_c.yaml", "paper_situation_a.yaml", "turn_swing.yaml",
-                                  "suite/mesh_table_across.yaml", "suite/clutter_b.yaml", "suite/door_100.yaml"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "paper_situation_c.yaml",
+        "paper_situation_a.yaml",
+        "turn_swing.yaml",
+        "suite/mesh_table_across.yaml",
+        "suite/clutter_b.yaml",
+        "suite/door_100.yaml",
+    ],
+)
 def test_whole_scenes_end_the_same_with_the_same_trajectory(name):
     eps = {}
     for m in kernels.MODES:
@@ -345,8 +370,10 @@ def test_a_missing_kernel_compiles_with_one_line_and_a_warm_cache_says_nothing(t
     assert gone, "the session's cache holds the kernels"
     for f in gone:
         f.unlink()
-    code = ("from playground import kernels; kernels.get(); import numba.core.config as c; print(c.CACHE_DIR); "
-            "from playground import fpm; import numpy as np; print(fpm.mu_obstacle_rot(1.0, np.ones(3), 0.1, 0.2))")
+    code = (
+        "from playground import kernels; kernels.get(); import numba.core.config as c; print(c.CACHE_DIR); "
+        "from playground import fpm; import numpy as np; print(fpm.mu_obstacle_rot(1.0, np.ones(3), 0.1, 0.2))"
+    )
     env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
     env.pop("FPM_PLAYGROUND_KERNELS", None)
     first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)

@@ -35,9 +35,9 @@ ORIGIN = (-1.0, 2.0, 0.0)
 H, W = 12, 16
 
 # the test map (row 0 is the top of the map)
-L_WALL = [(r, 1) for r in range(1, 7)] + [(6, c) for c in range(2, 6)]            # 10 cells
+L_WALL = [(r, 1) for r in range(1, 7)] + [(6, c) for c in range(2, 6)]  # 10 cells
 RING = [(r, c) for r in range(1, 6) for c in range(8, 13) if not (2 <= r <= 4 and 9 <= c <= 11)]  # 16 cells
-UNKNOWN_BLOCK = [(r, c) for r in (9, 10) for c in (11, 12, 13)]                       # 6 cells, apart
+UNKNOWN_BLOCK = [(r, c) for r in (9, 10) for c in (11, 12, 13)]  # 6 cells, apart
 N_OCC, N_UNKNOWN = len(L_WALL) + len(RING), len(UNKNOWN_BLOCK)
 
 
@@ -64,8 +64,15 @@ def write_png(path: Path, img: np.ndarray) -> None:
 
 
 def map_yaml(image: str = "map.pgm", **fields) -> str:
-    doc = {"image": image, "mode": "trinary", "resolution": RES, "origin": list(ORIGIN), "negate": 0,
-           "occupied_thresh": 0.65, "free_thresh": 0.196}
+    doc = {
+        "image": image,
+        "mode": "trinary",
+        "resolution": RES,
+        "origin": list(ORIGIN),
+        "negate": 0,
+        "occupied_thresh": 0.65,
+        "free_thresh": 0.196,
+    }
     doc.update(fields)
     return "".join(f"{k}: {json.dumps(v)}\n" for k, v in doc.items() if v is not None)
 
@@ -103,14 +110,14 @@ def test_cells_are_classified_as_map_server_does(test_map):
     assert m.shape == (H, W) and m.resolution_m == RES and m.origin == ORIGIN and m.mode == "trinary"
     assert m.occupied.sum() == N_OCC and m.unknown.sum() == N_UNKNOWN and m.free.sum() == H * W - N_OCC - N_UNKNOWN
     assert not (m.occupied & m.free).any() and not (m.occupied & m.unknown).any()
-    assert m.occupied[6, 3] and m.occupied[1, 8] and not m.occupied[3, 10]     # row 0 is the top
+    assert m.occupied[6, 3] and m.occupied[1, 8] and not m.occupied[3, 10]  # row 0 is the top
     assert set(np.unique(m.values)) == {-1, 0, 100}
     assert (m.values[m.occupied] == 100).all() and (m.values[m.unknown] == -1).all()
 
 
 def test_thresholds_follow_ros_arithmetic(tmp_path):
     # occ = (255 - v) / 255; occupied if occ > 0.65, free if occ < 0.196, else unknown
-    values = np.array([[0, 89, 90, 204, 205, 254, 255]], np.uint8)   # occ 1, .651, .647, .2, .196, .004, 0
+    values = np.array([[0, 89, 90, 204, 205, 254, 255]], np.uint8)  # occ 1, .651, .647, .2, .196, .004, 0
     m = read_ros_map(write_map(tmp_path, values))
     assert m.occupied[0].tolist() == [True, True, False, False, False, False, False]
     assert m.free[0].tolist() == [False, False, False, False, False, True, True]
@@ -138,7 +145,7 @@ def test_scale_mode_transparency_and_raw_mode(tmp_path):
 
     rgba = np.zeros((1, 4, 4), np.uint8)
     rgba[0, :, :3] = [[0, 0, 0], [128, 128, 128], [254, 254, 254], [0, 0, 0]]
-    rgba[0, :, 3] = [255, 255, 255, 0]                                  # the last pixel is transparent
+    rgba[0, :, 3] = [255, 255, 255, 0]  # the last pixel is transparent
     Image.fromarray(rgba, "RGBA").save(tmp_path / "scale.png")
     (tmp_path / "scale.yaml").write_text(map_yaml("scale.png", mode="scale", free_thresh=0.25))
     m = read_ros_map(tmp_path / "scale.yaml")
@@ -146,11 +153,10 @@ def test_scale_mode_transparency_and_raw_mode(tmp_path):
     assert m.free[0].tolist() == [False, False, True, False]
     assert m.values[0].tolist() == [100, round((127 / 255 - 0.25) / 0.4 * 100), 0, -1]
 
-    raw = np.array([[0, 50, 100, 255]], np.uint8)                    # the values themselves, 255 = unknown
+    raw = np.array([[0, 50, 100, 255]], np.uint8)  # the values themselves, 255 = unknown
     m = read_ros_map(write_map(tmp_path, raw, name="raw", mode="raw"))
     assert m.values[0].tolist() == [0, 50, 100, -1]
-    assert m.occupied[0].tolist() == [False, False, True, False] and m.unknown[0].tolist() == [False, True,
-                                                                                               False, True]
+    assert m.occupied[0].tolist() == [False, False, True, False] and m.unknown[0].tolist() == [False, True, False, True]
 
 
 def test_image_path_relative_to_yaml_folder(tmp_path, monkeypatch):
@@ -181,7 +187,7 @@ def test_ring_keeps_its_hole(test_map):
     assert len(ring.interiors) == 1 and len(ring.exterior.coords) == 5
     assert shapely.Polygon(ring.interiors[0]).area == pytest.approx(9 * RES**2)
     assert ring.area == pytest.approx(16 * RES**2)
-    assert not ring.contains(Point(test_map.cell_center(3, 10)))      # the centre of the hole
+    assert not ring.contains(Point(test_map.cell_center(3, 10)))  # the centre of the hole
     assert ring.contains(Point(test_map.cell_center(1, 8)))
 
 
@@ -191,7 +197,7 @@ def test_world_coordinates_row_zero_is_the_top(test_map):
     # rows 1..5, cols 8..12: x in [ox + 8 res, ox + 13 res], y in [oy + (H-6) res, oy + (H-1) res]
     assert ring.bounds == pytest.approx((ox + 8 * RES, oy + (H - 6) * RES, ox + 13 * RES, oy + (H - 1) * RES))
     assert test_map.cell_center(0, 0) == pytest.approx((ox + RES / 2, oy + (H - 0.5) * RES))
-    assert test_map.grid_to_world(0, 0) == pytest.approx((ox, oy))          # lower-left corner of the map
+    assert test_map.grid_to_world(0, 0) == pytest.approx((ox, oy))  # lower-left corner of the map
     lwall = min(occupied_polygons(test_map, unknown="free"), key=lambda p: len(p.interiors))
     assert (ox + RES, oy + (H - 7) * RES) in [tuple(np.round(c, 9)) for c in lwall.exterior.coords]
 
@@ -200,7 +206,7 @@ def test_unknown_as_obstacle_adds_the_unknown_cells(test_map):
     free = shapely.union_all(occupied_polygons(test_map, unknown="free")).area
     obstacle = shapely.union_all(occupied_polygons(test_map, unknown="obstacle")).area
     assert obstacle - free == pytest.approx(N_UNKNOWN * RES**2)
-    assert len(occupied_polygons(test_map)) == 3                           # default: unknown = obstacle
+    assert len(occupied_polygons(test_map)) == 3  # default: unknown = obstacle
     with pytest.raises(ValueError, match="unknown"):
         occupied_polygons(test_map, unknown="maybe")
 
@@ -209,8 +215,9 @@ def test_origin_yaw_rotates_about_the_origin(tmp_path, test_map):
     yaw = math.radians(30)
     rotated = read_ros_map(write_map(tmp_path, name="yawed", origin=[ORIGIN[0], ORIGIN[1], yaw]))
     got = shapely.union_all(occupied_polygons(rotated, simplify_m=0))
-    want = affinity.rotate(shapely.union_all(occupied_polygons(test_map, simplify_m=0)), yaw,
-                           origin=ORIGIN[:2], use_radians=True)
+    want = affinity.rotate(
+        shapely.union_all(occupied_polygons(test_map, simplify_m=0)), yaw, origin=ORIGIN[:2], use_radians=True
+    )
     assert same_region(got, want)
 
 
@@ -221,20 +228,21 @@ def test_tracing_equals_the_union_of_cell_boxes():
         h, w = rng.integers(1, 25, 2)
         mask = rng.random((h, w)) < rng.uniform(0.2, 0.8)
         polys = polygons_from_mask(mask, simplify_m=0)
-        ref = shapely.simplify(cell_union(mask), 0)                       # drop the union's collinear vertices
+        ref = shapely.simplify(cell_union(mask), 0)  # drop the union's collinear vertices
         parts = shapely.get_parts(ref) if not ref.is_empty else []
         assert all(p.is_valid for p in polys)
         assert sum(p.area for p in polys) == mask.sum()
         assert same_region(shapely.union_all(polys) if polys else shapely.Polygon(), ref)
-        assert sorted((len(p.interiors), shapely.get_num_coordinates(p)) for p in polys) == \
-               sorted((len(p.interiors), shapely.get_num_coordinates(p)) for p in parts)
+        assert sorted((len(p.interiors), shapely.get_num_coordinates(p)) for p in polys) == sorted(
+            (len(p.interiors), shapely.get_num_coordinates(p)) for p in parts
+        )
 
 
 def test_mask_edge_cases():
     assert polygons_from_mask(np.zeros((5, 7), bool)) == []
     full = polygons_from_mask(np.ones((3, 4), bool), resolution_m=0.5, origin=(1.0, 1.0, 0.0))
     assert len(full) == 1 and full[0].bounds == (1.0, 1.0, 3.0, 2.5)
-    diagonal = polygons_from_mask(np.eye(3, dtype=bool))                  # corners touching: apart
+    diagonal = polygons_from_mask(np.eye(3, dtype=bool))  # corners touching: apart
     assert len(diagonal) == 3 and all(p.area == 1 for p in diagonal)
     ring = np.ones((3, 3), bool)
     ring[1, 1] = False
@@ -243,18 +251,23 @@ def test_mask_edge_cases():
 
 
 def test_outlines_are_simplified_within_half_a_cell():
-    mask = np.array([[0, 1, 1, 1, 1, 1, 1, 0],          # the right edge's 1-cell jog over 4 rows goes
-                     [1, 1, 0, 0, 0, 1, 1, 0],          # (x 8 -> 7 at y 4), so does the hole's (x 5 -> 4)
-                     [1, 1, 1, 0, 0, 1, 1, 1],
-                     [1, 0, 1, 0, 1, 1, 0, 1],
-                     [1, 0, 1, 0, 1, 1, 1, 0],
-                     [1, 0, 1, 1, 0, 0, 1, 0]], bool)
+    mask = np.array(
+        [
+            [0, 1, 1, 1, 1, 1, 1, 0],  # the right edge's 1-cell jog over 4 rows goes
+            [1, 1, 0, 0, 0, 1, 1, 0],  # (x 8 -> 7 at y 4), so does the hole's (x 5 -> 4)
+            [1, 1, 1, 0, 0, 1, 1, 1],
+            [1, 0, 1, 0, 1, 1, 0, 1],
+            [1, 0, 1, 0, 1, 1, 1, 0],
+            [1, 0, 1, 1, 0, 0, 1, 0],
+        ],
+        bool,
+    )
     (exact,) = polygons_from_mask(mask, simplify_m=0)
     (simple,) = polygons_from_mask(mask)
-    assert shapely.get_num_coordinates(simple) == shapely.get_num_coordinates(exact) - 4   # 2 + 2 vertices
+    assert shapely.get_num_coordinates(simple) == shapely.get_num_coordinates(exact) - 4  # 2 + 2 vertices
     assert len(simple.interiors) == len(exact.interiors) == 2 and simple.is_valid
     assert shapely.hausdorff_distance(simple, exact) <= 0.5
-    assert polygons_from_mask(mask, simplify_m=0.4)[0].equals(exact)   # jogs 0.485 cells off the chord stay
+    assert polygons_from_mask(mask, simplify_m=0.4)[0].equals(exact)  # jogs 0.485 cells off the chord stay
     # in metres: the same with 5 cm cells and a 2.5 cm tolerance
     (metric,) = polygons_from_mask(mask, resolution_m=0.05, simplify_m=0.025)
     assert shapely.get_num_coordinates(metric) == shapely.get_num_coordinates(simple)
@@ -280,8 +293,10 @@ def bad_yaml_cases():
         "image_type": ("image", map_yaml(image=3), "image file name"),
         "not_a_mapping": ("(top level)", "- image: map.pgm\n", "mapping"),
         "not_yaml": ("(file)", "image: [unclosed\n", "valid YAML"),
-        **{f"missing_{key}": (key, map_yaml(**{key: None}), "missing required field")
-           for key in ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")},
+        **{
+            f"missing_{key}": (key, map_yaml(**{key: None}), "missing required field")
+            for key in ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+        },
     }
 
 
@@ -316,7 +331,7 @@ def test_missing_files_and_unreadable_image(tmp_path):
     with pytest.raises(MapError, match=r"b\.yaml: image: expected a readable PGM/PNG image") as err:
         read_ros_map(tmp_path / "b.yaml")
     assert "\n" not in str(err.value)
-    (tmp_path / "cut.pgm").write_bytes(b"P5\n10 10\n255\n" + bytes(20))   # truncated pixel data
+    (tmp_path / "cut.pgm").write_bytes(b"P5\n10 10\n255\n" + bytes(20))  # truncated pixel data
     (tmp_path / "c.yaml").write_text(map_yaml("cut.pgm"))
     with pytest.raises(MapError, match=r"c\.yaml: image: expected a readable"):
         read_ros_map(tmp_path / "c.yaml")
@@ -343,7 +358,7 @@ def depot():
 def test_depot_map_reads(depot):
     m, _ = depot
     assert m.shape == (307, 604) and m.resolution_m == 0.05 and m.origin == (0.0, 0.0, 0.0)
-    assert m.occupied.sum() == 5947                                     # the black pixels
+    assert m.occupied.sum() == 5947  # the black pixels
     polys = occupied_polygons(m)
     assert len(polys) > 10 and all(p.is_valid for p in polys)
     assert sum(len(p.interiors) for p in polys) > 0
@@ -364,7 +379,7 @@ def test_depot_route_graph(depot):
     assert (1, 3) in edges and (3, 1) in edges
     assert all(a in nodes and b in nodes for a, b in edges)
     walls = shapely.union_all(occupied_polygons(m))
-    assert not shapely.intersects(walls, shapely.points(list(nodes.values()))).any()   # nodes in free space
+    assert not shapely.intersects(walls, shapely.points(list(nodes.values()))).any()  # nodes in free space
 
 
 # ----------------------------------------------------------------------------------------------
@@ -376,29 +391,41 @@ def node(i, x=0.0, y=0.0):
 
 
 def edge(a, b, i=100):
-    return {"type": "Feature", "properties": {"id": i, "startid": a, "endid": b},
-            "geometry": {"type": "MultiLineString", "coordinates": [[[0, 0], [1, 1]]]}}
+    return {
+        "type": "Feature",
+        "properties": {"id": i, "startid": a, "endid": b},
+        "geometry": {"type": "MultiLineString", "coordinates": [[[0, 0], [1, 1]]]},
+    }
 
 
 def graph_doc(*features):
     return {"type": "FeatureCollection", "features": list(features)}
 
 
-@pytest.mark.parametrize("doc, field, expected", [
-    ([1, 2], "type", "FeatureCollection"),
-    ({"type": "FeatureCollection"}, "features", "list of features"),
-    (graph_doc(node(0), 5), "features[1]", "Feature object"),
-    (graph_doc({"type": "Feature", "properties": {"id": 1}}), "features[0].geometry", "geometry object"),
-    (graph_doc({**node(0), "properties": None}), "features[0].properties", "properties object"),
-    (graph_doc(node("a")), "features[0].properties.id", "integer id"),
-    (graph_doc({**node(0), "geometry": {"type": "Point", "coordinates": [1]}}),
-     "features[0].geometry.coordinates", "[x, y] numbers"),
-    (graph_doc(node(0), node(0)), "features[1].properties.id", "unique node id"),
-    (graph_doc(node(0), {**edge(0, 1), "properties": {"endid": 0}}), "features[1].properties.startid", "integer"),
-    (graph_doc(node(0), edge(0, 7)), "features[1].properties.endid", "the id of a node, got 7"),
-    (graph_doc({**node(0), "geometry": {"type": "Polygon", "coordinates": []}}), "features[0].geometry.type",
-     "Point (node), LineString or MultiLineString (edge)"),
-])
+@pytest.mark.parametrize(
+    "doc, field, expected",
+    [
+        ([1, 2], "type", "FeatureCollection"),
+        ({"type": "FeatureCollection"}, "features", "list of features"),
+        (graph_doc(node(0), 5), "features[1]", "Feature object"),
+        (graph_doc({"type": "Feature", "properties": {"id": 1}}), "features[0].geometry", "geometry object"),
+        (graph_doc({**node(0), "properties": None}), "features[0].properties", "properties object"),
+        (graph_doc(node("a")), "features[0].properties.id", "integer id"),
+        (
+            graph_doc({**node(0), "geometry": {"type": "Point", "coordinates": [1]}}),
+            "features[0].geometry.coordinates",
+            "[x, y] numbers",
+        ),
+        (graph_doc(node(0), node(0)), "features[1].properties.id", "unique node id"),
+        (graph_doc(node(0), {**edge(0, 1), "properties": {"endid": 0}}), "features[1].properties.startid", "integer"),
+        (graph_doc(node(0), edge(0, 7)), "features[1].properties.endid", "the id of a node, got 7"),
+        (
+            graph_doc({**node(0), "geometry": {"type": "Polygon", "coordinates": []}}),
+            "features[0].geometry.type",
+            "Point (node), LineString or MultiLineString (edge)",
+        ),
+    ],
+)
 def test_bad_route_graph_gives_map_error(tmp_path, doc, field, expected):
     path = tmp_path / "graph.geojson"
     path.write_text(json.dumps(doc))

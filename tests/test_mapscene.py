@@ -25,23 +25,32 @@ def write_room(folder: Path, res: float = 0.1) -> Path:
     corner."""
     img = np.full((40, 80), FREE, np.uint8)
     img[0, :] = img[-1, :] = img[:, 0] = img[:, -1] = OCC
-    img[8:18, 25:35] = OCC           # rows 8-17 = y 2.2-3.2, cols 25-34 = x 2.5-3.5
-    img[15:25, 55:65] = UNKNOWN      # x 5.5-6.5, y 1.5-2.5
+    img[8:18, 25:35] = OCC  # rows 8-17 = y 2.2-3.2, cols 25-34 = x 2.5-3.5
+    img[15:25, 55:65] = UNKNOWN  # x 5.5-6.5, y 1.5-2.5
     (folder / "room.pgm").write_bytes(b"P5\n80 40\n255\n" + img.tobytes())
     yaml = folder / "room.yaml"
-    yaml.write_text(f"image: room.pgm\nresolution: {res}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
-                    "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    yaml.write_text(
+        f"image: room.pgm\nresolution: {res}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    )
     return yaml
 
 
 def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "playground", *map(str, args)], capture_output=True, text=True,
-                          timeout=300, cwd=cwd)
+    return subprocess.run(
+        [sys.executable, "-m", "playground", *map(str, args)], capture_output=True, text=True, timeout=300, cwd=cwd
+    )
 
 
 def test_an_imported_room_has_its_cells_as_polygons_and_runs(tmp_path):
-    out = import_map(write_room(tmp_path), tmp_path / "scenes" / "room.yaml", start=(1.0, 2.0, 0.0),
-                     goal=(7.0, 2.0), robot="body", height_m=1.2)
+    out = import_map(
+        write_room(tmp_path),
+        tmp_path / "scenes" / "room.yaml",
+        start=(1.0, 2.0, 0.0),
+        goal=(7.0, 2.0),
+        robot="body",
+        height_m=1.2,
+    )
     scene = load_scene(out)
     areas = {o.name: shapely.Polygon(o.polygon, o.holes).area for o in scene.obstacles}
     # the walls (one ring with the room as its hole), the pillar and the unknown patch
@@ -59,8 +68,14 @@ def test_an_imported_room_has_its_cells_as_polygons_and_runs(tmp_path):
 
 
 def test_unknown_as_free_drops_the_unknown_patch(tmp_path):
-    out = import_map(write_room(tmp_path), tmp_path / "free.yaml", start=(1.0, 2.0, 0.0), goal=(7.0, 2.0),
-                     unknown="free", robot="body")
+    out = import_map(
+        write_room(tmp_path),
+        tmp_path / "free.yaml",
+        start=(1.0, 2.0, 0.0),
+        goal=(7.0, 2.0),
+        unknown="free",
+        robot="body",
+    )
     assert len(load_scene(out).obstacles) == 2
 
 
@@ -71,12 +86,15 @@ def test_default_start_and_goal_are_free_and_far_apart(tmp_path):
     assert np.hypot(gx - sx, gy - sy) > 4.0
 
 
-@pytest.mark.parametrize(("args", "words"), [
-    (["--start", "3.0,2.0"], "--start: expected a start where the robot is clear of every obstacle"),
-    (["--start", "1,2", "--goal", "3,2.7"], "--goal: expected a goal outside every obstacle"),
-    (["--start", "1;2"], "--start: expected x,y or x,y,yaw_deg"),
-    (["--height", "-1"], "--height: expected a positive height"),
-])
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--start", "3.0,2.0"], "--start: expected a start where the robot is clear of every obstacle"),
+        (["--start", "1,2", "--goal", "3,2.7"], "--goal: expected a goal outside every obstacle"),
+        (["--start", "1;2"], "--start: expected x,y or x,y,yaw_deg"),
+        (["--height", "-1"], "--height: expected a positive height"),
+    ],
+)
 def test_bad_options_are_one_line_errors_and_write_nothing(tmp_path, args, words):
     yaml = write_room(tmp_path)
     out = tmp_path / "out" / "x.yaml"
@@ -109,18 +127,39 @@ def test_the_depot_map_imports_and_opens(tmp_path):
 
 
 def test_a_sweep_over_route_edges_runs_one_episode_per_edge(tmp_path):
-    scene = import_map(write_room(tmp_path), tmp_path / "room.yaml", start=(1.0, 2.0, 0.0), goal=(7.0, 2.0),
-                       robot="body")
-    graph = {"type": "FeatureCollection", "features": [
-        {"type": "Feature", "geometry": {"type": "Point", "coordinates": [2.0, 1.2]}, "properties": {"id": 0}},
-        {"type": "Feature", "geometry": {"type": "Point", "coordinates": [4.8, 1.2]}, "properties": {"id": 1}},
-        {"type": "Feature", "geometry": {"type": "LineString", "coordinates": [[2.0, 1.2], [4.8, 1.2]]},
-         "properties": {"id": 2, "startid": 0, "endid": 1}},
-        {"type": "Feature", "geometry": {"type": "LineString", "coordinates": [[4.8, 1.2], [2.0, 1.2]]},
-         "properties": {"id": 3, "startid": 1, "endid": 0}}]}
+    scene = import_map(
+        write_room(tmp_path), tmp_path / "room.yaml", start=(1.0, 2.0, 0.0), goal=(7.0, 2.0), robot="body"
+    )
+    graph = {
+        "type": "FeatureCollection",
+        "features": [
+            {"type": "Feature", "geometry": {"type": "Point", "coordinates": [2.0, 1.2]}, "properties": {"id": 0}},
+            {"type": "Feature", "geometry": {"type": "Point", "coordinates": [4.8, 1.2]}, "properties": {"id": 1}},
+            {
+                "type": "Feature",
+                "geometry": {"type": "LineString", "coordinates": [[2.0, 1.2], [4.8, 1.2]]},
+                "properties": {"id": 2, "startid": 0, "endid": 1},
+            },
+            {
+                "type": "Feature",
+                "geometry": {"type": "LineString", "coordinates": [[4.8, 1.2], [2.0, 1.2]]},
+                "properties": {"id": 3, "startid": 1, "endid": 0},
+            },
+        ],
+    }
     (tmp_path / "g.geojson").write_text(json.dumps(graph))
-    p = cli("sweep", scene, "--routes", tmp_path / "g.geojson", "--workers", "1", "--no-progress",
-            "--out", tmp_path / "r.csv", cwd=tmp_path)
+    p = cli(
+        "sweep",
+        scene,
+        "--routes",
+        tmp_path / "g.geojson",
+        "--workers",
+        "1",
+        "--no-progress",
+        "--out",
+        tmp_path / "r.csv",
+        cwd=tmp_path,
+    )
     assert p.returncode == 0, p.stderr
     import csv
 

@@ -72,7 +72,7 @@ def test_episode_metrics_and_sweep_columns_follow_the_table() -> None:
         value = metrics[m.name]
         assert value is None or isinstance(value, m.kind), (m.name, value)
     # a sweep row: its key and info columns, then every metric (the scene's name is an info column)
-    assert COLUMNS[-len(METRIC_COLUMNS):] == METRIC_COLUMNS
+    assert COLUMNS[-len(METRIC_COLUMNS) :] == METRIC_COLUMNS
     assert set(METRIC_NAMES) <= set(COLUMNS)
     assert [c for c in METRIC_NAMES if c in METRIC_COLUMNS] == list(METRIC_COLUMNS)
     assert TIMING_COLUMNS == {"wall_time_s", "controller_ms_median", "controller_ms_mean", "controller_ms_max"}

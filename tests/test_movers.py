@@ -63,8 +63,12 @@ def test_the_lrf_sees_a_mover_where_it_is():
     assert rec.t_s == pytest.approx(2.0) and rec.mover_xy[0] == pytest.approx((3.0, 0.0))
     x, y, yaw = rec.pose
     for scan in rec.scans:  # both LRFs (0.23, 0.60 m) are below its 1.7 m
-        world = np.column_stack([x + np.cos(yaw) * scan.points_m[:, 0] - np.sin(yaw) * scan.points_m[:, 1],
-                                 y + np.sin(yaw) * scan.points_m[:, 0] + np.cos(yaw) * scan.points_m[:, 1]])
+        world = np.column_stack(
+            [
+                x + np.cos(yaw) * scan.points_m[:, 0] - np.sin(yaw) * scan.points_m[:, 1],
+                y + np.sin(yaw) * scan.points_m[:, 0] + np.cos(yaw) * scan.points_m[:, 1],
+            ]
+        )
         d = np.hypot(world[:, 0] - 3.0, world[:, 1])
         assert len(d) > 10 and np.all(np.abs(d - 0.25) < 1e-9)  # every hit lies on the walker's circle
 
@@ -97,14 +101,17 @@ def test_same_seed_same_trajectory_of_robot_and_movers():
     assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
 
 
-@pytest.mark.parametrize(("mover", "field", "words"), [
-    ("{name: p, path: [[0, 3]], region: [0, 0, 1, 1]}", "movers[0]", "exactly one of"),
-    ("{name: p}", "movers[0]", "exactly one of"),
-    ("{name: p, region: [2, 0, 1, 1]}", "movers[0].region", "x_min < x_max"),
-    ("{name: p, path: [[0, 3]], mode: sideways}", "movers[0].mode", "expected one of once, loop, back_and_forth"),
-    ("{name: p, path: [[0, 3]], speed: -1}", "movers[0].speed", ">= 0"),
-    ("{name: p, path: [[0, 3]], legs: 2}", "movers[0].legs", "unknown field"),
-])
+@pytest.mark.parametrize(
+    ("mover", "field", "words"),
+    [
+        ("{name: p, path: [[0, 3]], region: [0, 0, 1, 1]}", "movers[0]", "exactly one of"),
+        ("{name: p}", "movers[0]", "exactly one of"),
+        ("{name: p, region: [2, 0, 1, 1]}", "movers[0].region", "x_min < x_max"),
+        ("{name: p, path: [[0, 3]], mode: sideways}", "movers[0].mode", "expected one of once, loop, back_and_forth"),
+        ("{name: p, path: [[0, 3]], speed: -1}", "movers[0].speed", ">= 0"),
+        ("{name: p, path: [[0, 3]], legs: 2}", "movers[0].legs", "unknown field"),
+    ],
+)
 def test_bad_movers_are_one_line_errors_naming_the_field(mover, field, words):
     with pytest.raises(SceneError) as e:
         scene(mover)

@@ -63,8 +63,10 @@ def test_the_lrf_sees_a_cylinder_at_its_distance_minus_its_radius():
 
 def test_a_polygon_prism_with_a_hole_is_placed_sectioned_and_cast():
     # an L-shaped prism with a square hole, placed at (4, 1) and turned by 90 degrees
-    s = scene("{name: ell, polygon: [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]], holes: [[[0.2, 0.2], "
-              "[0.6, 0.2], [0.6, 0.6], [0.2, 0.6]]], height: 0.8, x: 4.0, y: 1.0, yaw_deg: 90}")
+    s = scene(
+        "{name: ell, polygon: [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]], holes: [[[0.2, 0.2], "
+        "[0.6, 0.2], [0.6, 0.6], [0.2, 0.6]]], height: 0.8, x: 4.0, y: 1.0, yaw_deg: 90}"
+    )
     (o,) = s.obstacles
     solid = PrismSolid.from_spec(o)
     assert solid.polygon.area == pytest.approx(3.0 - 0.16)
@@ -94,24 +96,29 @@ def test_ground_truth_of_each_kind_is_the_hand_computed_distance():
     assert poly.clearance(robot, (0.0, 0.0, 0.0))[0] == pytest.approx(0.7, abs=1e-3)
     assert poly.clearance(robot, (0.8, 0.0, 0.0))[0] <= 0.0  # overlaps: a collision
     # a floating polygon above the robot's top is not hit
-    over = World.from_scene(scene("{name: p, polygon: [[-1, -1], [1, -1], [1, 1], [-1, 1]], height: 0.1, "
-                                  "z_min: 1.3}"))
+    over = World.from_scene(scene("{name: p, polygon: [[-1, -1], [1, -1], [1, 1], [-1, 1]], height: 0.1, z_min: 1.3}"))
     assert over.clearance(robot, (0.0, 0.0, 0.0))[0] == math.inf
 
 
-@pytest.mark.parametrize(("obstacle", "field", "words"), [
-    ("{name: p, polygon: [[0, 0], [1, 1], [1, 0], [0, 1]], height: 1}", "obstacles[0].polygon", "simple polygon"),
-    ("{name: p, polygon: [[0, 0], [1, 0], [2, 0]], height: 1}", "obstacles[0].polygon", "positive area"),
-    ("{name: p, polygon: [[0, 0], [1, 0]], height: 1}", "obstacles[0].polygon", "at least 3 points"),
-    ("{name: p, polygon: [[0, 0], [1, 0], [1, 1]]}", "obstacles[0].height", "required"),
-    ("{name: p, polygon: [[0, 0], [1, 0], [1, 1]], height: 1, holes: [[[5, 5], [6, 5], [6, 6]]]}",
-     "obstacles[0].holes", "inside the polygon"),
-    ("{name: c, cylinder: [0.2], x: 1, y: 1}", "obstacles[0].cylinder", "list of 2 numbers"),
-    ("{name: c, cylinder: [-0.2, 1], x: 1, y: 1}", "obstacles[0].cylinder[0]", "positive"),
-    ("{name: c, cylinder: [0.2, 1], box: [1, 1, 1], x: 1, y: 1}", "obstacles[0]", "exactly one of"),
-    ("{name: c, cylinder: [0.2, 1], height: 2, x: 1, y: 1}", "obstacles[0].height", "only with polygon"),
-    ("{name: c, cylinder: [0.2, 1], x: 1, y: 1, scale: 2}", "obstacles[0].scale", "only with mesh"),
-])
+@pytest.mark.parametrize(
+    ("obstacle", "field", "words"),
+    [
+        ("{name: p, polygon: [[0, 0], [1, 1], [1, 0], [0, 1]], height: 1}", "obstacles[0].polygon", "simple polygon"),
+        ("{name: p, polygon: [[0, 0], [1, 0], [2, 0]], height: 1}", "obstacles[0].polygon", "positive area"),
+        ("{name: p, polygon: [[0, 0], [1, 0]], height: 1}", "obstacles[0].polygon", "at least 3 points"),
+        ("{name: p, polygon: [[0, 0], [1, 0], [1, 1]]}", "obstacles[0].height", "required"),
+        (
+            "{name: p, polygon: [[0, 0], [1, 0], [1, 1]], height: 1, holes: [[[5, 5], [6, 5], [6, 6]]]}",
+            "obstacles[0].holes",
+            "inside the polygon",
+        ),
+        ("{name: c, cylinder: [0.2], x: 1, y: 1}", "obstacles[0].cylinder", "list of 2 numbers"),
+        ("{name: c, cylinder: [-0.2, 1], x: 1, y: 1}", "obstacles[0].cylinder[0]", "positive"),
+        ("{name: c, cylinder: [0.2, 1], box: [1, 1, 1], x: 1, y: 1}", "obstacles[0]", "exactly one of"),
+        ("{name: c, cylinder: [0.2, 1], height: 2, x: 1, y: 1}", "obstacles[0].height", "only with polygon"),
+        ("{name: c, cylinder: [0.2, 1], x: 1, y: 1, scale: 2}", "obstacles[0].scale", "only with mesh"),
+    ],
+)
 def test_bad_cylinders_and_polygons_are_one_line_errors_naming_the_field(obstacle, field, words):
     with pytest.raises(SceneError) as e:
         scene(obstacle)
@@ -121,8 +128,10 @@ def test_bad_cylinders_and_polygons_are_one_line_errors_naming_the_field(obstacl
 
 def test_the_segment_index_of_a_large_world_gives_the_ranges_of_casting_every_segment():
     rng = np.random.default_rng(5)
-    specs = [ObstacleSpec(f"c{i}", float(x), float(y), cylinder=(0.15, 1.0))
-             for i, (x, y) in enumerate(rng.uniform(-30, 30, size=(150, 2)))]
+    specs = [
+        ObstacleSpec(f"c{i}", float(x), float(y), cylinder=(0.15, 1.0))
+        for i, (x, y) in enumerate(rng.uniform(-30, 30, size=(150, 2)))
+    ]
     world = World(list(map(PrismSolid.from_spec, specs)))
     sensors = [SensorSpec("a", 0.23), SensorSpec("b", 0.6, range_m=6.0)]
     sec = [world.section(s.height_m) for s in sensors]
@@ -155,7 +164,9 @@ def test_waypoints_are_reached_in_turn_before_the_goal():
     from playground import Simulator
 
     text = HEAD.replace("goal: {x: 8, y: 0}}", "goal: {x: 0, y: 0}, waypoints: [{x: 3, y: 0}, {x: 3, y: 2}]}")
-    text = text.replace("start: {x: 0, y: 0}", "start: {x: 0, y: 0.01}") + "  - {name: far, box: [1, 1, 1], x: 9, y: 9}\n"
+    text = (
+        text.replace("start: {x: 0, y: 0}", "start: {x: 0, y: 0.01}") + "  - {name: far, box: [1, 1, 1], x: 9, y: 9}\n"
+    )
     s = loads_scene(text, "w.yaml")
     assert s.robot.goals == ((3.0, 0.0), (3.0, 2.0), (0.0, 0.0))
     sim = Simulator(s)

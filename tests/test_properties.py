@@ -24,8 +24,9 @@ coords = st.floats(-6.0, 6.0, allow_nan=False, allow_infinity=False)
 point_sets = st.one_of(
     arrays(np.float64, st.tuples(st.integers(0, 60), st.just(2)), elements=coords),
     # points touching the robot: on, inside, or exactly at a circle's centre
-    st.lists(st.sampled_from([(0.0, 0.0), (0.3, 0.0), (0.329, 0.383), (0.1, -0.05), (0.55, 0.0)]),
-             min_size=1, max_size=5).map(lambda v: np.array(v, dtype=float)),
+    st.lists(
+        st.sampled_from([(0.0, 0.0), (0.3, 0.0), (0.329, 0.383), (0.1, -0.05), (0.55, 0.0)]), min_size=1, max_size=5
+    ).map(lambda v: np.array(v, dtype=float)),
 )
 
 
@@ -36,14 +37,28 @@ def scan_of(points: np.ndarray, height: float, range_m: float = 4.0) -> Scan:
 
 
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(p0=point_sets, p1=point_sets, model=st.sampled_from(["circle", "footprint", "by_height"]),
-       gx=coords, gy=coords, d_r=st.sampled_from([0.0, 0.2]))
+@given(
+    p0=point_sets,
+    p1=point_sets,
+    model=st.sampled_from(["circle", "footprint", "by_height"]),
+    gx=coords,
+    gy=coords,
+    d_r=st.sampled_from([0.0, 0.2]),
+)
 def test_every_grade_is_finite_and_in_unit_interval(p0, p1, model, gx, gy, d_r):
     params = ControllerParams(model=model, d_r=d_r)
     ctrl = Controller(params, ROBOT, [0.23, 0.60], Limits())
     rec = ctrl.step([scan_of(p0, 0.23), scan_of(p1, 0.60)], (gx, gy))
-    for name in ("mu_obstacle_h", "mu_obstacle", "mu_goal", "mu_mix", "rot_mu_obstacle_h", "rot_mu_obstacle",
-                 "rot_mu_goal", "rot_mu_mix"):
+    for name in (
+        "mu_obstacle_h",
+        "mu_obstacle",
+        "mu_goal",
+        "mu_mix",
+        "rot_mu_obstacle_h",
+        "rot_mu_obstacle",
+        "rot_mu_goal",
+        "rot_mu_mix",
+    ):
         a = getattr(rec, name)
         assert np.all(np.isfinite(a)) and a.min() >= 0.0 and a.max() <= 1.0, name
     assert np.all(np.isfinite(rec.h)) and rec.h.min() >= 0
@@ -69,6 +84,7 @@ def _episode(scene, steps=None):
 def test_same_scene_and_seed_same_trajectory_bit_for_bit():
     noisy = PAPER_C.with_params()
     from dataclasses import replace
+
     noisy = replace(noisy, sensors=tuple(replace(s, noise_std_m=0.01) for s in noisy.sensors))
     a, b = _episode(noisy), _episode(noisy)
     assert a.shape == b.shape and np.array_equal(a, b)

@@ -31,8 +31,10 @@ def test_no_collision_in_two_dozen_cluttered_episodes(capsys):
         if m["collided"]:
             collisions.append((seed, m["collided_with"], m["time_s"]))
     with capsys.disabled():
-        print(f"\nclutter safety: {len(SEEDS)} episodes, reached {outcomes['reached']}/{len(SEEDS)} "
-              f"({100 * outcomes['reached'] / len(SEEDS):.0f} %), outcomes {dict(outcomes)}")
+        print(
+            f"\nclutter safety: {len(SEEDS)} episodes, reached {outcomes['reached']}/{len(SEEDS)} "
+            f"({100 * outcomes['reached'] / len(SEEDS):.0f} %), outcomes {dict(outcomes)}"
+        )
     assert collisions == []
     assert outcomes["reached"] >= len(SEEDS) // 3  # a safe robot that never moves would not pass this
 

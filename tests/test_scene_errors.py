@@ -1,5 +1,6 @@
-"""Bad input through the real CLI (docs/scene-format.md): exit status 2, one stderr line naming the file, the field path and
-what was expected, never a traceback. Plus ``apply_overrides`` (``--set``) by index and by obstacle name."""
+"""Bad input through the real CLI (docs/scene-format.md): exit status 2, one stderr line naming the file, the
+field path and what was expected, never a traceback. Plus ``apply_overrides`` (``--set``) by index and by
+obstacle name."""
 
 from __future__ import annotations
 
@@ -49,6 +50,7 @@ def setter(path: str, value):
         for k in head:
             node = node.setdefault(k, {}) if isinstance(node, dict) else node[int(k)]
         node[last] = value
+
     return edit
 
 
@@ -70,81 +72,201 @@ CASES: dict[str, tuple[str | None, list[str], str, str]] = {
     "d_s_text": (variant(setter("controller.d_s", "abc")), [], "controller.d_s", "expected a number, got str 'abc'"),
     "seed_fraction": (variant(setter("sim.seed", 1.5)), [], "sim.seed", "expected a whole number"),
     "seed_negative": (variant(setter("sim.seed", -1)), [], "sim.seed", "expected a number >= 0"),
-    "model_unknown": (variant(setter("controller.model", "circles")), [], "controller.model",
-                      "expected one of circle, footprint, by_height"),
-    "box_two_numbers": (variant(with_obstacle(name="c", box=[1, 2], x=0, y=3)), [], "obstacles[1].box",
-                        "expected a list of 3 numbers, got a list of 2"),
-    "box_text": (variant(with_obstacle(name="c", box="big", x=0, y=3)), [], "obstacles[1].box",
-                 "expected a list of 3 numbers"),
-    "box_and_mesh": (variant(with_obstacle(name="c", box=[1, 1, 1], mesh="table.glb", x=0, y=3)), [], "obstacles[1]",
-                     "expected exactly one of box"),
-    "scale_on_box": (variant(with_obstacle(name="c", box=[1, 1, 1], scale=2, x=0, y=3)), [], "obstacles[1].scale",
-                     "expected scale only with mesh"),
+    "model_unknown": (
+        variant(setter("controller.model", "circles")),
+        [],
+        "controller.model",
+        "expected one of circle, footprint, by_height",
+    ),
+    "box_two_numbers": (
+        variant(with_obstacle(name="c", box=[1, 2], x=0, y=3)),
+        [],
+        "obstacles[1].box",
+        "expected a list of 3 numbers, got a list of 2",
+    ),
+    "box_text": (
+        variant(with_obstacle(name="c", box="big", x=0, y=3)),
+        [],
+        "obstacles[1].box",
+        "expected a list of 3 numbers",
+    ),
+    "box_and_mesh": (
+        variant(with_obstacle(name="c", box=[1, 1, 1], mesh="table.glb", x=0, y=3)),
+        [],
+        "obstacles[1]",
+        "expected exactly one of box",
+    ),
+    "scale_on_box": (
+        variant(with_obstacle(name="c", box=[1, 1, 1], scale=2, x=0, y=3)),
+        [],
+        "obstacles[1].scale",
+        "expected scale only with mesh",
+    ),
     "unknown_top_field": (variant(setter("colour", "red")), [], "colour", "unknown field, expected one of: name"),
-    "unknown_controller_field": (variant(setter("controller.ds", 0.3)), [], "controller.ds",
-                                 "unknown field, expected one of: model, d_s"),
-    "unknown_robot_field": (variant(setter("robot.wheels", 3)), [], "robot.wheels",
-                            "unknown field, expected one of: start, goal"),
-    "unknown_obstacle_field": (variant(setter("obstacles.0.hight", 1)), [], "obstacles[0].hight",
-                               "unknown field, expected one of: name, box, cylinder, polygon"),
-    "negative_box_size": (variant(with_obstacle(name="c", box=[1, -2, 1], x=0, y=3)), [], "obstacles[1].box[1]",
-                          "expected a positive number, got -2"),
-    "negative_radius": (variant(setter("robot.body.radius", -0.3)), [], "robot.body.radius",
-                        "expected a positive number, got -0.3"),
+    "unknown_controller_field": (
+        variant(setter("controller.ds", 0.3)),
+        [],
+        "controller.ds",
+        "unknown field, expected one of: model, d_s",
+    ),
+    "unknown_robot_field": (
+        variant(setter("robot.wheels", 3)),
+        [],
+        "robot.wheels",
+        "unknown field, expected one of: start, goal",
+    ),
+    "unknown_obstacle_field": (
+        variant(setter("obstacles.0.hight", 1)),
+        [],
+        "obstacles[0].hight",
+        "unknown field, expected one of: name, box, cylinder, polygon",
+    ),
+    "negative_box_size": (
+        variant(with_obstacle(name="c", box=[1, -2, 1], x=0, y=3)),
+        [],
+        "obstacles[1].box[1]",
+        "expected a positive number, got -2",
+    ),
+    "negative_radius": (
+        variant(setter("robot.body.radius", -0.3)),
+        [],
+        "robot.body.radius",
+        "expected a positive number, got -0.3",
+    ),
     "negative_d_s": (variant(setter("controller.d_s", -0.1)), [], "controller.d_s", "expected a number >= 0"),
     "robot_number": (variant(setter("robot", 5)), [], "robot", "expected a mapping with start and goal, got int 5"),
     "start_list": (variant(setter("robot.start", [0, 0])), [], "robot.start", "expected a mapping, got a list"),
     "sensors_number_item": (variant(setter("sensors", [5])), [], "sensors[0]", "expected a mapping, got int 5"),
     "sensors_empty": (variant(setter("sensors", [])), [], "sensors", "expected a non-empty list of sensors"),
-    "sensor_above_robot": (variant(setter("sensors", [{"name": "top", "height": 1.5}])), [], "sensors[0].height",
-                           "expected a height on the robot (at most robot.body.height = 1.2 m), got 1.5"),
-    "sensor_names_equal": (variant(setter("sensors", [{"name": "a", "height": 0.2}, {"name": "a", "height": 0.6}])),
-                           [], "sensors", "expected a different name for every sensor"),
-    "obstacle_names_equal": (variant(with_obstacle(name="crate", box=[1, 1, 1], x=0, y=3)), [], "obstacles[1].name",
-                             "expected a name no other obstacle has"),
-    "mesh_missing": (variant(with_obstacle(name="m", mesh="no_such_table.glb", x=0, y=3)), [], "obstacles[1].mesh",
-                     "expected an existing mesh file, 'no_such_table.glb' not found"),
-    "mesh_number": (variant(with_obstacle(name="m", mesh=5, x=0, y=3)), [], "obstacles[1].mesh",
-                    "expected a non-empty text, got int 5"),
-    "mesh_not_a_mesh": (variant(with_obstacle(name="m", mesh="garbage.glb", x=0, y=3)), [], "obstacles[1].mesh",
-                        "expected a mesh file trimesh can read"),
-    "baggage_without_arms": (variant(setter("robot.baggage", {"depth": 0.2})), [], "robot.baggage",
-                             "needs robot.arms"),
-    "arms_crossing": (variant(lambda d: d["robot"].update(arms={"angle_deg": -60}, baggage={})), [],
-                      "robot.arms.angle_deg", "expected angle_deg >= -38.9"),
-    "baggage_too_deep": (variant(lambda d: d["robot"].update(arms={}, baggage={"depth": 0.7, "length": 1.0})), [],
-                         "robot.baggage", "expected every part narrower than the body circle"),
-    "baggage_upside_down": (variant(lambda d: d["robot"].update(arms={}, baggage={"z_min": 0.7, "z_max": 0.6})),
-                            [], "robot.baggage.z_max", "expected z_max > z_min"),
-    "goal_inside_obstacle": (variant(with_obstacle(name="pillar", box=[1, 1, 1], x=3, y=0)), [], "robot.goal",
-                             "expected a goal outside every obstacle, but (3, 0) is inside obstacle 'pillar'"),
-    "start_overlapping": (variant(with_obstacle(name="pillar", box=[1, 1, 1], x=0.6, y=0)), [], "robot.start",
-                          "expected a start where the robot is clear of every obstacle, but at (0, 0) it overlaps "
-                          "obstacle 'pillar'"),
-    "set_no_such_obstacle": (variant(lambda d: None), ["--set", "obstacles.nosuch.x=1"], "obstacles.nosuch",
-                             "expected an index 0..0 or a name (crate), got 'nosuch'"),
-    "set_index_out_of_range": (variant(lambda d: None), ["--set", "obstacles.3.x=1"], "obstacles.3",
-                               "expected an index 0..0"),
-    "set_without_value": (variant(lambda d: None), ["--set", "controller.d_s"], "--set controller.d_s",
-                          "expected --set FIELD.PATH=VALUE"),
+    "sensor_above_robot": (
+        variant(setter("sensors", [{"name": "top", "height": 1.5}])),
+        [],
+        "sensors[0].height",
+        "expected a height on the robot (at most robot.body.height = 1.2 m), got 1.5",
+    ),
+    "sensor_names_equal": (
+        variant(setter("sensors", [{"name": "a", "height": 0.2}, {"name": "a", "height": 0.6}])),
+        [],
+        "sensors",
+        "expected a different name for every sensor",
+    ),
+    "obstacle_names_equal": (
+        variant(with_obstacle(name="crate", box=[1, 1, 1], x=0, y=3)),
+        [],
+        "obstacles[1].name",
+        "expected a name no other obstacle has",
+    ),
+    "mesh_missing": (
+        variant(with_obstacle(name="m", mesh="no_such_table.glb", x=0, y=3)),
+        [],
+        "obstacles[1].mesh",
+        "expected an existing mesh file, 'no_such_table.glb' not found",
+    ),
+    "mesh_number": (
+        variant(with_obstacle(name="m", mesh=5, x=0, y=3)),
+        [],
+        "obstacles[1].mesh",
+        "expected a non-empty text, got int 5",
+    ),
+    "mesh_not_a_mesh": (
+        variant(with_obstacle(name="m", mesh="garbage.glb", x=0, y=3)),
+        [],
+        "obstacles[1].mesh",
+        "expected a mesh file trimesh can read",
+    ),
+    "baggage_without_arms": (variant(setter("robot.baggage", {"depth": 0.2})), [], "robot.baggage", "needs robot.arms"),
+    "arms_crossing": (
+        variant(lambda d: d["robot"].update(arms={"angle_deg": -60}, baggage={})),
+        [],
+        "robot.arms.angle_deg",
+        "expected angle_deg >= -38.9",
+    ),
+    "baggage_too_deep": (
+        variant(lambda d: d["robot"].update(arms={}, baggage={"depth": 0.7, "length": 1.0})),
+        [],
+        "robot.baggage",
+        "expected every part narrower than the body circle",
+    ),
+    "baggage_upside_down": (
+        variant(lambda d: d["robot"].update(arms={}, baggage={"z_min": 0.7, "z_max": 0.6})),
+        [],
+        "robot.baggage.z_max",
+        "expected z_max > z_min",
+    ),
+    "goal_inside_obstacle": (
+        variant(with_obstacle(name="pillar", box=[1, 1, 1], x=3, y=0)),
+        [],
+        "robot.goal",
+        "expected a goal outside every obstacle, but (3, 0) is inside obstacle 'pillar'",
+    ),
+    "start_overlapping": (
+        variant(with_obstacle(name="pillar", box=[1, 1, 1], x=0.6, y=0)),
+        [],
+        "robot.start",
+        "expected a start where the robot is clear of every obstacle, but at (0, 0) it overlaps obstacle 'pillar'",
+    ),
+    "set_no_such_obstacle": (
+        variant(lambda d: None),
+        ["--set", "obstacles.nosuch.x=1"],
+        "obstacles.nosuch",
+        "expected an index 0..0 or a name (crate), got 'nosuch'",
+    ),
+    "set_index_out_of_range": (
+        variant(lambda d: None),
+        ["--set", "obstacles.3.x=1"],
+        "obstacles.3",
+        "expected an index 0..0",
+    ),
+    "set_without_value": (
+        variant(lambda d: None),
+        ["--set", "controller.d_s"],
+        "--set controller.d_s",
+        "expected --set FIELD.PATH=VALUE",
+    ),
     "set_empty_path": (variant(lambda d: None), ["--set", "=1"], "--set =1", "expected a field path"),
-    "set_inside_a_number": (variant(lambda d: None), ["--set", "obstacles.crate.x.y=1"], "obstacles.crate.x.y",
-                            "expected obstacles.crate.x to be a mapping or a list"),
-    "set_bad_yaml_value": (variant(lambda d: None), ["--set", "controller.d_s=[1"], "controller.d_s",
-                           "expected a YAML value"),
-    "set_unknown_field": (variant(lambda d: None), ["--set", "controller.ds=0.3"], "controller.ds",
-                          "unknown field"),
-    "set_wrong_type": (variant(lambda d: None), ["--set", "obstacles.crate.x=far"], "obstacles[0].x",
-                       "expected a number, got str 'far'"),
+    "set_inside_a_number": (
+        variant(lambda d: None),
+        ["--set", "obstacles.crate.x.y=1"],
+        "obstacles.crate.x.y",
+        "expected obstacles.crate.x to be a mapping or a list",
+    ),
+    "set_bad_yaml_value": (
+        variant(lambda d: None),
+        ["--set", "controller.d_s=[1"],
+        "controller.d_s",
+        "expected a YAML value",
+    ),
+    "set_unknown_field": (variant(lambda d: None), ["--set", "controller.ds=0.3"], "controller.ds", "unknown field"),
+    "set_wrong_type": (
+        variant(lambda d: None),
+        ["--set", "obstacles.crate.x=far"],
+        "obstacles[0].x",
+        "expected a number, got str 'far'",
+    ),
 }
 
 
 # The brief's list of bad input goes through the real CLI (a subprocess each, run concurrently); the other
 # cases call load_scene in-process, which raises the very SceneError the CLI prints as its one line.
-CLI_CASES = ["malformed_yaml", "empty_file", "list_at_top", "d_s_text", "box_two_numbers", "unknown_top_field",
-             "unknown_controller_field", "negative_box_size", "robot_number", "sensors_number_item", "mesh_missing",
-             "mesh_number", "mesh_not_a_mesh", "sensor_above_robot", "goal_inside_obstacle", "start_overlapping",
-             "set_no_such_obstacle"]
+CLI_CASES = [
+    "malformed_yaml",
+    "empty_file",
+    "list_at_top",
+    "d_s_text",
+    "box_two_numbers",
+    "unknown_top_field",
+    "unknown_controller_field",
+    "negative_box_size",
+    "robot_number",
+    "sensors_number_item",
+    "mesh_missing",
+    "mesh_number",
+    "mesh_not_a_mesh",
+    "sensor_above_robot",
+    "goal_inside_obstacle",
+    "start_overlapping",
+    "set_no_such_obstacle",
+]
 LOCAL_CASES = [c for c in CASES if c not in CLI_CASES]
 
 
@@ -173,8 +295,13 @@ def cli_results(tmp_path_factory) -> dict[str, tuple[Path, subprocess.CompletedP
 
     def run(case):
         path, args = jobs[case]
-        return subprocess.run([sys.executable, "-m", "playground", "run", str(path), *args],
-                              capture_output=True, text=True, cwd=tmp, timeout=120)
+        return subprocess.run(
+            [sys.executable, "-m", "playground", "run", str(path), *args],
+            capture_output=True,
+            text=True,
+            cwd=tmp,
+            timeout=120,
+        )
 
     with ThreadPoolExecutor(max_workers=4) as pool:
         done = dict(zip(CLI_CASES, pool.map(run, CLI_CASES)))
@@ -189,7 +316,7 @@ def test_bad_scene_through_the_cli_exits_2_with_one_clear_line(case, cli_results
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1, proc.stderr
     assert lines[0].startswith("error: ")
-    check_line(lines[0][len("error: "):], path, case)
+    check_line(lines[0][len("error: ") :], path, case)
     assert proc.stdout == ""
 
 
@@ -207,16 +334,21 @@ def test_good_variant_runs_through_the_same_cli(tmp_path):
     """The bad cases above are one edit away from a scene the CLI accepts."""
     path = tmp_path / "good.yaml"
     path.write_text(variant(lambda d: d["sim"].update(max_time=0.5) if "sim" in d else d.update(sim={"max_time": 0.5})))
-    proc = subprocess.run([sys.executable, "-m", "playground", "run", str(path), "--json",
-                           "--set", "obstacles.crate.y=-1.5"], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "playground", "run", str(path), "--json", "--set", "obstacles.crate.y=-1.5"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["scene"] == "good"
 
 
 def test_error_lines_point_at_the_line_in_the_file(tmp_path):
     path = tmp_path / "lines.yaml"
-    path.write_text("name: t\nrobot:\n  start: {x: 0, y: 0}\n  goal: {x: 3, y: 0}\ncontroller:\n  d_s: abc\n"
-                    "obstacles: []\n")
+    path.write_text(
+        "name: t\nrobot:\n  start: {x: 0, y: 0}\n  goal: {x: 3, y: 0}\ncontroller:\n  d_s: abc\nobstacles: []\n"
+    )
     with pytest.raises(SceneError) as e:
         load_scene(path)
     assert (e.value.file, e.value.field_path, e.value.line) == (str(path), "controller.d_s", 6)
@@ -232,9 +364,20 @@ def paper_c():
 
 def test_overrides_by_index_by_obstacle_name_and_into_new_sections():
     raw = paper_c()
-    apply_overrides(raw, ["sensors.0.noise_std=0.01", "sensors.-1.range=3.5", "obstacles.obstacle_1.x=2.5",
-                          "obstacles.3.y=0.7", "controller.d_s=0.25", "controller.model=footprint",
-                          "robot.baggage.length=0.9", "sim.seed=7", "obstacles.obstacle_2.box=[0.5, 0.6, 0.3]"])
+    apply_overrides(
+        raw,
+        [
+            "sensors.0.noise_std=0.01",
+            "sensors.-1.range=3.5",
+            "obstacles.obstacle_1.x=2.5",
+            "obstacles.3.y=0.7",
+            "controller.d_s=0.25",
+            "controller.model=footprint",
+            "robot.baggage.length=0.9",
+            "sim.seed=7",
+            "obstacles.obstacle_2.box=[0.5, 0.6, 0.3]",
+        ],
+    )
     assert raw["sensors"][0]["noise_std"] == 0.01
     assert raw["sensors"][1]["range"] == 3.5
     assert raw["obstacles"][2]["name"] == "obstacle_1" and raw["obstacles"][2]["x"] == 2.5
@@ -262,15 +405,18 @@ def test_override_values_are_yaml_scalars():
     assert raw["sensors"][0]["fov_deg"] == 360  # a sensor by its name, like an obstacle
 
 
-@pytest.mark.parametrize("item, field_path, expected", [
-    ("obstacles.nosuch.x=1", "obstacles.nosuch", "or a name (wall_left, wall_right, obstacle_1, obstacle_2)"),
-    ("obstacles.4.x=1", "obstacles.4", "expected an index 0..3"),
-    ("sensors.9.height=1", "sensors.9", "expected an index 0..1 or a name (base, arms)"),
-    ("name.first=1", "name.first", "expected name to be a mapping or a list"),
-    ("controller.d_s", "--set controller.d_s", "expected --set FIELD.PATH=VALUE"),
-    ("controller..d_s=1", "--set controller..d_s=1", "expected a field path"),
-    ("controller.d_s={", "controller.d_s", "expected a YAML value"),
-])
+@pytest.mark.parametrize(
+    "item, field_path, expected",
+    [
+        ("obstacles.nosuch.x=1", "obstacles.nosuch", "or a name (wall_left, wall_right, obstacle_1, obstacle_2)"),
+        ("obstacles.4.x=1", "obstacles.4", "expected an index 0..3"),
+        ("sensors.9.height=1", "sensors.9", "expected an index 0..1 or a name (base, arms)"),
+        ("name.first=1", "name.first", "expected name to be a mapping or a list"),
+        ("controller.d_s", "--set controller.d_s", "expected --set FIELD.PATH=VALUE"),
+        ("controller..d_s=1", "--set controller..d_s=1", "expected a field path"),
+        ("controller.d_s={", "controller.d_s", "expected a YAML value"),
+    ],
+)
 def test_bad_override_paths_name_the_path(item, field_path, expected):
     with pytest.raises(SceneError) as e:
         apply_overrides(paper_c(), [item], "c.yaml")
@@ -308,10 +454,20 @@ def _schema_sections():
     from playground.scene import schema as S
     from playground.scene.fields import Field
 
-    return {"robot.start": S.POSE, "robot.goal": S.GOAL, "robot.waypoints[i]": S.GOAL, "robot.body": S.BODY, "robot.arms": S.ARMS,
-            "robot.baggage": S.BAGGAGE, "robot.circles[i]": S.CIRCLE, "robot.limits": S.LIMITS,
-            "sensors[i]": S.SENSOR, "controller": S.CONTROLLER, "sim": S.SIM,
-            "obstacles[i]": {**S.OBSTACLE, **{k: Field("number", None) for k in S.OBSTACLE_SHAPES}}}
+    return {
+        "robot.start": S.POSE,
+        "robot.goal": S.GOAL,
+        "robot.waypoints[i]": S.GOAL,
+        "robot.body": S.BODY,
+        "robot.arms": S.ARMS,
+        "robot.baggage": S.BAGGAGE,
+        "robot.circles[i]": S.CIRCLE,
+        "robot.limits": S.LIMITS,
+        "sensors[i]": S.SENSOR,
+        "controller": S.CONTROLLER,
+        "sim": S.SIM,
+        "obstacles[i]": {**S.OBSTACLE, **{k: Field("number", None) for k in S.OBSTACLE_SHAPES}},
+    }
 
 
 def test_docs_list_every_field_with_its_default():
@@ -340,17 +496,44 @@ def test_docs_list_every_field_with_its_default():
 _DATACLASS_FIELDS = {
     "robot.start": ("Pose2", {"x": "x_m", "y": "y_m", "yaw_deg": "yaw_rad"}),
     "robot.body": ("Body", {"radius": "radius_m", "height": "height_m"}),
-    "robot.arms": ("Arms", {"angle_deg": "angle_rad", "length": "length_m", "shoulder_x": "shoulder_x_m",
-                            "shoulder_y": "shoulder_y_m", "height": "height_m", "thickness": "thickness_m"}),
+    "robot.arms": (
+        "Arms",
+        {
+            "angle_deg": "angle_rad",
+            "length": "length_m",
+            "shoulder_x": "shoulder_x_m",
+            "shoulder_y": "shoulder_y_m",
+            "height": "height_m",
+            "thickness": "thickness_m",
+        },
+    ),
     "robot.baggage": ("Baggage", {"length": "length_m", "depth": "depth_m", "z_min": "z_min_m", "z_max": "z_max_m"}),
     "robot.limits": ("Limits", {}),
-    "sensors[i]": ("SensorSpec", {"height": "height_m", "range": "range_m", "fov_deg": "fov_rad",
-                                  "resolution_deg": "resolution_rad", "noise_std": "noise_std_m"}),
-    "controller": ("ControllerParams", {"zeta_deg": "zeta_rad", "grid_deg": "grid_rad", "turn_horizon": "turn_horizon_s",
-                                        "turn_clearance": "turn_clearance_m", "memory": "memory_s"}),
+    "sensors[i]": (
+        "SensorSpec",
+        {
+            "height": "height_m",
+            "range": "range_m",
+            "fov_deg": "fov_rad",
+            "resolution_deg": "resolution_rad",
+            "noise_std": "noise_std_m",
+        },
+    ),
+    "controller": (
+        "ControllerParams",
+        {
+            "zeta_deg": "zeta_rad",
+            "grid_deg": "grid_rad",
+            "turn_horizon": "turn_horizon_s",
+            "turn_clearance": "turn_clearance_m",
+            "memory": "memory_s",
+        },
+    ),
     "sim": ("SimParams", {}),
-    "obstacles[i]": ("ObstacleSpec", {"x": "x_m", "y": "y_m", "yaw_deg": "yaw_rad", "z_min": "z_min_m",
-                                      "height": "height_m"}),
+    "obstacles[i]": (
+        "ObstacleSpec",
+        {"x": "x_m", "y": "y_m", "yaw_deg": "yaw_rad", "z_min": "z_min_m", "height": "height_m"},
+    ),
 }
 
 

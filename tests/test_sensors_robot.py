@@ -13,15 +13,20 @@ from playground.world import World, make_solid
 
 
 def world_of(*boxes):
-    return World([make_solid(ObstacleSpec(name=f"b{i}", x_m=x, y_m=y, yaw_rad=yaw, box=size))
-                  for i, (x, y, yaw, size) in enumerate(boxes)])
+    return World(
+        [
+            make_solid(ObstacleSpec(name=f"b{i}", x_m=x, y_m=y, yaw_rad=yaw, box=size))
+            for i, (x, y, yaw, size) in enumerate(boxes)
+        ]
+    )
 
 
 def test_lrf_beams_cover_the_field_of_view():
     lrf = Lrf(SensorSpec("s", 0.3))
     assert lrf.n_beams == 481
     assert lrf.angles_rad[0] == pytest.approx(-math.radians(120)) and lrf.angles_rad[-1] == pytest.approx(
-        math.radians(120))
+        math.radians(120)
+    )
 
 
 def test_beam_hits_the_near_face_of_a_box():
@@ -87,8 +92,9 @@ def test_several_sensors_cast_together_equal_each_alone():
 
 # ---- the robot model (paper §2, docs/method.md §3)
 
-PAPER_ROBOT = RobotSpec(start=Pose2(0, 0), goal=(5, 0), body=Body(0.3, 1.2), arms=Arms(math.radians(20.0)),
-                 baggage=Baggage(length_m=1.15))
+PAPER_ROBOT = RobotSpec(
+    start=Pose2(0, 0), goal=(5, 0), body=Body(0.3, 1.2), arms=Arms(math.radians(20.0)), baggage=Baggage(length_m=1.15)
+)
 
 
 def test_model_circles_cover_every_part():
@@ -115,7 +121,9 @@ def test_long_baggage_is_split_into_circles_no_larger_than_the_body():
 
 
 def test_explicit_circles_replace_the_derived_model():
-    spec = RobotSpec(start=Pose2(0, 0), goal=(5, 0), circles=(Circle(0, 0, 0.3, 0, 1.2), Circle(0.2, 0.5, 0.1, 0.5, 0.7)))
+    spec = RobotSpec(
+        start=Pose2(0, 0), goal=(5, 0), circles=(Circle(0, 0, 0.3, 0, 1.2), Circle(0.2, 0.5, 0.1, 0.5, 0.7))
+    )
     m = RobotModel.from_spec(spec)
     assert len(m.circles) == 2 and m.width_m(0.6) == pytest.approx(0.9)
 
@@ -138,13 +146,15 @@ def test_mode_circle_encloses_explicit_circles_wider_than_the_body():
 
 def test_arm_angle_moves_the_hands_and_the_baggage():
     narrow = RobotModel.from_spec(RobotSpec(start=Pose2(0, 0), goal=(5, 0), arms=Arms(0.0), baggage=Baggage()))
-    wide = RobotModel.from_spec(RobotSpec(start=Pose2(0, 0), goal=(5, 0), arms=Arms(math.radians(40)),
-                                          baggage=Baggage()))
+    wide = RobotModel.from_spec(
+        RobotSpec(start=Pose2(0, 0), goal=(5, 0), arms=Arms(math.radians(40)), baggage=Baggage())
+    )
     assert wide.width_m(0.6) > narrow.width_m(0.6) + 0.3  # baggage length follows the hands
 
 
-@pytest.mark.parametrize("scene_file", ["paper_situation_c.yaml", "suite/mesh_table_across.yaml",
-                                        "suite/clutter_a.yaml"])
+@pytest.mark.parametrize(
+    "scene_file", ["paper_situation_c.yaml", "suite/mesh_table_across.yaml", "suite/clutter_a.yaml"]
+)
 def test_skipping_segments_seen_from_behind_changes_no_range(scene_file):
     """The LRFs cast only against segments that face the sensor: along the whole episode, the ranges are those
     of casting against every segment (to rounding at a corner both segments meet)."""

@@ -40,6 +40,10 @@ def test_every_suite_scene_ends_as_expected(tmp_path: Path) -> None:
     assert not res.interrupted
     rows = read_rows(out)
     assert len(rows) == len(list(SUITE.glob("*.yaml")))
-    wrong = [f"{r['scene_file']}: expected {r['expect']}, got {r['outcome']} ({r['status']}, "
-             f"collided with {r['collided_with'] or '-'})" for r in rows if r["outcome"] != r["expect"]]
+    wrong = [
+        f"{r['scene_file']}: expected {r['expect']}, got {r['outcome']} ({r['status']}, "
+        f"collided with {r['collided_with'] or '-'})"
+        for r in rows
+        if r["outcome"] != r["expect"]
+    ]
     assert not wrong, "\n".join(wrong)

@@ -118,8 +118,9 @@ obstacles:
 
 
 def table(x=0.0, y=0.0, yaw_deg=0.0, z_min=0.0, scale=1.0) -> MeshSolid:
-    return MeshSolid(ObstacleSpec("table", x_m=x, y_m=y, yaw_rad=math.radians(yaw_deg), mesh=TABLE,
-                                  z_min_m=z_min, scale=scale))
+    return MeshSolid(
+        ObstacleSpec("table", x_m=x, y_m=y, yaw_rad=math.radians(yaw_deg), mesh=TABLE, z_min_m=z_min, scale=scale)
+    )
 
 
 def test_table_asset_loads_as_one_mesh_standing_on_the_floor():
@@ -150,8 +151,9 @@ def test_table_top_is_seen_only_between_0_70_and_0_75():
     top = box(1.5, -0.8, 2.5, 0.8)
     for h in (0.70, 0.72, 0.75):  # closed like a box: its underside and its top face count
         assert same_area(solid.footprint_at(h), top)
-        assert np.allclose(shapely.bounds(shapely.multipoints(solid.segments_at(h).reshape(-1, 2))),
-                           (1.5, -0.8, 2.5, 0.8))
+        assert np.allclose(
+            shapely.bounds(shapely.multipoints(solid.segments_at(h).reshape(-1, 2))), (1.5, -0.8, 2.5, 0.8)
+        )
     assert solid.footprint_at(0.76) is None and len(solid.segments_at(0.76)) == 0
 
 
@@ -169,9 +171,11 @@ def test_table_slab_footprints_reach_the_top_only_in_slabs_above_0_70():
 
 def test_mesh_pose_scale_and_z_min_move_the_sections():
     turned = table(x=-1.0, y=3.0, yaw_deg=30.0)
-    assert same_area(turned.footprint_at(0.72),
-                     shapely.affinity.translate(shapely.affinity.rotate(box(-0.8, -0.5, 0.8, 0.5), 30.0,
-                                                                        origin=(0, 0)), -1.0, 3.0), tol=1e-5)
+    assert same_area(
+        turned.footprint_at(0.72),
+        shapely.affinity.translate(shapely.affinity.rotate(box(-0.8, -0.5, 0.8, 0.5), 30.0, origin=(0, 0)), -1.0, 3.0),
+        tol=1e-5,
+    )
     raised = table(z_min=0.1)
     assert (raised.z_min_m, raised.z_max_m) == (pytest.approx(0.1), pytest.approx(0.85))
     assert same_area(raised.footprint_at(0.72), table_legs())
@@ -242,8 +246,10 @@ def test_mesh_paths_resolve_next_to_the_scene_then_project_root_then_assets(tmp_
     assert resolve_asset(str(TABLE), None) == TABLE.resolve()
     assert resolve_asset("no_such.glb", tmp_path) is None
     scene_file = tmp_path / "s.yaml"
-    scene_file.write_text("name: s\nrobot: {start: {x: 0, y: 0}, goal: {x: 3, y: 0}}\n"
-                          "obstacles: [{name: t, mesh: table.glb, x: 1.5, y: 3}]\n")
+    scene_file.write_text(
+        "name: s\nrobot: {start: {x: 0, y: 0}, goal: {x: 3, y: 0}}\n"
+        "obstacles: [{name: t, mesh: table.glb, x: 1.5, y: 3}]\n"
+    )
     assert load_scene(scene_file).obstacles[0].mesh == own.resolve()
 
 
@@ -252,8 +258,13 @@ def test_mesh_paths_resolve_next_to_the_scene_then_project_root_then_assets(tmp_
 
 def carrying_robot() -> RobotModel:
     """Body 0.3 m x 1.2 m; arms at 0.60 m straight ahead; baggage 1.2 m long, x 0.25..0.45, z 0.5..0.75."""
-    spec = RobotSpec(start=Pose2(0.0, 0.0), goal=(5.0, 0.0), body=Body(0.3, 1.2), arms=Arms(),
-                     baggage=Baggage(length_m=1.2, depth_m=0.2, z_min_m=0.5, z_max_m=0.75))
+    spec = RobotSpec(
+        start=Pose2(0.0, 0.0),
+        goal=(5.0, 0.0),
+        body=Body(0.3, 1.2),
+        arms=Arms(),
+        baggage=Baggage(length_m=1.2, depth_m=0.2, z_min_m=0.5, z_max_m=0.75),
+    )
     return RobotModel.from_spec(spec)
 
 
@@ -351,8 +362,15 @@ def test_connected_components_label_the_parts_of_a_graph():
     assert len({labels[5], labels[6], labels[0], labels[2]}) == 4
 
 
-@pytest.mark.parametrize("scene_file", ["paper_situation_c.yaml", "table_top_collision.yaml",
-                                        "suite/mesh_shelf_left_220.yaml", "suite/mesh_table_across.yaml"])
+@pytest.mark.parametrize(
+    "scene_file",
+    [
+        "paper_situation_c.yaml",
+        "table_top_collision.yaml",
+        "suite/mesh_shelf_left_220.yaml",
+        "suite/mesh_table_across.yaml",
+    ],
+)
 def test_every_sided_segment_has_its_solid_on_that_side(scene_file):
     """Section.side says which side of a segment the solid is on (the LRFs skip segments seen from behind):
     just beside the segment's middle, the footprint is on that side and not on the other."""
@@ -391,6 +409,9 @@ def test_clearance_is_the_brute_force_distance_at_any_pose(scene_file):
         pose = (rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(-math.pi, math.pi))
         got = sim.world.clearance(sim.robot, pose)[0]
         fresh = sim.robot.posed_parts(pose)
-        want = min(float(shapely.distance(fresh[idx][:, None], sim.world.slab(z0, z1).geoms[None, :]).min())
-                   for (z0, z1), idx in sim.robot.parts_by_slab if sim.world.slab(z0, z1).tree is not None)
+        want = min(
+            float(shapely.distance(fresh[idx][:, None], sim.world.slab(z0, z1).geoms[None, :]).min())
+            for (z0, z1), idx in sim.robot.parts_by_slab
+            if sim.world.slab(z0, z1).tree is not None
+        )
         assert got == pytest.approx(want, abs=1e-12)

@@ -57,8 +57,9 @@ def boxes_mesh(boxes) -> trimesh.Trimesh:
     for lo, hi in boxes:
         extents = [hi[i] - lo[i] for i in range(3)]
         centre = [(hi[i] + lo[i]) / 2 for i in range(3)]
-        parts.append(trimesh.creation.box(extents=extents,
-                                          transform=trimesh.transformations.translation_matrix(centre)))
+        parts.append(
+            trimesh.creation.box(extents=extents, transform=trimesh.transformations.translation_matrix(centre))
+        )
     return trimesh.util.concatenate(parts)
 
 
@@ -76,8 +77,10 @@ def main(out_dir: Path = HERE) -> list[Path]:
         mesh = boxes_mesh(make())
         export_atomic(mesh, path)
         b = mesh.bounds
-        print(f"{path}: {len(mesh.faces)} faces, x {b[0, 0]:.3f}..{b[1, 0]:.3f}, y {b[0, 1]:.3f}..{b[1, 1]:.3f}, "
-              f"z {b[0, 2]:.3f}..{b[1, 2]:.3f}")
+        print(
+            f"{path}: {len(mesh.faces)} faces, x {b[0, 0]:.3f}..{b[1, 0]:.3f}, y {b[0, 1]:.3f}..{b[1, 1]:.3f}, "
+            f"z {b[0, 2]:.3f}..{b[1, 2]:.3f}"
+        )
         out.append(path)
     return out
 

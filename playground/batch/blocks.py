@@ -37,10 +37,15 @@ def rounded(value: float, decimals: int = 3) -> float:
     return 0.0 if value == 0 else value
 
 
-def box(name: str, sx: float, sy: float, sz: float, x: float, y: float, z_min: float = 0.0,
-        yaw_deg: float = 0.0) -> dict[str, Any]:
-    obstacle: dict[str, Any] = {"name": name, "box": [rounded(sx), rounded(sy), rounded(sz)], "x": rounded(x),
-                                "y": rounded(y)}
+def box(
+    name: str, sx: float, sy: float, sz: float, x: float, y: float, z_min: float = 0.0, yaw_deg: float = 0.0
+) -> dict[str, Any]:
+    obstacle: dict[str, Any] = {
+        "name": name,
+        "box": [rounded(sx), rounded(sy), rounded(sz)],
+        "x": rounded(x),
+        "y": rounded(y),
+    }
     if z_min:
         obstacle["z_min"] = rounded(z_min)
     if yaw_deg:
@@ -59,12 +64,23 @@ def corridor_walls(width: float, x0: float, x1: float, prefix: str = "wall") -> 
     """Two walls whose inner faces are at y = ±width/2, from x0 to x1."""
     cx, length = (x0 + x1) / 2, x1 - x0
     off = width / 2 + WALL_T / 2
-    return [box(f"{prefix}_left", length, WALL_T, WALL_H, cx, off),
-            box(f"{prefix}_right", length, WALL_T, WALL_H, cx, -off)]
+    return [
+        box(f"{prefix}_left", length, WALL_T, WALL_H, cx, off),
+        box(f"{prefix}_right", length, WALL_T, WALL_H, cx, -off),
+    ]
 
 
-def base_scene(name: str, description: str, expect: str, robot: str, goal_x: float, obstacles: list,
-               model: str = "by_height", max_time: float = 40.0, goal_y: float = 0.0) -> dict[str, Any]:
+def base_scene(
+    name: str,
+    description: str,
+    expect: str,
+    robot: str,
+    goal_x: float,
+    obstacles: list,
+    model: str = "by_height",
+    max_time: float = 40.0,
+    goal_y: float = 0.0,
+) -> dict[str, Any]:
     """A scene mapping, in file order: the suite's robot ``robot`` ("long", "short", "low") at the origin
     facing +x, the goal at (goal_x, goal_y), the two LRFs, d_s = d_r = 0.2 m."""
     parts = ROBOTS[robot]
@@ -108,7 +124,7 @@ def _folded(text: str) -> Any:
     if len(lines) < 2 or " ".join(lines) != text:
         return text
     folded = FoldedScalarString(text)
-    folded.fold_pos = [sum(len(line) + 1 for line in lines[:i + 1]) - 1 for i in range(len(lines) - 1)]
+    folded.fold_pos = [sum(len(line) + 1 for line in lines[: i + 1]) - 1 for i in range(len(lines) - 1)]
     return folded
 
 
@@ -128,8 +144,11 @@ def scene_yaml(data: dict[str, Any], comment: str = "") -> str:
                 document[key].fa.set_flow_style()  # obstacles: []
         else:
             document[key] = _flow(value)
-    lines = [wrapped for paragraph in comment.strip().splitlines()
-             for wrapped in (textwrap.wrap(paragraph, TEXT_WIDTH) or [""])]
+    lines = [
+        wrapped
+        for paragraph in comment.strip().splitlines()
+        for wrapped in (textwrap.wrap(paragraph, TEXT_WIDTH) or [""])
+    ]
     if lines:
         document.yaml_set_start_comment("\n".join(lines))
     return dump_yaml(document)

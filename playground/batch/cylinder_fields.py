@@ -188,9 +188,14 @@ def obstacle_footprints(scene: Scene | Mapping[str, Any], world: World | None = 
     return world.slab(0.0, RobotModel.from_spec(scene.robot).top_m).geoms
 
 
-def clearance_map(scene: Scene | Mapping[str, Any], step_m: float = 0.05,
-                  bounds: tuple[float, float, float, float] | None = None, cap_m: float = 2.0,
-                  world: World | None = None, method: str = "auto") -> ClearanceMap:
+def clearance_map(
+    scene: Scene | Mapping[str, Any],
+    step_m: float = 0.05,
+    bounds: tuple[float, float, float, float] | None = None,
+    cap_m: float = 2.0,
+    world: World | None = None,
+    method: str = "auto",
+) -> ClearanceMap:
     """The clearance map of a scene over ``bounds`` (xmin, ymin, xmax, ymax; default: the obstacles' bounds).
 
     ``method`` ``"nearest"``: one vectorised ``STRtree.query_nearest(points, max_distance=cap_m,
@@ -238,9 +243,14 @@ class PassageCheck:
         return None if self.widest_m is None else 2.0 * self.widest_m
 
 
-def check_passage(scene: Scene | Mapping[str, Any], r_needed: float | None = None, step_m: float = 0.05,
-                  bounds: tuple[float, float, float, float] | None = None,
-                  measure: tuple[float, float] | None = None, cmap: ClearanceMap | None = None) -> PassageCheck:
+def check_passage(
+    scene: Scene | Mapping[str, Any],
+    r_needed: float | None = None,
+    step_m: float = 0.05,
+    bounds: tuple[float, float, float, float] | None = None,
+    measure: tuple[float, float] | None = None,
+    cmap: ClearanceMap | None = None,
+) -> PassageCheck:
     """Whether the scene's start reaches its goal through free space where the robot's path keeps at least
     ``r_needed`` (default: :func:`needed_clearance` of the scene's robot with the scene's d_s) from every obstacle.
     ``measure`` = (x_from, x_to): also find the widest route across that band (:meth:`ClearanceMap.widest_across`,
@@ -278,8 +288,9 @@ def check_passage(scene: Scene | Mapping[str, Any], r_needed: float | None = Non
 # The generator
 
 
-def cellular_automaton(rng: np.random.Generator, rows: int, cols: int, fill: float, smooth_iters: int,
-                       birth: int = 5, death: int = 2) -> np.ndarray:
+def cellular_automaton(
+    rng: np.random.Generator, rows: int, cols: int, fill: float, smooth_iters: int, birth: int = 5, death: int = 2
+) -> np.ndarray:
     """BARN's clutter: (rows, cols) booleans, ``True`` = occupied. Random fill, then ``smooth_iters`` synchronous
     steps: ≥ ``birth`` of the 8 neighbours occupied → occupied, < ``death`` → free, else unchanged. Outside the
     first and last row (the side walls) counts as occupied, outside the first and last column as free."""
@@ -287,14 +298,14 @@ def cellular_automaton(rng: np.random.Generator, rows: int, cols: int, fill: flo
     for _ in range(smooth_iters):
         g = np.pad(grid, ((1, 1), (0, 0)), constant_values=True)
         g = np.pad(g, ((0, 0), (1, 1)), constant_values=False).astype(np.int8)
-        n = sum(g[1 + di:1 + di + rows, 1 + dj:1 + dj + cols] for di in (-1, 0, 1) for dj in (-1, 0, 1)
-                if di or dj)
+        n = sum(g[1 + di : 1 + di + rows, 1 + dj : 1 + dj + cols] for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj)
         grid = np.where(n >= birth, True, np.where(n < death, False, grid))
     return grid
 
 
-def _passage_line(rng: np.random.Generator, start: tuple[float, float], goal: tuple[float, float], x0: float,
-                  x1: float, y_max: float) -> np.ndarray:
+def _passage_line(
+    rng: np.random.Generator, start: tuple[float, float], goal: tuple[float, float], x0: float, x1: float, y_max: float
+) -> np.ndarray:
     """The passage's centreline: start, a waypoint every ~2.5 m over the field at random y (|slope| ≤ 0.7,
     |y| ≤ y_max), goal."""
     n = max(1, round((x1 - x0) / 2.5))
@@ -309,12 +320,26 @@ def _passage_line(rng: np.random.Generator, start: tuple[float, float], goal: tu
     return np.array(pts)
 
 
-def cylinder_field_mapping(seed: int, robot: str = "long", rows: int | None = None, cols: int | None = None,
-                           cell_m: float | None = None, fill: float = 0.25, smooth_iters: int = 2,
-                           passage_m: float | None = None, radius_m: float | tuple[float, float] = (0.05, 0.15),
-                           height_m: float = 1.0, model: str = "by_height", length_m: float = 10.0,
-                           width_m: float | None = None, d_s: float = D_S, r_needed: float | None = None,
-                           step_m: float = 0.05, max_tries: int = 20, name: str | None = None) -> dict[str, Any]:
+def cylinder_field_mapping(
+    seed: int,
+    robot: str = "long",
+    rows: int | None = None,
+    cols: int | None = None,
+    cell_m: float | None = None,
+    fill: float = 0.25,
+    smooth_iters: int = 2,
+    passage_m: float | None = None,
+    radius_m: float | tuple[float, float] = (0.05, 0.15),
+    height_m: float = 1.0,
+    model: str = "by_height",
+    length_m: float = 10.0,
+    width_m: float | None = None,
+    d_s: float = D_S,
+    r_needed: float | None = None,
+    step_m: float = 0.05,
+    max_tries: int = 20,
+    name: str | None = None,
+) -> dict[str, Any]:
     """A BARN-style cylinder field as a scene mapping (docs/scene-format.md), checked by :func:`check_passage`.
 
     Start at (0, y_s) facing +x, goal at (L, y_g) (both y random, within the passage band); the field of
@@ -356,13 +381,23 @@ def cylinder_field_mapping(seed: int, robot: str = "long", rows: int | None = No
         cy = -width / 2 + (ii + 0.5) * cell
         radii = np.round(rng.uniform(r_lo, r_hi, rows * cols), 3)
         keep = occupied.ravel() & (shapely.distance(shapely.points(cx, cy), line) >= passage / 2 + radii + 1e-3)
-        cylinders = [{"name": f"cyl_{i:02d}_{j:02d}", "cylinder": [float(r), _r(height_m)], "x": _r(x), "y": _r(y)}
-                     for i, j, x, y, r in zip(ii[keep], jj[keep], cx[keep], cy[keep], radii[keep])]
+        cylinders = [
+            {"name": f"cyl_{i:02d}_{j:02d}", "cylinder": [float(r), _r(height_m)], "x": _r(x), "y": _r(y)}
+            for i, j, x, y, r in zip(ii[keep], jj[keep], cx[keep], cy[keep], radii[keep])
+        ]
         walls = [
-            {"name": "wall_left", "box": [_r(length + 2 * end + 2 * WALL_T), WALL_T, WALL_H], "x": _r(length / 2),
-             "y": _r(width / 2 + WALL_T / 2)},
-            {"name": "wall_right", "box": [_r(length + 2 * end + 2 * WALL_T), WALL_T, WALL_H], "x": _r(length / 2),
-             "y": _r(-width / 2 - WALL_T / 2)},
+            {
+                "name": "wall_left",
+                "box": [_r(length + 2 * end + 2 * WALL_T), WALL_T, WALL_H],
+                "x": _r(length / 2),
+                "y": _r(width / 2 + WALL_T / 2),
+            },
+            {
+                "name": "wall_right",
+                "box": [_r(length + 2 * end + 2 * WALL_T), WALL_T, WALL_H],
+                "x": _r(length / 2),
+                "y": _r(-width / 2 - WALL_T / 2),
+            },
             {"name": "wall_back", "box": [WALL_T, _r(width), WALL_H], "x": _r(-end - WALL_T / 2), "y": 0.0},
             {"name": "wall_front", "box": [WALL_T, _r(width), WALL_H], "x": _r(length + end + WALL_T / 2), "y": 0.0},
         ]
@@ -371,13 +406,20 @@ def cylinder_field_mapping(seed: int, robot: str = "long", rows: int | None = No
             "expect": "reached",
             "name": name or f"cylinder field seed {seed}",
             "description": "",
-            "robot": {"start": {"x": start[0], "y": start[1], "yaw_deg": 0.0}, "goal": {"x": goal[0], "y": goal[1]},
-                      **{k: dict(v) for k, v in (ROBOTS[robot] if isinstance(robot, str) else robot).items()},
-                      "limits": {"v_max": 0.5, "v_min": 0.0, "omega_max": 1.0, "omega_min": 0.0}},
+            "robot": {
+                "start": {"x": start[0], "y": start[1], "yaw_deg": 0.0},
+                "goal": {"x": goal[0], "y": goal[1]},
+                **{k: dict(v) for k, v in (ROBOTS[robot] if isinstance(robot, str) else robot).items()},
+                "limits": {"v_max": 0.5, "v_min": 0.0, "omega_max": 1.0, "omega_min": 0.0},
+            },
             "sensors": [dict(s) for s in SENSORS],
             "controller": {"model": model, "d_s": _r(d_s), "d_r": 0.2},
-            "sim": {"dt": 0.05, "max_time": _r(max(40.0, math.ceil(2.5 * dist / V_REF)), 1), "goal_tolerance": 0.1,
-                    "seed": 0},
+            "sim": {
+                "dt": 0.05,
+                "max_time": _r(max(40.0, math.ceil(2.5 * dist / V_REF)), 1),
+                "goal_tolerance": 0.1,
+                "seed": 0,
+            },
             "obstacles": walls + cylinders,
         }
         bounds = (-end, -width / 2, length + end, width / 2)
@@ -393,10 +435,12 @@ def cylinder_field_mapping(seed: int, robot: str = "long", rows: int | None = No
             f"{len(cylinders)} cylinders (r {r_lo:.2f}-{r_hi:.2f} m, {height_m:.2f} m tall) after carving a "
             f"{passage:.2f} m passage ({passage / w_robot:.2f} x the robot's {w_robot:.2f} m); the widest route across "
             f"the field is {check.passage_m:.2f} m wide at its narrowest, the robot needs {2 * need:.2f} m "
-            f"(r_needed {need:.3f} m{rule}); robot: {robot_text}")
+            f"(r_needed {need:.3f} m{rule}); robot: {robot_text}"
+        )
         return mapping
-    raise ValueError(f"seed {seed}: no world with a passage for r_needed {need:.3f} m in {max_tries} tries "
-                     f"(last: {check.reason})")
+    raise ValueError(
+        f"seed {seed}: no world with a passage for r_needed {need:.3f} m in {max_tries} tries (last: {check.reason})"
+    )
 
 
 # ----------------------------------------------------------------------------------------------
@@ -412,13 +456,17 @@ SMOOTHS = (1, 2, 3)
 def suite_params(index: int, seed: int) -> dict[str, Any]:
     """The parameters of the suite's world ``index``: fill and passage factor cycle over every combination
     (4 × 5 = 20), smoothing iterations over 1-3, length 8-12 m from the seed."""
-    return {"fill": FILLS[index % 4], "passage_factor": PASSAGES[(index // 4) % 5],
-            "smooth_iters": SMOOTHS[index % 3],
-            "length_m": round(float(np.random.default_rng([seed, 7919]).uniform(8.0, 12.0)), 1)}
+    return {
+        "fill": FILLS[index % 4],
+        "passage_factor": PASSAGES[(index // 4) % 5],
+        "smooth_iters": SMOOTHS[index % 3],
+        "length_m": round(float(np.random.default_rng([seed, 7919]).uniform(8.0, 12.0)), 1),
+    }
 
 
-def cylinder_suite(count: int = 100, first_seed: int = 0, robot: str = "long",
-                   model: str = "by_height") -> list[tuple[str, dict[str, Any]]]:
+def cylinder_suite(
+    count: int = 100, first_seed: int = 0, robot: str = "long", model: str = "by_height"
+) -> list[tuple[str, dict[str, Any]]]:
     """``count`` worlds (seeds ``first_seed`` …) as (file name, mapping): ``field_000.yaml`` …, every one
     ``expect: reached``, density and passage width varied over :data:`FILLS` × :data:`PASSAGES`."""
     return [suite_world(k, first_seed + k, robot, model) for k in range(count)]
@@ -428,9 +476,16 @@ def suite_world(index: int, seed: int, robot: str = "long", model: str = "by_hei
     """The suite's world ``index`` drawn with ``seed``: (file name, mapping)."""
     p = suite_params(index, seed)
     w_robot = round(widest_width(robot_model(robot)), 2)
-    mapping = cylinder_field_mapping(seed, robot, fill=p["fill"], smooth_iters=p["smooth_iters"],
-                                     passage_m=round(p["passage_factor"] * w_robot, 3), length_m=p["length_m"],
-                                     model=model, name=f"cylinder field {seed:03d}")
+    mapping = cylinder_field_mapping(
+        seed,
+        robot,
+        fill=p["fill"],
+        smooth_iters=p["smooth_iters"],
+        passage_m=round(p["passage_factor"] * w_robot, 3),
+        length_m=p["length_m"],
+        model=model,
+        name=f"cylinder field {seed:03d}",
+    )
     return f"field_{seed:03d}.yaml", mapping
 
 
@@ -442,15 +497,18 @@ def suite_file_text(index: int, seed: int, robot: str = "long") -> tuple[str, st
 
 def suite_comment(file_name: str, seed: int, index: int, robot: str) -> str:
     p = suite_params(index, seed)
-    return (f"{file_name}: made by playground.batch.cylinder_fields.cylinder_suite (world {index}, seed {seed}, "
-            f"robot {robot!r}: fill {p['fill']:.2f}, {p['smooth_iters']} smoothing iterations, passage "
-            f"{p['passage_factor']:.2f} x the robot's width, length_m {p['length_m']:.1f}), a BARN-style "
-            f"cellular-automaton field with a carved passage, checked by the clearance map.\n"
-            f"Do not edit: regenerate with  python -m playground.batch.cylinder_fields")
+    return (
+        f"{file_name}: made by playground.batch.cylinder_fields.cylinder_suite (world {index}, seed {seed}, "
+        f"robot {robot!r}: fill {p['fill']:.2f}, {p['smooth_iters']} smoothing iterations, passage "
+        f"{p['passage_factor']:.2f} x the robot's width, length_m {p['length_m']:.1f}), a BARN-style "
+        f"cellular-automaton field with a carved passage, checked by the clearance map.\n"
+        f"Do not edit: regenerate with  python -m playground.batch.cylinder_fields"
+    )
 
 
-def write_cylinder_suite(out_dir: str | Path = SUITE_DIR, count: int = 100, first_seed: int = 0,
-                         robot: str = "long") -> list[Path]:
+def write_cylinder_suite(
+    out_dir: str | Path = SUITE_DIR, count: int = 100, first_seed: int = 0, robot: str = "long"
+) -> list[Path]:
     """Write :func:`cylinder_suite` into ``out_dir`` (atomically, each file validated first)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -18,13 +18,20 @@ from .families import FAMILIES, generate
 
 
 def add_parser(sub: Any) -> None:
-    parser = sub.add_parser("generate", help="write seeded scenes of the suite's families (corridors, gaps, "
-                            "low boxes, overhangs, clutter, dead ends)")
+    parser = sub.add_parser(
+        "generate",
+        help="write seeded scenes of the suite's families (corridors, gaps, low boxes, overhangs, clutter, dead ends)",
+    )
     parser.add_argument("--seed", type=int, required=True, help="random seed: the same seed gives the same files")
     parser.add_argument("--count", type=int, required=True, help="how many scenes")
     parser.add_argument("--out", default="scenes/generated", help="output folder (default: scenes/generated)")
-    parser.add_argument("--family", action="append", default=None, choices=sorted(FAMILIES),
-                        help="only these families (repeatable; default: all, in turn)")
+    parser.add_argument(
+        "--family",
+        action="append",
+        default=None,
+        choices=sorted(FAMILIES),
+        help="only these families (repeatable; default: all, in turn)",
+    )
     parser.set_defaults(func=cmd_generate)
 
 

@@ -94,9 +94,13 @@ def _read(path: Path) -> str:
         raise SceneError(path, "", f"cannot read the file ({e})") from None
 
 
-def make_jobs(scenes: Iterable[str | Path], grid: list[tuple[str, list[str]]] | None = None,
-              sets: list[str] | None = None, seeds: int | list[int] | None = None,
-              routes: list[list[str]] | None = None) -> list[Job]:
+def make_jobs(
+    scenes: Iterable[str | Path],
+    grid: list[tuple[str, list[str]]] | None = None,
+    sets: list[str] | None = None,
+    seeds: int | list[int] | None = None,
+    routes: list[list[str]] | None = None,
+) -> list[Job]:
     """Every combination: scenes × grid values × routes × seeds. ``sets`` are fixed overrides for every
     episode; each of ``routes`` is a list of overrides of its own (``playground.mapscene.route_overrides``: one
     route edge's start and goal). Overrides are applied in field-path order, so the key does not depend on the
@@ -132,8 +136,12 @@ def make_jobs(scenes: Iterable[str | Path], grid: list[tuple[str, list[str]]] | 
             combinations.append(tuple(f"{f}={v}" for f, v in ordered))
     # seeds outermost, scenes innermost: every stretch of the run is a sample of the whole sweep, so the
     # progress bar's ETA is fair early on and an interrupted sweep has covered every scene and value
-    return [Job(_scene_key(path), str(path.resolve()), text, overrides, seed)
-            for seed in seed_list for overrides in combinations for path, text in files]
+    return [
+        Job(_scene_key(path), str(path.resolve()), text, overrides, seed)
+        for seed in seed_list
+        for overrides in combinations
+        for path, text in files
+    ]
 
 
 # ----------------------------------------------------------------------------------------------

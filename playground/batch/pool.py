@@ -38,6 +38,7 @@ def _worker_main(run: Callable[[Any], Any], conn: Any) -> None:
             reply: tuple[bool, Any] = (True, run(job))
         except Exception as e:  # noqa: BLE001 - handed to the parent, which raises it
             import traceback
+
             e.add_note(f"(in a sweep worker process)\n{traceback.format_exc()}")
             reply = (False, e)
         try:
@@ -70,8 +71,10 @@ def run_processes(run: Callable[[JobT], ResultT], jobs: list[JobT], workers: int
     def died(conn: Any) -> RuntimeError:
         proc = procs[conn]
         proc.join(timeout=1)
-        return RuntimeError(f"a sweep worker process died (exit code {proc.exitcode}) while it ran an episode; "
-                            "the rows finished so far are kept")
+        return RuntimeError(
+            f"a sweep worker process died (exit code {proc.exitcode}) while it ran an episode; "
+            "the rows finished so far are kept"
+        )
 
     def send_next(conn: Any) -> None:
         job = next(pending, None)
@@ -141,8 +144,9 @@ def run_dask(run: Callable[[JobT], ResultT], jobs: list[JobT], scheduler: Any) -
     try:
         from distributed import Client, as_completed
     except ImportError:
-        raise SystemExit("error: --scheduler needs dask's distributed package: "
-                         "pip install 'fpm-playground[batch]'") from None
+        raise SystemExit(
+            "error: --scheduler needs dask's distributed package: pip install 'fpm-playground[batch]'"
+        ) from None
     own = not isinstance(scheduler, Client)
     client = Client(scheduler, set_as_default=False) if own else scheduler
     futures = []

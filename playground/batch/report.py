@@ -86,13 +86,28 @@ def draw_top_view(ax, sim, ep, norm, cmap, every_s: float = 2.0, title: str | No
     robot's parts at intervals."""
     for name, footprint, z0, z1 in _obstacle_footprints(sim):
         colour = cmap(norm(z1))
-        _fill(ax, footprint, facecolor=colour, edgecolor="0.25", linewidth=0.6, hatch="///" if z0 > 0 else None,
-              alpha=0.9, zorder=1)
+        _fill(
+            ax,
+            footprint,
+            facecolor=colour,
+            edgecolor="0.25",
+            linewidth=0.6,
+            hatch="///" if z0 > 0 else None,
+            alpha=0.9,
+            zorder=1,
+        )
         if not name.startswith("wall") and not name.startswith("leg"):
             centre = footprint.centroid
             label = f"{z1:.2f} m" if z0 <= 0 else f"{z0:.2f}-{z1:.2f} m"
-            ax.annotate(label, (centre.x, centre.y), ha="center", va="center", fontsize=7, zorder=5,
-                        bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.75))
+            ax.annotate(
+                label,
+                (centre.x, centre.y),
+                ha="center",
+                va="center",
+                fontsize=7,
+                zorder=5,
+                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.75),
+            )
     traj = ep.trajectory
     dt = sim.scene.sim.dt
     step = max(1, int(round(every_s / dt)))
@@ -104,8 +119,14 @@ def draw_top_view(ax, sim, ep, norm, cmap, every_s: float = 2.0, title: str | No
         pose = tuple(traj[i, 1:4])
         last = i == len(traj) - 1
         for name, poly in zip(names, sim.robot.posed_parts(pose)):
-            _outline(ax, poly, color=PART_COLOURS.get(name, "k"), linewidth=1.2 if last else 0.8,
-                     alpha=1.0 if last else 0.6, zorder=3)
+            _outline(
+                ax,
+                poly,
+                color=PART_COLOURS.get(name, "k"),
+                linewidth=1.2 if last else 0.8,
+                alpha=1.0 if last else 0.6,
+                zorder=3,
+            )
         # the robot's front
         x, y, yaw = pose
         ax.plot([x, x + 0.25 * math.cos(yaw)], [y, y + 0.25 * math.sin(yaw)], color="k", linewidth=0.8, zorder=4)
@@ -136,28 +157,43 @@ def fig6(out_dir: Path, scenes: dict[str, Path] | None = None, every_s: float = 
     zmax = max(s.z_max_m for sim, _ in runs.values() for s in sim.world.solids)
     norm = matplotlib.colors.Normalize(0.0, zmax)
     cmap = matplotlib.colormaps["viridis"]
-    fig, axes = plt.subplots(len(runs), 1, figsize=(11, 2.1 * len(runs) + 0.9), sharex=True, squeeze=False,
-                             layout="constrained")
+    fig, axes = plt.subplots(
+        len(runs), 1, figsize=(11, 2.1 * len(runs) + 0.9), sharex=True, squeeze=False, layout="constrained"
+    )
     for ax, (k, (sim, ep)) in zip(axes[:, 0], runs.items()):
         sc = sim.scene
-        draw_top_view(ax, sim, ep, norm, cmap, every_s,
-                      f"({k.lower()}) {sc.name}: model {sc.controller.model} — {_outcome_text(ep.metrics())}")
+        draw_top_view(
+            ax,
+            sim,
+            ep,
+            norm,
+            cmap,
+            every_s,
+            f"({k.lower()}) {sc.name}: model {sc.controller.model} — {_outcome_text(ep.metrics())}",
+        )
         ax.set_ylabel("y (m)")
         ax.set_ylim(-1.5, 1.5)
     axes[-1, 0].set_xlabel("x (m)")
     sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
-    cb = fig.colorbar(sm, ax=axes[:, 0].tolist(), orientation="horizontal", fraction=0.04, pad=0.01, aspect=60,
-                      shrink=0.6)
+    cb = fig.colorbar(
+        sm, ax=axes[:, 0].tolist(), orientation="horizontal", fraction=0.04, pad=0.01, aspect=60, shrink=0.6
+    )
     cb.set_label("obstacle height (m): the colour of a solid is its top; hatched: an overhang (z_min > 0)")
-    fig.suptitle(f"Fig. 6 — trajectories (red) and the robot's parts every {every_s:g} s: body dark blue, arms "
-                 "light blue, baggage orange, front as a black tick", fontsize=10, x=0.01, ha="left")
+    fig.suptitle(
+        f"Fig. 6 — trajectories (red) and the robot's parts every {every_s:g} s: body dark blue, arms "
+        "light blue, baggage orange, front as a black tick",
+        fontsize=10,
+        x=0.01,
+        ha="left",
+    )
     path = _save(fig, out_dir / "fig6_trajectories.png")
     plt.close(fig)
     return path
 
 
-def top_views(paths: list[Path], out_dir: Path, every_s: float = 2.0, name: str | None = None,
-              overrides: list[str] | None = None) -> Path:
+def top_views(
+    paths: list[Path], out_dir: Path, every_s: float = 2.0, name: str | None = None, overrides: list[str] | None = None
+) -> Path:
     """Top views of any scenes (one panel each), drawn like Fig. 6."""
     matplotlib, plt = _mpl()
     runs = [run_episode(load_scene(p, overrides=overrides)) for p in paths]
@@ -173,14 +209,21 @@ def top_views(paths: list[Path], out_dir: Path, every_s: float = 2.0, name: str 
     fig, axes = plt.subplots(len(runs), 1, figsize=figsize, squeeze=False, layout="constrained")
     for ax, (sim, ep) in zip(axes[:, 0], runs):
         sc = sim.scene
-        draw_top_view(ax, sim, ep, norm, cmap, every_s,
-                      f"{sc.name}: model {sc.controller.model}, expect {sc.expect or '-'} — "
-                      f"{_outcome_text(ep.metrics())}")
+        draw_top_view(
+            ax,
+            sim,
+            ep,
+            norm,
+            cmap,
+            every_s,
+            f"{sc.name}: model {sc.controller.model}, expect {sc.expect or '-'} — {_outcome_text(ep.metrics())}",
+        )
         ax.set_ylabel("y (m)")
     axes[-1, 0].set_xlabel("x (m)")
     sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
-    cb = fig.colorbar(sm, ax=axes[:, 0].tolist(), orientation="horizontal", fraction=0.05, pad=0.01, aspect=60,
-                      shrink=0.6)
+    cb = fig.colorbar(
+        sm, ax=axes[:, 0].tolist(), orientation="horizontal", fraction=0.05, pad=0.01, aspect=60, shrink=0.6
+    )
     cb.set_label("obstacle height (m); hatched: an overhang (z_min > 0)")
     path = _save(fig, out_dir / (name or f"topview_{Path(paths[0]).stem}.png"))
     plt.close(fig)
@@ -192,8 +235,11 @@ def fig7(out_dir: Path, scenes: dict[str, Path] | None = None) -> Path:
     matplotlib, plt = _mpl()
     scenes = scenes or {k: PAPER[k] for k in "BCD"}
     colours = {"B": "#c0392b", "C": "#1f77b4", "D": "#2ca02c"}
-    styles = {"B": dict(linewidth=3.2, alpha=0.75, zorder=2), "C": dict(linewidth=1.5, linestyle="--", zorder=3),
-              "D": dict(linewidth=1.5, zorder=3)}
+    styles = {
+        "B": dict(linewidth=3.2, alpha=0.75, zorder=2),
+        "C": dict(linewidth=1.5, linestyle="--", zorder=3),
+        "D": dict(linewidth=1.5, zorder=3),
+    }
     fig, (by_time, by_x) = plt.subplots(2, 1, figsize=(9, 6.2))
     obstacles = None
     for k, p in scenes.items():
@@ -205,13 +251,22 @@ def fig7(out_dir: Path, scenes: dict[str, Path] | None = None) -> Path:
         by_time.plot(traj[:, 0], yaw, color=colours.get(k), label=label, **style)
         by_x.plot(traj[:, 1], yaw, color=colours.get(k), label=label, **style)
         if obstacles is None:
-            obstacles = [(s.name, s.slab_footprint(s.z_min_m, s.z_max_m), s.z_max_m) for s in sim.world.solids
-                         if not s.name.startswith("wall")]
+            obstacles = [
+                (s.name, s.slab_footprint(s.z_min_m, s.z_max_m), s.z_max_m)
+                for s in sim.world.solids
+                if not s.name.startswith("wall")
+            ]
     for name, footprint, z1 in obstacles or []:
         x0, _, x1, _ = footprint.bounds
         by_x.axvspan(x0, x1, color="0.85", zorder=0)
-        by_x.annotate(f"{name}\n{z1:.2f} m tall", ((x0 + x1) / 2, 0.98), xycoords=("data", "axes fraction"),
-                    ha="center", va="top", fontsize=8)
+        by_x.annotate(
+            f"{name}\n{z1:.2f} m tall",
+            ((x0 + x1) / 2, 0.98),
+            xycoords=("data", "axes fraction"),
+            ha="center",
+            va="top",
+            fontsize=8,
+        )
     by_time.set_xlabel("time (s)")
     by_x.set_xlabel("x (m)")
     for ax in (by_time, by_x):
@@ -220,16 +275,18 @@ def fig7(out_dir: Path, scenes: dict[str, Path] | None = None) -> Path:
         ax.grid(True, linewidth=0.3, alpha=0.5)
     by_time.legend(fontsize=8, loc="lower right")
     by_time.set_title("Fig. 7 — time history of the yaw angle in situations B-D", fontsize=10, loc="left")
-    by_x.set_title("the same against x: B turns at both obstacles, C at obstacle 1 only, D never", fontsize=10,
-                 loc="left")
+    by_x.set_title(
+        "the same against x: B turns at both obstacles, C at obstacle 1 only, D never", fontsize=10, loc="left"
+    )
     fig.tight_layout()
     path = _save(fig, out_dir / "fig7_yaw.png")
     plt.close(fig)
     return path
 
 
-def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "success_rate",
-            name: str | None = None) -> Path:
+def heatmap(
+    csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "success_rate", name: str | None = None
+) -> Path:
     """A sweep's ``value`` (success_rate, mean_rotation_deg, mean_time_s, collision_rate) over two swept
     fields, averaged over everything else in the CSV (scenes, seeds, other fields)."""
     matplotlib, plt = _mpl()
@@ -252,8 +309,9 @@ def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "s
         if value == "mean_time_s":
             times = [r["time_s"] for r in rs if r["reached"]]
             return float(np.mean(times)) if times else math.nan
-        raise SystemExit(f"error: unknown --value {value!r} (success_rate, collision_rate, mean_rotation_deg, "
-                         "mean_time_s)")
+        raise SystemExit(
+            f"error: unknown --value {value!r} (success_rate, collision_rate, mean_rotation_deg, mean_time_s)"
+        )
 
     grid = np.full((len(ys), len(xs)), np.nan)
     counts = np.zeros((len(ys), len(xs)), dtype=int)
@@ -264,8 +322,14 @@ def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "s
     row_h = 0.8 if len(ys) <= 10 else 0.36
     label_w = max(len(v) for v in ys) * 0.07
     fig, ax = plt.subplots(figsize=(1.3 * len(xs) + 2.5 + label_w, row_h * len(ys) + 1.8))
-    im = ax.imshow(grid, cmap="RdYlGn" if value == "success_rate" else "viridis", origin="lower", aspect="auto",
-                   vmin=0 if rate else None, vmax=1 if rate else None)
+    im = ax.imshow(
+        grid,
+        cmap="RdYlGn" if value == "success_rate" else "viridis",
+        origin="lower",
+        aspect="auto",
+        vmin=0 if rate else None,
+        vmax=1 if rate else None,
+    )
     for i in range(len(ys)):
         for j in range(len(xs)):
             if not math.isnan(grid[i, j]):
@@ -273,16 +337,18 @@ def heatmap(csv_path: str | Path, x: str, y: str, out_dir: Path, value: str = "s
                 r, g, b, _ = im.cmap(im.norm(grid[i, j]))
                 dark = 0.299 * r + 0.587 * g + 0.114 * b < 0.5
                 cell = f"{txt}\nn={counts[i, j]}" if row_h > 0.5 else f"{txt} (n={counts[i, j]})"
-                ax.text(j, i, cell, ha="center", va="center", fontsize=8,
-                        color="white" if dark else "black")
+                ax.text(j, i, cell, ha="center", va="center", fontsize=8, color="white" if dark else "black")
     ax.set_xticks(range(len(xs)), xs)
     ax.set_yticks(range(len(ys)), ys)
     ax.set_xlabel(x)
     ax.set_ylabel(y)
     cb = fig.colorbar(im, ax=ax)
     cb.set_label(value.replace("_", " "))
-    ax.set_title(f"{value.replace('_', ' ')} over {x} and {y} ({len(rows)} episodes, {Path(csv_path).name})",
-                 fontsize=9, loc="left")
+    ax.set_title(
+        f"{value.replace('_', ' ')} over {x} and {y} ({len(rows)} episodes, {Path(csv_path).name})",
+        fontsize=9,
+        loc="left",
+    )
     fig.tight_layout()
     fname = name or f"heatmap_{value}_{x.split('.')[-1]}_{y.split('.')[-1]}.png"
     path = _save(fig, out_dir / fname)
@@ -347,8 +413,11 @@ def rate_curves(csv_path: str | Path, x: str, by: str, out_dir: Path, name: str 
             n.append(len(rs))
             ok.append(100 * sum(_truthy(r["reached"]) for r in rs) / len(rs) if rs else math.nan)
             hit.append(100 * sum(_truthy(r["collided"]) for r in rs) / len(rs) if rs else math.nan)
-            mover.append(100 * sum(_truthy(r["collided"]) and _truthy(r.get("collided_by_mover")) for r in rs)
-                         / len(rs) if rs else math.nan)
+            mover.append(
+                100 * sum(_truthy(r["collided"]) and _truthy(r.get("collided_by_mover")) for r in rs) / len(rs)
+                if rs
+                else math.nan
+            )
         dx = (k - (len(groups) - 1) / 2) * 0.012 * (max(pos) - min(pos) if len(pos) > 1 else 1)  # no overdraw
         px = [p + dx for p in pos]
         ax_ok.plot(px, ok, "o-", color=c, label=f"{by}={g}", linewidth=1.6)
@@ -366,8 +435,13 @@ def rate_curves(csv_path: str | Path, x: str, by: str, out_dir: Path, name: str 
     ax_ok.legend(fontsize=8, loc="best")
     ax_hit.legend(fontsize=7, loc="best")
     scenes = len({r["scene_file"] for r in rows})
-    fig.suptitle(f"success and collisions per {by} against {x}: {len(rows)} episodes, {scenes} scene(s), {per} "
-                 f"per point ({Path(csv_path).name})", fontsize=9, x=0.01, ha="left")
+    fig.suptitle(
+        f"success and collisions per {by} against {x}: {len(rows)} episodes, {scenes} scene(s), {per} "
+        f"per point ({Path(csv_path).name})",
+        fontsize=9,
+        x=0.01,
+        ha="left",
+    )
     fig.tight_layout()
     fname = name or f"rates_{x.split('.')[-1]}_by_{by.split('.')[-1]}.png"
     path = _save(fig, out_dir / fname)
@@ -380,23 +454,41 @@ def rate_curves(csv_path: str | Path, x: str, by: str, out_dir: Path, name: str 
 
 
 def add_parser(sub: Any) -> None:
-    rp = sub.add_parser("report", help="write the paper's Fig. 6 and Fig. 7 (and a sweep heatmap) as PNG",
-                        description="Example: playground report --sweep results.csv --x controller.d_s "
-                        "--y controller.d_r")
+    rp = sub.add_parser(
+        "report",
+        help="write the paper's Fig. 6 and Fig. 7 (and a sweep heatmap) as PNG",
+        description="Example: playground report --sweep results.csv --x controller.d_s --y controller.d_r",
+    )
     rp.add_argument("--out", default="docs/figures", help="output folder (default: docs/figures)")
     rp.add_argument("--sweep", help="a sweep CSV: also draw a heatmap over --x and --y")
     rp.add_argument("--x", help="swept field on the heatmap's x axis (e.g. controller.d_s)")
     rp.add_argument("--y", help="swept field on the heatmap's y axis (e.g. controller.model)")
-    rp.add_argument("--by", help="with --sweep and --x: success and collisions against --x, one line per value of "
-                    "this field (e.g. --x movers.0.speed --by controller.model), and their table printed")
+    rp.add_argument(
+        "--by",
+        help="with --sweep and --x: success and collisions against --x, one line per value of "
+        "this field (e.g. --x movers.0.speed --by controller.model), and their table printed",
+    )
     rp.add_argument("--name", help="file name of the sweep's figure (default: from the fields)")
-    rp.add_argument("--value", default="success_rate",
-                    help="heatmap value: success_rate (default), collision_rate, mean_rotation_deg, mean_time_s")
+    rp.add_argument(
+        "--value",
+        default="success_rate",
+        help="heatmap value: success_rate (default), collision_rate, mean_rotation_deg, mean_time_s",
+    )
     rp.add_argument("--no-paper", action="store_true", help="skip Fig. 6 and Fig. 7")
-    rp.add_argument("--scene", action="append", default=[], metavar="SCENE",
-                    help="also draw top views of these scenes (repeatable; one figure, one panel each)")
-    rp.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                    help="override for the --scene top views, e.g. controller.model=footprint")
+    rp.add_argument(
+        "--scene",
+        action="append",
+        default=[],
+        metavar="SCENE",
+        help="also draw top views of these scenes (repeatable; one figure, one panel each)",
+    )
+    rp.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override for the --scene top views, e.g. controller.model=footprint",
+    )
     rp.add_argument("--every", type=float, default=2.0, help="seconds between robot outlines in Fig. 6")
     rp.set_defaults(func=cmd_report)
 
@@ -412,8 +504,7 @@ def cmd_report(args: argparse.Namespace) -> int:
         if not (args.x and (args.y or args.by)):
             raise SystemExit("error: --sweep needs --x FIELD and --y FIELD (a heatmap) or --by FIELD (lines)")
         if args.y:
-            written.append(heatmap(args.sweep, args.x, args.y, out, args.value,
-                                   None if args.by else args.name))
+            written.append(heatmap(args.sweep, args.x, args.y, out, args.value, None if args.by else args.name))
         if args.by:
             written.append(rate_curves(args.sweep, args.x, args.by, out, args.name))
             print(rates_table(args.sweep, args.x, args.by))

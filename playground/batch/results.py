@@ -44,9 +44,14 @@ def episode_row(job: Job, scene: Scene, metrics: dict[str, Any]) -> dict[str, An
     """The CSV row (a dict over :data:`COLUMNS`) of a job's episode on ``scene``."""
     outcome = outcome_of(metrics)
     row: dict[str, Any] = {
-        "scene_file": job.scene_file, "overrides": job.overrides_text, "seed": scene.sim.seed,
-        "scene": scene.name, "model": scene.controller.model, "expect": scene.expect or "",
-        "outcome": outcome, "expect_met": "" if scene.expect is None else (outcome == scene.expect),
+        "scene_file": job.scene_file,
+        "overrides": job.overrides_text,
+        "seed": scene.sim.seed,
+        "scene": scene.name,
+        "model": scene.controller.model,
+        "expect": scene.expect or "",
+        "outcome": outcome,
+        "expect_met": "" if scene.expect is None else (outcome == scene.expect),
     }
     for column in METRIC_COLUMNS:
         row[column] = metrics.get(column, "")
@@ -112,8 +117,12 @@ class ResultsFile:
                 reader = csv.reader(f)
                 header = next(reader, None)
                 if header is not None and tuple(header) != COLUMNS:
-                    raise SceneError(self.path, "", "expected a sweep CSV with the columns "
-                                     f"{', '.join(COLUMNS)}; this file has other columns (use another --out)")
+                    raise SceneError(
+                        self.path,
+                        "",
+                        "expected a sweep CSV with the columns "
+                        f"{', '.join(COLUMNS)}; this file has other columns (use another --out)",
+                    )
                 for cells in reader:
                     if len(cells) == len(COLUMNS):
                         self.done.add((cells[0], cells[1], cells[2]))

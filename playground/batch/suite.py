@@ -49,15 +49,22 @@ def suite_drafts() -> list[tuple[str, SceneDraft]]:
         ("gap_160_right.yaml", gap(2.6, 1.60, "right", at=3.0, name="gap 1.60 m right (turn)")),
         ("gap_200_left.yaml", gap(2.6, 2.00, "left", name="gap 2.00 m left (no turn)")),
         ("gap_100_right.yaml", gap(2.3, 1.00, "right", name="gap 1.00 m (too narrow)")),
-        ("gap_144_wide_block.yaml", known_limit(
-            gap(2.75, 1.44, "left", name="gap 1.44 m beside a wide block (known limit)"), "not_reached",
-            "a block 1.31 m across reaches to 0.07 m from the line to the goal; the 1.44 m gap beside it fits the "
-            "robot turned sideways (as gap_145_left does), but the robot turns and then dithers in front of the "
-            "block's corner (a local minimum of the reactive method) until max_time")),
+        (
+            "gap_144_wide_block.yaml",
+            known_limit(
+                gap(2.75, 1.44, "left", name="gap 1.44 m beside a wide block (known limit)"),
+                "not_reached",
+                "a block 1.31 m across reaches to 0.07 m from the line to the goal; the 1.44 m gap beside it fits the "
+                "robot turned sideways (as gap_145_left does), but the robot turns and then dithers in front of the "
+                "block's corner (a local minimum of the reactive method) until max_time",
+            ),
+        ),
         ("gap_145_short.yaml", gap(2.3, 1.45, "right", robot="short", name="gap 1.45 m, short baggage (no turn)")),
         ("gap_145_low_block.yaml", gap(2.3, 1.45, "left", height=0.35, name="gap 1.45 m beside a low block (no turn)")),
-        ("gap_115_low_block.yaml", gap(2.3, 1.15, "left", height=0.35,
-                                       name="gap 1.15 m beside a low block (known limit)")),
+        (
+            "gap_115_low_block.yaml",
+            gap(2.3, 1.15, "left", height=0.35, name="gap 1.15 m beside a low block (known limit)"),
+        ),
         # corridors of several widths
         ("narrow_150.yaml", narrow(2.6, 1.50, 2.0, name="narrow 1.50 m (sideways)")),
         ("narrow_200.yaml", narrow(2.6, 2.00, 2.0, name="narrow 2.00 m (no turn)")),
@@ -75,22 +82,55 @@ def suite_drafts() -> list[tuple[str, SceneDraft]]:
         ("shelf_085_left.yaml", shelf(2.3, 0.85, "left", name="shelf 0.85 m out of the left wall (turn)")),
         ("shelf_030_right.yaml", shelf(2.3, 0.30, "right", name="shelf 0.30 m out of the right wall (no turn)")),
         ("table_under_low_robot.yaml", table(2.6, 0.82, "low", legs_w=2.0, name="table: low robot drives under")),
-        ("table_top_invisible.yaml", table(2.6, 0.72, "long", legs_w=2.0,
-                                           name="table top at 0.72 m: invisible, collides")),
-        ("mesh_table_across.yaml", mesh_table(
-            2.6, 0.0, 90.0, expect="collided", name="mesh table across the path: its top is invisible, collides",
-            how="its top is above both LRFs: the robot turns to pass between the legs (1.3 m apart) and its baggage "
-                "hits the top (a real limit of two LRFs)")),
-        ("mesh_table_side.yaml", mesh_table(
-            2.6, 0.8, 0.0, name="mesh table beside the path (overhang eats d_s)",
-            how="the robot passes beside it; the top overhangs the legs by 0.10 m, so the real clearance to the "
-                "top stays near 0.1 m, below d_s (the LRFs see only the legs)")),
-        ("mesh_shelf_right_200.yaml", mesh_shelf(2.0, "right", name="mesh shelf, 2.00 m corridor (turn)",
-                                                 how="1.6 m at the arms: the robot turns to pass")),
-        ("mesh_shelf_left_220.yaml", mesh_shelf(2.2, "left", name="mesh shelf, 2.20 m corridor (no turn)",
-                                                how="1.8 m at the arms: it passes facing the goal")),
-        ("shelf_invisible.yaml", shelf(2.3, 0.85, "left", z_min=0.30, board=0.2,
-                                       name="shelf board between the sensor heights: collides")),
+        (
+            "table_top_invisible.yaml",
+            table(2.6, 0.72, "long", legs_w=2.0, name="table top at 0.72 m: invisible, collides"),
+        ),
+        (
+            "mesh_table_across.yaml",
+            mesh_table(
+                2.6,
+                0.0,
+                90.0,
+                expect="collided",
+                name="mesh table across the path: its top is invisible, collides",
+                how="its top is above both LRFs: the robot turns to pass between the legs (1.3 m apart) and its "
+                "baggage hits the top (a real limit of two LRFs)",
+            ),
+        ),
+        (
+            "mesh_table_side.yaml",
+            mesh_table(
+                2.6,
+                0.8,
+                0.0,
+                name="mesh table beside the path (overhang eats d_s)",
+                how="the robot passes beside it; the top overhangs the legs by 0.10 m, so the real clearance to the "
+                "top stays near 0.1 m, below d_s (the LRFs see only the legs)",
+            ),
+        ),
+        (
+            "mesh_shelf_right_200.yaml",
+            mesh_shelf(
+                2.0,
+                "right",
+                name="mesh shelf, 2.00 m corridor (turn)",
+                how="1.6 m at the arms: the robot turns to pass",
+            ),
+        ),
+        (
+            "mesh_shelf_left_220.yaml",
+            mesh_shelf(
+                2.2,
+                "left",
+                name="mesh shelf, 2.20 m corridor (no turn)",
+                how="1.8 m at the arms: it passes facing the goal",
+            ),
+        ),
+        (
+            "shelf_invisible.yaml",
+            shelf(2.3, 0.85, "left", z_min=0.30, board=0.2, name="shelf board between the sensor heights: collides"),
+        ),
         ("bar_invisible.yaml", invisible_bar(2.3, 0.32, 0.16, name="bar between the sensor heights: collides")),
         # dead ends
         ("dead_end_3m.yaml", dead_end(2.3, 3.0, name="dead end 3 m ahead")),

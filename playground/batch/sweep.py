@@ -49,8 +49,14 @@ def _progress_bar(total: int) -> Any:
     return tqdm(total=total, unit="ep", desc="sweep", dynamic_ncols=True, smoothing=0.05, file=sys.stderr)
 
 
-def sweep(jobs: list[Job], out: str | Path, workers: int | None = None, scheduler: Any = None,
-          progress: bool = True, on_row: Callable[[dict], None] | None = None) -> SweepResult:
+def sweep(
+    jobs: list[Job],
+    out: str | Path,
+    workers: int | None = None,
+    scheduler: Any = None,
+    progress: bool = True,
+    on_row: Callable[[dict], None] | None = None,
+) -> SweepResult:
     """Run the jobs not yet in ``out``; rows are appended as they finish. ``workers=1`` runs in this process;
     ``scheduler`` (an address or a ``distributed.Client``) runs on Dask. Ctrl-C stops the run and keeps the
     finished rows (``interrupted`` is then True); the caller decides the exit code."""
@@ -104,29 +110,57 @@ def sweep(jobs: list[Job], out: str | Path, workers: int | None = None, schedule
 
 
 def add_parser(sub: Any) -> None:
-    parser = sub.add_parser("sweep", help="run every combination of parameter values over scenes and seeds, "
-                            "append the metrics to a CSV (resumable), print a summary",
-                            description="Example: playground sweep scenes/suite --grid controller.model=circle,"
-                            "footprint,by_height --seeds 3 --out results.csv")
+    parser = sub.add_parser(
+        "sweep",
+        help="run every combination of parameter values over scenes and seeds, "
+        "append the metrics to a CSV (resumable), print a summary",
+        description="Example: playground sweep scenes/suite --grid controller.model=circle,"
+        "footprint,by_height --seeds 3 --out results.csv",
+    )
     parser.add_argument("scenes", nargs="+", help="scene files or folders of them")
-    parser.add_argument("--grid", action="append", default=[], metavar="FIELD=V1,V2,...",
-                        help="a swept field and its values (repeatable: every combination runs)")
-    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                        help="a fixed override for every episode, e.g. sensors.0.noise_std=0.01 (repeatable)")
-    parser.add_argument("--seeds", type=int, default=None,
-                        help="run seeds 0..N-1 (overrides sim.seed; without sensor noise every seed re-runs the "
-                        "same episode); default: the scene's own seed")
-    parser.add_argument("--workers", type=int, default=None,
-                        help="local worker processes (default: one per CPU)")
-    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:8786",
-                        help="run on this Dask distributed scheduler instead of local processes")
-    parser.add_argument("--routes", metavar="GRAPH.geojson", default=None,
-                        help="one episode per edge of a Nav2 route graph (start on its first node facing the "
-                             "second, goal on the second), e.g. with a scene from playground import-map")
+    parser.add_argument(
+        "--grid",
+        action="append",
+        default=[],
+        metavar="FIELD=V1,V2,...",
+        help="a swept field and its values (repeatable: every combination runs)",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="a fixed override for every episode, e.g. sensors.0.noise_std=0.01 (repeatable)",
+    )
+    parser.add_argument(
+        "--seeds",
+        type=int,
+        default=None,
+        help="run seeds 0..N-1 (overrides sim.seed; without sensor noise every seed re-runs the "
+        "same episode); default: the scene's own seed",
+    )
+    parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per CPU)")
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="tcp://HOST:8786",
+        help="run on this Dask distributed scheduler instead of local processes",
+    )
+    parser.add_argument(
+        "--routes",
+        metavar="GRAPH.geojson",
+        default=None,
+        help="one episode per edge of a Nav2 route graph (start on its first node facing the "
+        "second, goal on the second), e.g. with a scene from playground import-map",
+    )
     parser.add_argument("--out", required=True, help="results CSV (appended to; re-running resumes)")
-    parser.add_argument("--by", action="append", default=None, metavar="FIELD",
-                        help="group the summary by these (a swept field, scene, scene_file, model, seed; "
-                        "default: the swept fields)")
+    parser.add_argument(
+        "--by",
+        action="append",
+        default=None,
+        metavar="FIELD",
+        help="group the summary by these (a swept field, scene, scene_file, model, seed; default: the swept fields)",
+    )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(func=cmd_sweep)
 
@@ -145,8 +179,11 @@ def _feasible_route_jobs(jobs: list[Job]) -> list[Job]:
             left_out[job.overrides_text] = e.field_path
     if left_out:
         starts = sum(1 for f in left_out.values() if f == "robot.start")
-        print(f"{len(left_out)} route edge(s) left out: the robot does not fit at the start ({starts}) or goal "
-              f"({len(left_out) - starts}) node", file=sys.stderr)
+        print(
+            f"{len(left_out)} route edge(s) left out: the robot does not fit at the start ({starts}) or goal "
+            f"({len(left_out) - starts}) node",
+            file=sys.stderr,
+        )
     return keep
 
 
@@ -170,8 +207,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if rows:
         print_summary(summarise(rows, by), by)
     done = len({row_key(r) for r in rows})
-    msg = (f"{result.ran} episodes run in {result.wall_s:.1f} s, {result.skipped} already in {args.out}; "
-           f"{done}/{result.total} done")
+    msg = (
+        f"{result.ran} episodes run in {result.wall_s:.1f} s, {result.skipped} already in {args.out}; "
+        f"{done}/{result.total} done"
+    )
     if result.interrupted:
         print(f"interrupted: {msg}. Run the same command again to resume.", file=sys.stderr)
         return 130

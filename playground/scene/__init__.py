@@ -40,10 +40,33 @@ from .overrides import apply_overrides
 from .parse import scene_from_mapping
 
 __all__ = [
-    "Arms", "Baggage", "Body", "Circle", "ControllerParams", "DEFAULT_SENSORS", "EXPECTED_OUTCOMES", "Limits",
-    "MODEL_MODES", "ObstacleSpec", "Pose2", "RobotSpec", "Scene", "SceneError", "SensorSpec", "SimParams",
-    "apply_overrides", "asset_candidates", "check_scene", "find_scene", "load_scene", "loads_scene", "parse_yaml",
-    "read_scene_mapping", "resolve_asset", "scene_from_mapping", "yaml_rt",
+    "Arms",
+    "Baggage",
+    "Body",
+    "Circle",
+    "ControllerParams",
+    "DEFAULT_SENSORS",
+    "EXPECTED_OUTCOMES",
+    "Limits",
+    "MODEL_MODES",
+    "ObstacleSpec",
+    "Pose2",
+    "RobotSpec",
+    "Scene",
+    "SceneError",
+    "SensorSpec",
+    "SimParams",
+    "apply_overrides",
+    "asset_candidates",
+    "check_scene",
+    "find_scene",
+    "load_scene",
+    "loads_scene",
+    "parse_yaml",
+    "read_scene_mapping",
+    "resolve_asset",
+    "scene_from_mapping",
+    "yaml_rt",
 ]
 
 

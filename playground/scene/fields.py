@@ -42,7 +42,6 @@ def join(path: str, key: str | int) -> str:
     return f"{path}.{key}" if path else str(key)
 
 
-
 Check = Callable[[Any], str | None]
 
 

@@ -22,15 +22,22 @@ def apply_overrides(raw: Any, overrides: list[str], file: str | Path | None = No
         key, text = item.split("=", 1)
         parts = key.strip().split(".")
         if not key.strip() or any(not p.strip() for p in parts):
-            raise SceneError(file, f"--set {item}", "expected a field path such as controller.d_s or "
-                             "obstacles.obstacle_1.x before '='")
+            raise SceneError(
+                file,
+                f"--set {item}",
+                "expected a field path such as controller.d_s or obstacles.obstacle_1.x before '='",
+            )
         parts = [p.strip() for p in parts]
         try:
             value = yaml_rt().load(io.StringIO(text.strip() or "null"))
         except YAMLError as e:
             problem = getattr(e, "problem", None) or str(e).splitlines()[0]
-            raise SceneError(file, key.strip(), f"expected a YAML value (a number, true/false, a text, a flow list "
-                             f"or mapping), got {text.strip()!r} ({problem})") from None
+            raise SceneError(
+                file,
+                key.strip(),
+                f"expected a YAML value (a number, true/false, a text, a flow list "
+                f"or mapping), got {text.strip()!r} ({problem})",
+            ) from None
         node = raw
         if node is None:
             raise SceneError(file, key.strip(), "cannot set a field: the file is empty")
@@ -58,8 +65,7 @@ def apply_overrides(raw: Any, overrides: list[str], file: str | Path | None = No
                     node = node[part]
             else:
                 parent = ".".join(parts[:i]) or "(top level)"
-                raise SceneError(file, where, f"expected {parent} to be a mapping or a list, but it is "
-                                 f"{show(node)}")
+                raise SceneError(file, where, f"expected {parent} to be a mapping or a list, but it is {show(node)}")
 
 
 def _list_index(lst: list, part: str) -> int | None:

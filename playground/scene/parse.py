@@ -11,13 +11,13 @@ from ..specs import (
     DEFAULT_SENSORS,
     EXPECTED_OUTCOMES,
     OBSTACLE_KINDS,
-    MoverSpec,
     Arms,
     Baggage,
     Body,
     Circle,
     ControllerParams,
     Limits,
+    MoverSpec,
     ObstacleSpec,
     Pose2,
     RobotSpec,
@@ -46,8 +46,9 @@ def _robot(raw: Any, ctx: Ctx, root: Any) -> RobotSpec:
     if raw.get("waypoints") is not None:
         wl = raw["waypoints"]
         if not isinstance(wl, list):
-            ctx.fail("robot.waypoints", f"expected a list of goals {{x: ..., y: ...}}, got {show(wl)}", raw,
-                     "waypoints")
+            ctx.fail(
+                "robot.waypoints", f"expected a list of goals {{x: ..., y: ...}}, got {show(wl)}", raw, "waypoints"
+            )
         for j, item in enumerate(wl):
             w = section(item, f"robot.waypoints[{j}]", S.GOAL, ctx, wl, j)
             waypoints.append((w["x"], w["y"]))
@@ -56,31 +57,54 @@ def _robot(raw: Any, ctx: Ctx, root: Any) -> RobotSpec:
     arms = None
     if raw.get("arms") is not None:
         a = section(raw["arms"], "robot.arms", S.ARMS, ctx, raw, "arms")
-        arms = Arms(math.radians(a["angle_deg"]), a["length"], a["shoulder_x"], a["shoulder_y"], a["height"],
-                    a["thickness"])
+        arms = Arms(
+            math.radians(a["angle_deg"]), a["length"], a["shoulder_x"], a["shoulder_y"], a["height"], a["thickness"]
+        )
         if arms.height_m + arms.thickness_m / 2 > body.height_m:
-            ctx.fail("robot.arms.height", f"expected arms within the body's height ({body.height_m:g} m), but "
-                     f"arms at {arms.height_m:g} m stick out above it", raw["arms"], "height")
+            ctx.fail(
+                "robot.arms.height",
+                f"expected arms within the body's height ({body.height_m:g} m), but "
+                f"arms at {arms.height_m:g} m stick out above it",
+                raw["arms"],
+                "height",
+            )
         if arms.height_m - arms.thickness_m / 2 < 0:
-            ctx.fail("robot.arms.height", f"expected height >= thickness/2 ({arms.thickness_m / 2:g}), got "
-                     f"{arms.height_m:g} (the arms would reach below the floor)", raw["arms"], "height")
+            ctx.fail(
+                "robot.arms.height",
+                f"expected height >= thickness/2 ({arms.thickness_m / 2:g}), got "
+                f"{arms.height_m:g} (the arms would reach below the floor)",
+                raw["arms"],
+                "height",
+            )
         hand_y = arms.shoulder_y_m + arms.length_m * math.sin(arms.angle_rad)
         if hand_y < 0:
             lo = -math.degrees(math.asin(min(1.0, arms.shoulder_y_m / arms.length_m)))
-            ctx.fail("robot.arms.angle_deg", f"expected angle_deg >= {lo:.1f} (the hands would cross: each hand "
-                     f"{-hand_y:.3f} m beyond the middle), got {a['angle_deg']:g}", raw["arms"], "angle_deg")
+            ctx.fail(
+                "robot.arms.angle_deg",
+                f"expected angle_deg >= {lo:.1f} (the hands would cross: each hand "
+                f"{-hand_y:.3f} m beyond the middle), got {a['angle_deg']:g}",
+                raw["arms"],
+                "angle_deg",
+            )
     baggage = None
     if raw.get("baggage") is not None:
         if arms is None:
             ctx.fail("robot.baggage", "needs robot.arms (the baggage is held between the hands)", raw, "baggage")
         c = section(raw["baggage"], "robot.baggage", S.BAGGAGE, ctx, raw, "baggage")
         if c["z_max"] <= c["z_min"]:
-            ctx.fail("robot.baggage.z_max", f"expected z_max > z_min ({c['z_min']:g}), got {c['z_max']:g}",
-                     raw["baggage"], "z_max")
+            ctx.fail(
+                "robot.baggage.z_max",
+                f"expected z_max > z_min ({c['z_min']:g}), got {c['z_max']:g}",
+                raw["baggage"],
+                "z_max",
+            )
         baggage = Baggage(c["length"], c["depth"], c["z_min"], c["z_max"])
         if baggage.length_m is None and arms.shoulder_y_m + arms.length_m * math.sin(arms.angle_rad) <= 0:
-            ctx.fail("robot.baggage.length", "expected a length: the hands meet, so the distance between them "
-                     "is 0", raw["baggage"])
+            ctx.fail(
+                "robot.baggage.length",
+                "expected a length: the hands meet, so the distance between them is 0",
+                raw["baggage"],
+            )
     circles = None
     if raw.get("circles") is not None:
         lst = raw["circles"]
@@ -96,12 +120,19 @@ def _robot(raw: Any, ctx: Ctx, root: Any) -> RobotSpec:
         circles = tuple(out)
     lim = section(raw.get("limits"), "robot.limits", S.LIMITS, ctx, raw, "limits")
     if lim["v_min"] > lim["v_max"]:
-        ctx.fail("robot.limits.v_min", f"expected v_min <= v_max ({lim['v_max']:g}), got {lim['v_min']:g}",
-                 raw.get("limits"), "v_min")
+        ctx.fail(
+            "robot.limits.v_min",
+            f"expected v_min <= v_max ({lim['v_max']:g}), got {lim['v_min']:g}",
+            raw.get("limits"),
+            "v_min",
+        )
     if lim["omega_min"] > lim["omega_max"]:
-        ctx.fail("robot.limits.omega_min",
-                 f"expected omega_min <= omega_max ({lim['omega_max']:g}), got {lim['omega_min']:g}",
-                 raw.get("limits"), "omega_min")
+        ctx.fail(
+            "robot.limits.omega_min",
+            f"expected omega_min <= omega_max ({lim['omega_max']:g}), got {lim['omega_min']:g}",
+            raw.get("limits"),
+            "omega_min",
+        )
     return RobotSpec(
         start=Pose2(s["x"], s["y"], math.radians(s["yaw_deg"])),
         goal=(g["x"], g["y"]),
@@ -125,12 +156,22 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
             ctx.fail(p, f"expected a mapping, got {show(item)}", raw, i)
         for k in item:
             if k not in S.OBSTACLE_SHAPES and k not in S.OBSTACLE:
-                ctx.fail(join(p, str(k)), "unknown field, expected one of: name, box, cylinder, polygon, holes, "
-                         "height, mesh, x, y, yaw_deg, z_min, scale", item, k)
+                ctx.fail(
+                    join(p, str(k)),
+                    "unknown field, expected one of: name, box, cylinder, polygon, holes, "
+                    "height, mesh, x, y, yaw_deg, z_min, scale",
+                    item,
+                    k,
+                )
         given = [k for k in OBSTACLE_KINDS if item.get(k) is not None]
         if len(given) != 1:
-            ctx.fail(p, "expected exactly one of box: [sx, sy, sz], cylinder: [radius, height], polygon: "
-                     f"[[x, y], ...] or mesh: FILE, got {' and '.join(given) if given else 'none'}", raw, i)
+            ctx.fail(
+                p,
+                "expected exactly one of box: [sx, sy, sz], cylinder: [radius, height], polygon: "
+                f"[[x, y], ...] or mesh: FILE, got {' and '.join(given) if given else 'none'}",
+                raw,
+                i,
+            )
         kind = given[0]
         plain = {k: v for k, v in item.items() if k not in S.OBSTACLE_SHAPES}
         if kind == "polygon":  # a polygon is placed by its points: x and y default to 0
@@ -138,13 +179,21 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
             plain.setdefault("y", 0.0)
         o = section(plain, p, S.OBSTACLE, ctx, raw, i)
         if kind != "mesh" and item.get("scale") is not None:
-            ctx.fail(p + ".scale", f"expected scale only with mesh: FILE (a {kind} gives its size in {kind}: "
-                     f"{S.OBSTACLE_SHAPES[kind]})", item, "scale")
+            ctx.fail(
+                p + ".scale",
+                f"expected scale only with mesh: FILE (a {kind} gives its size in {kind}: {S.OBSTACLE_SHAPES[kind]})",
+                item,
+                "scale",
+            )
         if kind != "polygon":
             for k in ("height", "holes"):
                 if item.get(k) is not None:
-                    ctx.fail(join(p, k), f"expected {k} only with polygon: [[x, y], ...] (a {kind} gives its "
-                             f"height in its own field)", item, k)
+                    ctx.fail(
+                        join(p, k),
+                        f"expected {k} only with polygon: [[x, y], ...] (a {kind} gives its height in its own field)",
+                        item,
+                        k,
+                    )
         if o["name"] in names:
             ctx.fail(p + ".name", f"expected a name no other obstacle has, got {o['name']!r} again", item, "name")
         names.add(o["name"])
@@ -161,11 +210,24 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
             mesh = resolve_asset(o["mesh"], base_dir)
             if mesh is None:
                 looked = ", ".join(str(c) for c in asset_candidates(o["mesh"], base_dir))
-                ctx.fail(p + ".mesh", f"expected an existing mesh file, {o['mesh']!r} not found (looked at: {looked})",
-                         item, "mesh")
+                ctx.fail(
+                    p + ".mesh",
+                    f"expected an existing mesh file, {o['mesh']!r} not found (looked at: {looked})",
+                    item,
+                    "mesh",
+                )
             shape["mesh"] = mesh
-        out.append(ObstacleSpec(name=o["name"], x_m=o["x"], y_m=o["y"], yaw_rad=math.radians(o["yaw_deg"]),
-                                z_min_m=o["z_min"], scale=o["scale"], **shape))
+        out.append(
+            ObstacleSpec(
+                name=o["name"],
+                x_m=o["x"],
+                y_m=o["y"],
+                yaw_rad=math.radians(o["yaw_deg"]),
+                z_min_m=o["z_min"],
+                scale=o["scale"],
+                **shape,
+            )
+        )
     return tuple(out)
 
 
@@ -181,17 +243,28 @@ def _movers(raw: Any, ctx: Ctx, root: Any, taken: set[str]) -> tuple[MoverSpec, 
             ctx.fail(p, f"expected a mapping, got {show(item)}", raw, i)
         for k in item:
             if k not in S.MOVER and k not in S.MOVER_SHAPES:
-                ctx.fail(join(p, str(k)), "unknown field, expected one of: name, path, region, speed, radius, height, "
-                         "mode, start_delay, seed, turn_every", item, k)
+                ctx.fail(
+                    join(p, str(k)),
+                    "unknown field, expected one of: name, path, region, speed, radius, height, "
+                    "mode, start_delay, seed, turn_every",
+                    item,
+                    k,
+                )
         m = section({k: v for k, v in item.items() if k not in S.MOVER_SHAPES}, p, S.MOVER, ctx, raw, i)
         if m["name"] in taken:
-            ctx.fail(p + ".name", f"expected a name no obstacle or other mover has, got {m['name']!r} again", item,
-                     "name")
+            ctx.fail(
+                p + ".name", f"expected a name no obstacle or other mover has, got {m['name']!r} again", item, "name"
+            )
         taken.add(m["name"])
         has_path, has_region = item.get("path") is not None, item.get("region") is not None
         if has_path == has_region:
-            ctx.fail(p, "expected exactly one of path: [[x, y], ...] (waypoints) or region: [x_min, y_min, x_max, "
-                     "y_max] (a random walk)", raw, i)
+            ctx.fail(
+                p,
+                "expected exactly one of path: [[x, y], ...] (waypoints) or region: [x_min, y_min, x_max, "
+                "y_max] (a random walk)",
+                raw,
+                i,
+            )
         path: tuple = ()
         region = None
         if has_path:
@@ -203,9 +276,20 @@ def _movers(raw: Any, ctx: Ctx, root: Any, taken: set[str]) -> tuple[MoverSpec, 
             region = number_list(item["region"], p + ".region", 4, ctx, item, "region", None)
             if not (region[0] < region[2] and region[1] < region[3]):
                 ctx.fail(p + ".region", f"expected x_min < x_max and y_min < y_max, got {list(region)}", item, "region")
-        out.append(MoverSpec(name=m["name"], speed_mps=m["speed"], radius_m=m["radius"], height_m=m["height"],
-                             path=path, mode=m["mode"], start_delay_s=m["start_delay"], region=region,
-                             seed=m["seed"], turn_every_s=m["turn_every"]))
+        out.append(
+            MoverSpec(
+                name=m["name"],
+                speed_mps=m["speed"],
+                radius_m=m["radius"],
+                height_m=m["height"],
+                path=path,
+                mode=m["mode"],
+                start_delay_s=m["start_delay"],
+                region=region,
+                seed=m["seed"],
+                turn_every_s=m["turn_every"],
+            )
+        )
     return tuple(out)
 
 
@@ -233,12 +317,20 @@ def _polygon(item: Any, p: str, ctx: Ctx) -> dict[str, Any]:
     shell = Polygon(outer)
     if not shell.is_valid or shell.area <= 1e-12:
         why = shapely.is_valid_reason(shell) if not shell.is_valid else "zero area"
-        ctx.fail(p + ".polygon", f"expected a simple polygon of positive area (edges that do not cross), got "
-                 f"{len(outer)} points with {why}", item, "polygon")
+        ctx.fail(
+            p + ".polygon",
+            f"expected a simple polygon of positive area (edges that do not cross), got {len(outer)} points with {why}",
+            item,
+            "polygon",
+        )
     poly = Polygon(outer, holes)
     if holes and (not poly.is_valid or poly.area <= 1e-12):
-        ctx.fail(p + ".holes", f"expected holes inside the polygon that neither cross it nor each other "
-                 f"({shapely.is_valid_reason(poly)})", item, "holes")
+        ctx.fail(
+            p + ".holes",
+            f"expected holes inside the polygon that neither cross it nor each other ({shapely.is_valid_reason(poly)})",
+            item,
+            "holes",
+        )
     return {"polygon": outer, "holes": holes}
 
 
@@ -251,15 +343,27 @@ def _sensors(raw: Any, ctx: Ctx, root: Any, robot: RobotSpec) -> tuple[SensorSpe
         sensors_l = []
         for i, item in enumerate(raw):
             s = section(item, f"sensors[{i}]", S.SENSOR, ctx, raw, i)
-            sensors_l.append(SensorSpec(s["name"], s["height"], s["range"], math.radians(s["fov_deg"]),
-                                        math.radians(s["resolution_deg"]), s["noise_std"]))
+            sensors_l.append(
+                SensorSpec(
+                    s["name"],
+                    s["height"],
+                    s["range"],
+                    math.radians(s["fov_deg"]),
+                    math.radians(s["resolution_deg"]),
+                    s["noise_std"],
+                )
+            )
         sensors = tuple(sensors_l)
     top = robot.body.height_m
     for i, s in enumerate(sensors):
         if s.height_m > top:
             item = raw[i] if raw is not None else None
-            ctx.fail(f"sensors[{i}].height", f"expected a height on the robot (at most robot.body.height = "
-                     f"{top:g} m), got {s.height_m:g}", item, "height")
+            ctx.fail(
+                f"sensors[{i}].height",
+                f"expected a height on the robot (at most robot.body.height = {top:g} m), got {s.height_m:g}",
+                item,
+                "height",
+            )
     names = [s.name for s in sensors]
     if len(set(names)) != len(names):
         ctx.fail("sensors", f"expected a different name for every sensor, got {names}", root, "sensors")
@@ -272,13 +376,15 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
     if raw is None:
         ctx.fail("", "the file is empty: expected a mapping with name, robot and obstacles")
     if not isinstance(raw, dict):
-        ctx.fail("", f"expected a mapping with name, robot and obstacles at the top of the file, got {show(raw)}",
-                 raw)
+        ctx.fail("", f"expected a mapping with name, robot and obstacles at the top of the file, got {show(raw)}", raw)
     for k in raw:
         if k not in S.TOP_KEYS:
             ctx.fail(str(k), f"unknown field, expected one of: {', '.join(S.TOP_ORDER)}", raw, k)
-    name = value("str", raw["name"], "name", ctx, raw, "name") if "name" in raw else ctx.fail(
-        "name", "required field is missing (expected a text)", raw)
+    name = (
+        value("str", raw["name"], "name", ctx, raw, "name")
+        if "name" in raw
+        else ctx.fail("name", "required field is missing (expected a text)", raw)
+    )
     description = raw.get("description") or ""
     if not isinstance(description, str):
         ctx.fail("description", f"expected a text, got {show(description)}", raw, "description")
@@ -290,17 +396,35 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
     sensors = _sensors(raw.get("sensors"), ctx, raw, robot)
     c = section(raw.get("controller"), "controller", S.CONTROLLER, ctx, raw, "controller")
     if c["influence"] <= c["d_s"]:
-        ctx.fail("controller.influence", f"expected influence > d_s ({c['d_s']:g}), got {c['influence']:g}",
-                 raw.get("controller"), "influence")
+        ctx.fail(
+            "controller.influence",
+            f"expected influence > d_s ({c['d_s']:g}), got {c['influence']:g}",
+            raw.get("controller"),
+            "influence",
+        )
     controller = ControllerParams(
-        model=c["model"], d_s=c["d_s"], d_r=c["d_r"], eta=c["eta"], epsilon=c["epsilon"],
-        zeta_rad=math.radians(c["zeta_deg"]), influence=c["influence"], lookahead=c["lookahead"],
-        grid_rad=math.radians(c["grid_deg"]), rot_goal=c["rot_goal"], turn_horizon_s=c["turn_horizon"],
-        turn_clearance_m=c["turn_clearance"], tie_tolerance=c["tie_tolerance"], memory_s=c["memory"],
-        travel_tie_tolerance=c["travel_tie_tolerance"], travel_hold=c["travel_hold"],
-        travel_hold_rad=math.radians(c["travel_hold_deg"]), reverse_penalty=c["reverse_penalty"],
-        fov_margin_rad=math.radians(c["fov_margin_deg"]), stuck_window_s=c["stuck_window"],
-        stuck_progress_m=c["stuck_progress"], recovery_s=c["recovery"],
+        model=c["model"],
+        d_s=c["d_s"],
+        d_r=c["d_r"],
+        eta=c["eta"],
+        epsilon=c["epsilon"],
+        zeta_rad=math.radians(c["zeta_deg"]),
+        influence=c["influence"],
+        lookahead=c["lookahead"],
+        grid_rad=math.radians(c["grid_deg"]),
+        rot_goal=c["rot_goal"],
+        turn_horizon_s=c["turn_horizon"],
+        turn_clearance_m=c["turn_clearance"],
+        tie_tolerance=c["tie_tolerance"],
+        memory_s=c["memory"],
+        travel_tie_tolerance=c["travel_tie_tolerance"],
+        travel_hold=c["travel_hold"],
+        travel_hold_rad=math.radians(c["travel_hold_deg"]),
+        reverse_penalty=c["reverse_penalty"],
+        fov_margin_rad=math.radians(c["fov_margin_deg"]),
+        stuck_window_s=c["stuck_window"],
+        stuck_progress_m=c["stuck_progress"],
+        recovery_s=c["recovery"],
     )
     sim = SimParams(**section(raw.get("sim"), "sim", S.SIM, ctx, raw, "sim"))
     obstacles = _obstacles(raw["obstacles"], ctx, raw, base_dir)
@@ -308,5 +432,15 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
     expect = raw.get("expect")
     if expect is not None and expect not in EXPECTED_OUTCOMES:
         ctx.fail("expect", f"expected one of {', '.join(EXPECTED_OUTCOMES)}, got {expect!r}", raw, "expect")
-    return Scene(name=name, description=description, robot=robot, obstacles=obstacles, sensors=sensors,
-                 controller=controller, sim=sim, expect=expect, source=Path(file) if file else None, movers=movers)
+    return Scene(
+        name=name,
+        description=description,
+        robot=robot,
+        obstacles=obstacles,
+        sensors=sensors,
+        controller=controller,
+        sim=sim,
+        expect=expect,
+        source=Path(file) if file else None,
+        movers=movers,
+    )

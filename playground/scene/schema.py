@@ -62,8 +62,15 @@ CONTROLLER = {
     "zeta_deg": F("number", 10.0, in_range(0.0, 90.0)),
     "influence": F("number", 2.0, positive),
     "lookahead": F("number", 2.0, positive),
-    "grid_deg": F("number", 1.0, lambda v: None if v > 0 and abs(360.0 / v - round(360.0 / v)) < 1e-9 and v <= 10
-                  else f"expected a step in degrees that divides 360 (at most 10), got {v:g}"),
+    "grid_deg": F(
+        "number",
+        1.0,
+        lambda v: (
+            None
+            if v > 0 and abs(360.0 / v - round(360.0 / v)) < 1e-9 and v <= 10
+            else f"expected a step in degrees that divides 360 (at most 10), got {v:g}"
+        ),
+    ),
     "rot_goal": F("str", "goal", one_of("goal", "travel")),
     "turn_horizon": F("number", 0.5, non_negative),
     "turn_clearance": F("number", None, non_negative),
@@ -96,8 +103,12 @@ OBSTACLE = {
     "height": F("number", None, positive),
 }
 #: the keys whose value is a list (checked by the obstacle parser, not by the table): each kind's shape
-OBSTACLE_SHAPES = {"box": "[sx, sy, sz]", "cylinder": "[radius, height]", "polygon": "[[x, y], ...]",
-                   "holes": "[[[x, y], ...], ...]"}
+OBSTACLE_SHAPES = {
+    "box": "[sx, sy, sz]",
+    "cylinder": "[radius, height]",
+    "polygon": "[[x, y], ...]",
+    "holes": "[[[x, y], ...], ...]",
+}
 MOVER = {
     "name": F("str", required=True),
     "speed": F("number", 1.0, non_negative),

@@ -28,9 +28,17 @@ class App(Session):
     ``pause``, ``step_once``, ``reset``, ``set_speed``, ``set_param``, ``set_obstacle``, ``load_scene``) and the
     3-D view's switches as one :class:`~playground.web.controls.ControlActions`."""
 
-    def __init__(self, scene_path: str | Path | None = None, scene: Scene | None = None, *,
-                 host: str = "127.0.0.1", port: int = 8080, server: viser.ViserServer | None = None,
-                 verbose: bool = False, start: bool = True):
+    def __init__(
+        self,
+        scene_path: str | Path | None = None,
+        scene: Scene | None = None,
+        *,
+        host: str = "127.0.0.1",
+        port: int = 8080,
+        server: viser.ViserServer | None = None,
+        verbose: bool = False,
+        start: bool = True,
+    ):
         super().__init__(scene_path, scene)
         self.server = server or viser.ViserServer(host=host, port=port, label="FPM Playground", verbose=verbose)
         self.server.gui.configure_theme(control_width="large", dark_mode=False, show_logo=False)
@@ -42,19 +50,36 @@ class App(Session):
         # matters with software WebGL (headless Chromium); the default lights still shade the solids
         self.server.scene.configure_default_lights(enabled=True, cast_shadow=False)
         self.server.scene.configure_environment_map(hdri=None)
-        self.server.scene.add_light_hemisphere("/lights/sky", sky_color=(255, 255, 255),
-                                               ground_color=(150, 150, 140), intensity=1.6)
+        self.server.scene.add_light_hemisphere(
+            "/lights/sky", sky_color=(255, 255, 255), ground_color=(150, 150, 140), intensity=1.6
+        )
         self.scene3d = Scene3D(self.server)
         actions = ControlActions(
-            play=self.play, pause=self.pause, step_once=self.step_once, reset=self.reset, set_speed=self.set_speed,
-            set_scene_hz=self.set_scene_hz, set_param=self.set_param, set_obstacle=self.set_obstacle,
-            load_scene=self.load_scene, show_circles=self.scene3d.set_show_circles,
-            show_rays=self.scene3d.set_show_rays, seek=self.seek, step_back=self.step_back,
-            step_forward=self.step_forward, run_from_here=self.run_from_here, set_compare=self.set_compare,
-            show_pmf_rings=self.show_pmf_rings, export_replay=self.export_replay, download_csv=self.download_csv,
-            follow_robot=self.follow_robot, view=self.scene3d.set_view)
-        self.controls = Controls(self.server, actions, self.snapshot(), scene_path=self.scene_path,
-                                 scene_hz=self.scene_hz)
+            play=self.play,
+            pause=self.pause,
+            step_once=self.step_once,
+            reset=self.reset,
+            set_speed=self.set_speed,
+            set_scene_hz=self.set_scene_hz,
+            set_param=self.set_param,
+            set_obstacle=self.set_obstacle,
+            load_scene=self.load_scene,
+            show_circles=self.scene3d.set_show_circles,
+            show_rays=self.scene3d.set_show_rays,
+            seek=self.seek,
+            step_back=self.step_back,
+            step_forward=self.step_forward,
+            run_from_here=self.run_from_here,
+            set_compare=self.set_compare,
+            show_pmf_rings=self.show_pmf_rings,
+            export_replay=self.export_replay,
+            download_csv=self.download_csv,
+            follow_robot=self.follow_robot,
+            view=self.scene3d.set_view,
+        )
+        self.controls = Controls(
+            self.server, actions, self.snapshot(), scene_path=self.scene_path, scene_hz=self.scene_hz
+        )
         # the scene editor (README.md, "Editing scenes in the page") edits the session's document, the one
         # source of the scene; the session applies every committed edit (drag, field, slider, undo, upload)
         self.editor = Editor(self.server, self.document, draw_obstacles=False)
@@ -89,8 +114,10 @@ class App(Session):
         """Send what changed to every tab; True when both the scene and the panels show ``snap``."""
         with self._push_lock:
             now = time.perf_counter()
-            rebuild = (snap.geometry_version != self.scene3d.geometry_version
-                       or snap.scene_version != self.scene3d.scene_version)
+            rebuild = (
+                snap.geometry_version != self.scene3d.geometry_version
+                or snap.scene_version != self.scene3d.scene_version
+            )
             idle = not snap.playing
             scene_due = now - self._scene_t >= 1.0 / self.scene_hz - 0.5 / self.PUSH_HZ
             if snap.version != self._panels_shown:
@@ -172,8 +199,9 @@ def free_port(host: str = "127.0.0.1") -> int:
         return s.getsockname()[1]
 
 
-def serve(scene_path: str | Path | None = None, scene: Scene | None = None, host: str = "127.0.0.1",
-          port: int = 8080) -> None:
+def serve(
+    scene_path: str | Path | None = None, scene: Scene | None = None, host: str = "127.0.0.1", port: int = 8080
+) -> None:
     """Start the playground on a scene and block until Ctrl-C."""
     app = App(scene_path, scene, host=host, port=port)
     print(f"FPM Playground: {app.sim.scene.name} — open {app.url}  (Ctrl-C to stop)", flush=True)

@@ -76,8 +76,15 @@ class Controls:
     #: the text readouts (parsed as markdown by every tab) follow at a lower rate than the plots
     TEXT_HZ = 5.0
 
-    def __init__(self, server: viser.ViserServer, actions: ControlActions, snap: Snapshot, *,
-                 scene_path: Path | None, scene_hz: float):
+    def __init__(
+        self,
+        server: viser.ViserServer,
+        actions: ControlActions,
+        snap: Snapshot,
+        *,
+        scene_path: Path | None,
+        scene_hz: float,
+    ):
         """``snap``: the session as the page first shows it; ``scene_path``: the file it runs (the scene
         picker's choice); ``scene_hz``: the 3-D update rate at the start."""
         self.server = server
@@ -85,58 +92,94 @@ class Controls:
         self._syncing = False
         gui = server.gui
         scene = snap.scene
-        self.status = gui.add_markdown(panels.status_markdown(snap.status, 0.0, snap.clearance_m,
-                                                              snap.min_clearance_m, None, None, False, snap.speed))
+        self.status = gui.add_markdown(
+            panels.status_markdown(
+                snap.status, 0.0, snap.clearance_m, snap.min_clearance_m, None, None, False, snap.speed
+            )
+        )
         self.run = gui.add_button_group("Run", ("Play", "Pause", "Step", "Reset"))
         self.run.on_click(self._on_run)
         # the timeline: every step of the episode so far; Play goes on from the live end
         with gui.add_folder("Timeline"):
-            self.timeline = gui.add_slider("Step", min=0, max=1, step=1, initial_value=0,
-                                           hint="the episode after this many steps: the robot, the rays, the "
-                                                "trail, every panel as they were then (the live end: now)")
-            self.timeline.on_update(lambda _: self._guard(
-                lambda: actions.seek(int(self.timeline.value))) if actions.seek else None)
+            self.timeline = gui.add_slider(
+                "Step",
+                min=0,
+                max=1,
+                step=1,
+                initial_value=0,
+                hint="the episode after this many steps: the robot, the rays, the "
+                "trail, every panel as they were then (the live end: now)",
+            )
+            self.timeline.on_update(
+                lambda _: self._guard(lambda: actions.seek(int(self.timeline.value))) if actions.seek else None
+            )
             self.timeline_buttons = gui.add_button_group("Go", ("◀ Back", "Forward ▶", "Live end"))
             self.timeline_buttons.on_click(self._on_timeline)
-            self.run_here = gui.add_button("Run from here", hint="restart the episode from the step on show "
-                                                                 "(the steps after it are dropped)")
+            self.run_here = gui.add_button(
+                "Run from here", hint="restart the episode from the step on show (the steps after it are dropped)"
+            )
             self.run_here.on_click(lambda _: self._guard(actions.run_from_here) if actions.run_from_here else None)
             self.timeline_text = gui.add_markdown("_live_")
-        self.compare = gui.add_checkbox("Compare models", False,
-                                        hint="run circle, footprint and by_height from the same start, side by "
-                                             "side: a translucent robot and a trail per run, the yaw of each")
-        self.compare.on_update(lambda _: self._guard(lambda: actions.set_compare(self.compare.value))
-                               if actions.set_compare else None)
+        self.compare = gui.add_checkbox(
+            "Compare models",
+            False,
+            hint="run circle, footprint and by_height from the same start, side by "
+            "side: a translucent robot and a trail per run, the yaw of each",
+        )
+        self.compare.on_update(
+            lambda _: self._guard(lambda: actions.set_compare(self.compare.value)) if actions.set_compare else None
+        )
         with gui.add_folder("View & share", expand_by_default=False):
             self.follow = gui.add_checkbox("Follow robot", False)
             self.follow.on_update(lambda _: actions.follow_robot(self.follow.value) if actions.follow_robot else None)
             self.views = gui.add_button_group("Camera", ("Frame scene", "Top-down"))
-            self.views.on_click(lambda e: actions.view("start" if e.target.value == "Frame scene" else "top",
-                                                       e.client) if actions.view else None)
-            self.show_rings = gui.add_checkbox("PMFs around the robot", False,
-                                               hint="each height's tμo as a ring at its LRF's height (grade as "
-                                                    "radius), tμmix with φout, rμmix with ψori")
-            self.show_rings.on_update(lambda _: actions.show_pmf_rings(self.show_rings.value)
-                                      if actions.show_pmf_rings else None)
+            self.views.on_click(
+                lambda e: (
+                    actions.view("start" if e.target.value == "Frame scene" else "top", e.client)
+                    if actions.view
+                    else None
+                )
+            )
+            self.show_rings = gui.add_checkbox(
+                "PMFs around the robot",
+                False,
+                hint="each height's tμo as a ring at its LRF's height (grade as "
+                "radius), tμmix with φout, rμmix with ψori",
+            )
+            self.show_rings.on_update(
+                lambda _: actions.show_pmf_rings(self.show_rings.value) if actions.show_pmf_rings else None
+            )
             self.export = gui.add_button("Export replay", hint="one HTML file of the episode that plays offline")
-            self.export.on_click(lambda e: self._guard(lambda: actions.export_replay(e.client), e.client)
-                                 if actions.export_replay else None)
+            self.export.on_click(
+                lambda e: (
+                    self._guard(lambda: actions.export_replay(e.client), e.client) if actions.export_replay else None
+                )
+            )
             self.csv = gui.add_button("Download CSV", hint="the trajectory: t, x, y, yaw, v, φout, ω, clearance")
-            self.csv.on_click(lambda e: self._guard(lambda: actions.download_csv(e.client), e.client)
-                              if actions.download_csv else None)
-        self.speed = gui.add_dropdown("Speed", tuple(speed_label(s) for s in SPEEDS),
-                                      initial_value=speed_label(snap.speed))
+            self.csv.on_click(
+                lambda e: (
+                    self._guard(lambda: actions.download_csv(e.client), e.client) if actions.download_csv else None
+                )
+            )
+        self.speed = gui.add_dropdown(
+            "Speed", tuple(speed_label(s) for s in SPEEDS), initial_value=speed_label(snap.speed)
+        )
         self.speed.on_update(lambda _: self._guard(lambda: actions.set_speed(float(self.speed.value[1:]))))
-        self.scene_rate = gui.add_dropdown("3-D updates", tuple(f"{h:g} Hz" for h in SCENE_HZ_CHOICES),
-                                           initial_value=f"{scene_hz:g} Hz",
-                                           hint="how often the 3-D view follows the robot; lower it when the "
-                                                "browser renders in software and the panels lag")
-        self.scene_rate.on_update(lambda _: self._guard(
-            lambda: actions.set_scene_hz(float(self.scene_rate.value[:-3]))))
+        self.scene_rate = gui.add_dropdown(
+            "3-D updates",
+            tuple(f"{h:g} Hz" for h in SCENE_HZ_CHOICES),
+            initial_value=f"{scene_hz:g} Hz",
+            hint="how often the 3-D view follows the robot; lower it when the "
+            "browser renders in software and the panels lag",
+        )
+        self.scene_rate.on_update(
+            lambda _: self._guard(lambda: actions.set_scene_hz(float(self.scene_rate.value[:-3])))
+        )
         self.files = scene_files(scene_path)
-        current = next((k for k, p in self.files.items()
-                        if scene_path is not None and p.resolve() == Path(scene_path).resolve()),
-                       next(iter(self.files)))
+        current = next(
+            (k for k, p in self.files.items() if scene_path is not None and p.resolve() == Path(scene_path).resolve()),
+            next(iter(self.files)),
+        )
         self.scene = gui.add_dropdown("Scene", tuple(self.files), initial_value=current)
         self.scene.on_update(self._on_scene)
         self.model = gui.add_dropdown(MODEL.label, MODEL.options, initial_value=MODEL.read(scene), hint=MODEL.hint)
@@ -151,8 +194,14 @@ class Controls:
                 for slider in sliders:
                     v = slider.read(scene)
                     lo, hi = slider.range_for(v)
-                    h = gui.add_slider(slider.label, min=lo, max=hi, step=slider.step,
-                                       initial_value=v if v is not None else lo, disabled=v is None)
+                    h = gui.add_slider(
+                        slider.label,
+                        min=lo,
+                        max=hi,
+                        step=slider.step,
+                        initial_value=v if v is not None else lo,
+                        disabled=v is None,
+                    )
                     h.on_update(lambda _, name=slider.name, h=h: self._set(name, h.value))
                     self.sliders[slider.name] = h
         with gui.add_folder("Legend", expand_by_default=False):
@@ -177,13 +226,16 @@ class Controls:
 
     @staticmethod
     def _legend_text(scene: Scene) -> str:
-        names = ", ".join(f"{panels.sensor_colour_name(i)} = {s.name} {s.height_m:.2f} m"
-                          for i, s in enumerate(scene.sensors))
-        return ("LRFs (rays, hit points, sections, panel series): " + names + "  \n"
-                "Obstacles: grey = reaches every LRF height; tinted = reaches only those LRFs; "
-                "red = reaches none (invisible to the controller).  \n"
-                "Red line: trail; red arrow: commanded velocity (2 s); purple arc: turn to ψ_ori; "
-                "translucent discs: the model's circles at each LRF height.")
+        names = ", ".join(
+            f"{panels.sensor_colour_name(i)} = {s.name} {s.height_m:.2f} m" for i, s in enumerate(scene.sensors)
+        )
+        return (
+            "LRFs (rays, hit points, sections, panel series): " + names + "  \n"
+            "Obstacles: grey = reaches every LRF height; tinted = reaches only those LRFs; "
+            "red = reaches none (invisible to the controller).  \n"
+            "Red line: trail; red arrow: commanded velocity (2 s); purple arc: turn to ψ_ori; "
+            "translucent discs: the model's circles at each LRF height."
+        )
 
     # ------------------------------------------------------------------ callbacks
     def _guard(self, fn, client=None) -> None:
@@ -192,7 +244,7 @@ class Controls:
         try:
             fn()
         except (SceneError, ValueError) as e:
-            for c in ([client] if client is not None else self.server.get_clients().values()):
+            for c in [client] if client is not None else self.server.get_clients().values():
                 c.add_notification("Not applied", str(e), color="red", auto_close_seconds=6.0)
 
     def _set(self, name: str, value) -> None:
@@ -200,8 +252,11 @@ class Controls:
 
     def _on_timeline(self, event) -> None:
         a = self.actions
-        fn = {"◀ Back": a.step_back, "Forward ▶": a.step_forward,
-              "Live end": (lambda: a.seek(self._steps)) if a.seek else None}[event.target.value]
+        fn = {
+            "◀ Back": a.step_back,
+            "Forward ▶": a.step_forward,
+            "Live end": (lambda: a.seek(self._steps)) if a.seek else None,
+        }[event.target.value]
         if fn is not None:
             self._guard(fn)
 
@@ -249,9 +304,12 @@ class Controls:
         gui = self.server.gui
         with self.obstacles_folder:
             if len(scene.obstacles) > MAX_OBSTACLE_FOLDERS:  # an imported map: hundreds of walls
-                self.obstacle_handles.append(gui.add_markdown(
-                    f"{len(scene.obstacles)} obstacles: pick one under **Edit ▸ Obstacle** (or click it in the "
-                    "view) to change it."))
+                self.obstacle_handles.append(
+                    gui.add_markdown(
+                        f"{len(scene.obstacles)} obstacles: pick one under **Edit ▸ Obstacle** (or click it in the "
+                        "view) to change it."
+                    )
+                )
                 return
             for o in scene.obstacles:
                 f = gui.add_folder(o.name, expand_by_default=False)
@@ -260,22 +318,30 @@ class Controls:
                     sliders = ()
                     if o.box is not None:
                         sx, sy, sz = o.box
-                        sliders = (("height", "height [m]", sz, 2.0), ("size_x", "size x [m]", sx, 3.0),
-                                   ("size_y", "size y [m]", sy, 3.0))
+                        sliders = (
+                            ("height", "height [m]", sz, 2.0),
+                            ("size_x", "size x [m]", sx, 3.0),
+                            ("size_y", "size y [m]", sy, 3.0),
+                        )
                     elif o.cylinder is not None:
                         r, h = o.cylinder
                         sliders = (("height", "height [m]", h, 2.0), ("radius", "radius [m]", r, 1.5))
                     elif o.polygon is not None:
                         sliders = (("height", "height [m]", o.height_m, 2.0),)
                     for key, label, v, hi in sliders:
-                        h = gui.add_slider(label, min=min(0.05, v), max=max(hi, math.ceil(v)), step=0.05,
-                                           initial_value=v)
-                        h.on_update(lambda _, n=o.name, k=key, h=h: self._guard(
-                            lambda: self.actions.set_obstacle(n, **{k: h.value})))
+                        h = gui.add_slider(
+                            label, min=min(0.05, v), max=max(hi, math.ceil(v)), step=0.05, initial_value=v
+                        )
+                        h.on_update(
+                            lambda _, n=o.name, k=key, h=h: self._guard(
+                                lambda: self.actions.set_obstacle(n, **{k: h.value})
+                            )
+                        )
                     if o.mesh is not None:
                         h = gui.add_slider("scale", min=0.1, max=max(3.0, o.scale), step=0.05, initial_value=o.scale)
-                        h.on_update(lambda _, n=o.name, h=h: self._guard(
-                            lambda: self.actions.set_obstacle(n, scale=h.value)))
+                        h.on_update(
+                            lambda _, n=o.name, h=h: self._guard(lambda: self.actions.set_obstacle(n, scale=h.value))
+                        )
 
     # ------------------------------------------------------------------ live panels
     def _build_plots(self, snap: Snapshot) -> None:
@@ -293,31 +359,48 @@ class Controls:
         zeta = snap.scene.controller.zeta_rad
         with self.tab:
             self.plots["translational"] = gui.add_uplot(
-                panels.translational_data(rec), panels.translational_series(labels),
-                title="Translational PMFs (φ_out marked)", scales=panels.pmf_scales(),
+                panels.translational_data(rec),
+                panels.translational_series(labels),
+                title="Translational PMFs (φ_out marked)",
+                scales=panels.pmf_scales(),
                 axes=panels.pmf_axes("direction φ [deg], robot frame, CCW"),
-                legend={"show": True, "live": False}, aspect=1.9, order=1.0)
+                legend={"show": True, "live": False},
+                aspect=1.9,
+                order=1.0,
+            )
             self.plots["rotational"] = gui.add_uplot(
-                panels.rotational_data(rec, zeta), panels.rotational_series(labels),
-                title="Rotational PMFs (ψ_ori marked)", scales=panels.pmf_scales(),
+                panels.rotational_data(rec, zeta),
+                panels.rotational_series(labels),
+                title="Rotational PMFs (ψ_ori marked)",
+                scales=panels.pmf_scales(),
                 axes=panels.pmf_axes("orientation ψ [deg], relative to the front"),
-                legend={"show": True, "live": False}, aspect=1.9, order=2.0)
-            self.readout = gui.add_markdown(panels.readout_markdown(rec, [s.name for s in snap.scene.sensors]),
-                                            order=3.0)
+                legend={"show": True, "live": False},
+                aspect=1.9,
+                order=2.0,
+            )
+            self.readout = gui.add_markdown(
+                panels.readout_markdown(rec, [s.name for s in snap.scene.sensors]), order=3.0
+            )
             runs = [r.model for r in snap.runs]
             if runs:
                 self.compare_table = gui.add_markdown(panels.compare_markdown(snap.runs), order=0.5)
             self.plots["yaw"] = gui.add_uplot(
-                self._yaw_data(snap), panels.yaw_series(runs or None),
+                self._yaw_data(snap),
+                panels.yaw_series(runs or None),
                 title="Yaw angle per run (cf. paper Fig. 7)" if runs else "Yaw angle (cf. paper Fig. 7)",
-                scales=panels.yaw_scales(), axes=panels.yaw_axes(),
-                legend={"show": True, "live": False}, aspect=2.4, order=4.0,
-                padding=(12, 16, 0, 0))
+                scales=panels.yaw_scales(),
+                axes=panels.yaw_axes(),
+                legend={"show": True, "live": False},
+                aspect=2.4,
+                order=4.0,
+                padding=(12, 16, 0, 0),
+            )
             if runs:
                 from .topview import top_view
 
-                self.top_view = gui.add_image(top_view(snap), label="Top view: every trail (cf. paper Fig. 6)",
-                                              format="png", order=5.0)
+                self.top_view = gui.add_image(
+                    top_view(snap), label="Top view: every trail (cf. paper Fig. 6)", format="png", order=5.0
+                )
         self.plot_scene_version = snap.scene_version
         self.plot_runs = tuple(runs)
 
@@ -346,8 +429,11 @@ class Controls:
             self.timeline_text.content = text
 
     def update(self, snap: Snapshot) -> None:
-        if (snap.scene_version != self.plot_scene_version or not self.plots
-                or tuple(r.model for r in snap.runs) != self.plot_runs):
+        if (
+            snap.scene_version != self.plot_scene_version
+            or not self.plots
+            or tuple(r.model for r in snap.runs) != self.plot_runs
+        ):
             self._build_plots(snap)
         rec = snap.control
         self.plots["translational"].data = panels.translational_data(rec)
@@ -369,8 +455,16 @@ class Controls:
         text = panels.readout_markdown(rec, [s.name for s in snap.scene.sensors])
         if text_due and text != self.readout.content:  # unchanged text: send nothing
             self.readout.content = text
-        status = panels.status_markdown(snap.status, snap.t_s, snap.clearance_m, snap.min_clearance_m,
-                                        snap.nearest_part, snap.nearest_obstacle, snap.playing, snap.speed)
+        status = panels.status_markdown(
+            snap.status,
+            snap.t_s,
+            snap.clearance_m,
+            snap.min_clearance_m,
+            snap.nearest_part,
+            snap.nearest_obstacle,
+            snap.playing,
+            snap.speed,
+        )
         if (text_due or snap.status != "running") and status != self.status.content:
             self.status.content = status
         if text_due:

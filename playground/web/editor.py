@@ -84,7 +84,7 @@ def ray_pick(prisms: list[Prism], origin, direction) -> str | None:
     track = shapely.LineString([o[:2], o[:2] + dxy * (1e4 / math.sqrt(l2))])
     best, best_t = None, math.inf
     tree = shapely.STRtree([p[1] for p in prisms]) if prisms else None
-    for i in (tree.query(track, predicate="intersects") if tree is not None else ()):
+    for i in tree.query(track, predicate="intersects") if tree is not None else ():
         name, poly, z0, z1 = prisms[int(i)]
         if abs(d[2]) > 1e-12:
             za, zb = sorted(((z0 - o[2]) / d[2], (z1 - o[2]) / d[2]))
@@ -130,9 +130,15 @@ class Editor:
     ``draw_obstacles``: draw the obstacles as clickable, draggable solids (a standalone editor); an app that
     draws them itself passes False and calls :meth:`bind_obstacle` for each of its obstacle nodes."""
 
-    def __init__(self, server: viser.ViserServer, document: SceneDocument,
-                 on_scene_changed: Callable[[Scene], None] | None = None,
-                 notify: Callable[[str, bool], None] | None = None, *, draw_obstacles: bool = True):
+    def __init__(
+        self,
+        server: viser.ViserServer,
+        document: SceneDocument,
+        on_scene_changed: Callable[[Scene], None] | None = None,
+        notify: Callable[[str, bool], None] | None = None,
+        *,
+        draw_obstacles: bool = True,
+    ):
         self.server = server
         self.doc = document
         self.on_scene_changed = on_scene_changed
@@ -186,8 +192,10 @@ class Editor:
                 self.mover_speed = gui.add_number("speed (m/s)", 1.0, step=0.1)
                 self.mover_mode = gui.add_dropdown("mode", options=MOVER_MODES, initial_value="once")
                 self.mover_delay = gui.add_number("start delay (s)", 0.0, step=0.5)
-                self.add_mover_btn = gui.add_button("Add mover", hint="a person walking across the way in front "
-                                                    "of the robot; drag its waypoints' gizmos")
+                self.add_mover_btn = gui.add_button(
+                    "Add mover",
+                    hint="a person walking across the way in front of the robot; drag its waypoints' gizmos",
+                )
                 self.delete_mover_btn = gui.add_button("Delete mover")
             self.duplicate_btn = gui.add_button("Duplicate")
             self.delete_btn = gui.add_button("Delete")
@@ -199,12 +207,16 @@ class Editor:
             self.download_btn = gui.add_button("Download YAML")
             self.upload_btn = gui.add_upload_button("Upload YAML", mime_type="*/*")
 
-        self.pick.on_update(lambda e: self._user(e) and self.select(None if self.pick.value == NONE else
-                                                                     self.pick.value))
+        self.pick.on_update(
+            lambda e: self._user(e) and self.select(None if self.pick.value == NONE else self.pick.value)
+        )
         for h in self._fields:
             h.on_update(lambda e: self._user(e) and self._apply_fields())
-        self.mover_pick.on_update(lambda e: self._user(e) and self.select_mover(
-            None if self.mover_pick.value == NONE else self.mover_pick.value))
+        self.mover_pick.on_update(
+            lambda e: (
+                self._user(e) and self.select_mover(None if self.mover_pick.value == NONE else self.mover_pick.value)
+            )
+        )
         for h in self._mover_fields:
             h.on_update(lambda e: self._user(e) and self._apply_mover_fields())
         self.add_mover_btn.on_click(lambda e: self._try(self._add_mover))
@@ -212,8 +224,9 @@ class Editor:
         self.add_box_btn.on_click(lambda e: self._try(self._add_box))
         self.add_cylinder_btn.on_click(lambda e: self._try(self._add_cylinder))
         self.add_mesh_btn.on_click(lambda e: self._try(self._add_mesh))
-        self.duplicate_btn.on_click(lambda e: self.selected and self._try(
-            lambda: self.select(self.doc.duplicate(self.selected))))
+        self.duplicate_btn.on_click(
+            lambda e: self.selected and self._try(lambda: self.select(self.doc.duplicate(self.selected)))
+        )
         self.delete_btn.on_click(lambda e: self.selected and self._try(self._delete))
         self.undo_btn.on_click(lambda e: self._try(self.doc.undo))
         self.redo_btn.on_click(lambda e: self._try(self.doc.redo))
@@ -237,13 +250,20 @@ class Editor:
     # ------------------------------------------------------------------ 3-D handles
     def _build_handles(self) -> None:
         sc = self.server.scene
-        self.gizmo = sc.add_transform_controls("/editor/gizmo", scale=0.8, active_axes=(True, True, False),
-                                               disable_sliders=False, depth_test=False, visible=False)
+        self.gizmo = sc.add_transform_controls(
+            "/editor/gizmo",
+            scale=0.8,
+            active_axes=(True, True, False),
+            disable_sliders=False,
+            depth_test=False,
+            visible=False,
+        )
         self.start = sc.add_transform_controls("/editor/start", scale=0.6, active_axes=(True, True, False))
         sc.add_icosphere("/editor/start/marker", radius=0.08, color=START_RGB, position=(0.0, 0.0, 0.05))
         sc.add_box("/editor/start/nose", dimensions=(0.3, 0.04, 0.04), color=START_RGB, position=(0.15, 0, 0.05))
-        self.goal = sc.add_transform_controls("/editor/goal", scale=0.6, active_axes=(True, True, False),
-                                              disable_rotations=True)
+        self.goal = sc.add_transform_controls(
+            "/editor/goal", scale=0.6, active_axes=(True, True, False), disable_rotations=True
+        )
         sc.add_cylinder("/editor/goal/marker", radius=0.1, height=0.04, color=GOAL_RGB, position=(0, 0, 0.02))
 
         @self.gizmo.on_update
@@ -280,8 +300,9 @@ class Editor:
             self.message.content = ""
             self.refresh()
 
-    def bind_obstacles(self, handles, prefix: str = "/world/obstacles/",
-                       groups: dict[str, tuple[str, ...]] | None = None) -> int:
+    def bind_obstacles(
+        self, handles, prefix: str = "/world/obstacles/", groups: dict[str, tuple[str, ...]] | None = None
+    ) -> int:
         """Bind every node named ``prefix + obstacle name`` among ``handles`` (an app's own obstacle nodes,
         e.g. after each rebuild of its 3-D scene), and every node named in ``groups`` (node name -> the names of
         the polygon obstacles merged into it, see :meth:`bind_group`); the number bound."""
@@ -293,8 +314,8 @@ class Editor:
             if name in groups:
                 self.bind_group(h, groups[name])
                 n += 1
-            elif name.startswith(prefix) and name[len(prefix):] in names:
-                self.bind_obstacle(h, name[len(prefix):])
+            elif name.startswith(prefix) and name[len(prefix) :] in names:
+                self.bind_obstacle(h, name[len(prefix) :])
                 n += 1
         return n
 
@@ -420,9 +441,13 @@ class Editor:
             self.waypoints = []
             sc = self.server.scene
             for i in range(len(pts)):
-                h = sc.add_transform_controls(f"/editor/mover_waypoints/{i}", scale=0.5,
-                                              active_axes=(True, True, False), disable_rotations=True,
-                                              depth_test=False)
+                h = sc.add_transform_controls(
+                    f"/editor/mover_waypoints/{i}",
+                    scale=0.5,
+                    active_axes=(True, True, False),
+                    disable_rotations=True,
+                    depth_test=False,
+                )
                 sc.add_icosphere(f"/editor/mover_waypoints/{i}/marker", radius=0.06, color=SELECT_RGB)
                 h.on_update(lambda e, i=i: self._waypoint_moved(i, e))
                 self.waypoints.append(h)
@@ -611,14 +636,20 @@ class Editor:
             parts = [extrude(p, o.z_min_m - lift, o.z_min_m + o.height_m + lift) for p in shapely.get_parts(shape)]
             v = np.concatenate([p[0] for p in parts])
             f = np.concatenate([p[1] + np.uint32(sum(len(q[0]) for q in parts[:i])) for i, p in enumerate(parts)])
-            return sc.add_mesh_simple(name, vertices=v, faces=f, color=rgb, opacity=opacity, flat_shading=True,
-                                      **pose)
+            return sc.add_mesh_simple(name, vertices=v, faces=f, color=rgb, opacity=opacity, flat_shading=True, **pose)
         from ..world import load_mesh
 
         mesh = load_mesh(o.mesh, o.scale)
         v = np.asarray(mesh.vertices, dtype=np.float32) + np.float32([0, 0, o.z_min_m])
-        return sc.add_mesh_simple(name, vertices=v, faces=np.asarray(mesh.faces, dtype=np.uint32), color=rgb,
-                                  opacity=opacity, flat_shading=True, **pose)
+        return sc.add_mesh_simple(
+            name,
+            vertices=v,
+            faces=np.asarray(mesh.faces, dtype=np.uint32),
+            color=rgb,
+            opacity=opacity,
+            flat_shading=True,
+            **pose,
+        )
 
     def _spec(self, name: str):
         return next((o for o in self.doc.scene.obstacles if o.name == name), None)
@@ -635,8 +666,11 @@ class Editor:
     def _prisms(self, names: tuple[str, ...]) -> list[Prism]:
         """The polygon obstacles of these names as the document has them now, for picking."""
         wanted = set(names)
-        return [(o.name, self._footprint(o), o.z_min_m, o.z_min_m + o.height_m) for o in self.doc.scene.obstacles
-                if o.name in wanted and o.polygon is not None]
+        return [
+            (o.name, self._footprint(o), o.z_min_m, o.z_min_m + o.height_m)
+            for o in self.doc.scene.obstacles
+            if o.name in wanted and o.polygon is not None
+        ]
 
     def _anchor(self, o) -> tuple[float, float]:
         """Where the gizmo of an obstacle sits on the floor: its origin; a polygon's is a point on its footprint
@@ -684,8 +718,11 @@ class Editor:
             else:
                 reach = 1.0
             self.gizmo.scale = min(2.0, max(0.8, reach))  # the handles reach past the solid's edges
-        key = None if o is None else (o.name, o.box, o.cylinder, o.polygon, o.holes, o.height_m, o.mesh, o.scale,
-                                      o.z_min_m)
+        key = (
+            None
+            if o is None
+            else (o.name, o.box, o.cylinder, o.polygon, o.holes, o.height_m, o.mesh, o.scale, o.z_min_m)
+        )
         if key == self._ghost_key:
             return
         if self._ghost is not None:

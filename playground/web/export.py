@@ -39,8 +39,9 @@ def replay_html(session, hz: float = REPLAY_HZ, rings: bool = False) -> str:
     try:
         server.scene.configure_default_lights(enabled=True, cast_shadow=False)
         server.scene.configure_environment_map(hdri=None)
-        server.scene.add_light_hemisphere("/lights/sky", sky_color=(255, 255, 255),
-                                          ground_color=(150, 150, 140), intensity=1.6)
+        server.scene.add_light_hemisphere(
+            "/lights/sky", sky_color=(255, 255, 255), ground_color=(150, 150, 140), intensity=1.6
+        )
         scene3d = Scene3D(server)
         scene3d.show_rings = rings
         n = session.steps
@@ -94,13 +95,17 @@ def run_session(scene_path: str | Path, model: str | None = None, compare: bool 
 
 def add_parser(sub) -> argparse.ArgumentParser:
     """The ``export`` subcommand on an argparse subparsers object."""
-    p = sub.add_parser("export", help="write an episode as an offline HTML replay and/or a trajectory CSV",
-                       description=__doc__.splitlines()[0])
+    p = sub.add_parser(
+        "export",
+        help="write an episode as an offline HTML replay and/or a trajectory CSV",
+        description=__doc__.splitlines()[0],
+    )
     p.add_argument("scene", help="scene file (.yaml) or a bundled scene's name")
     p.add_argument("--html", help="write the replay here (one self-contained HTML file)")
     p.add_argument("--csv", help="write the trajectory here")
-    p.add_argument("--model", choices=("circle", "footprint", "by_height"),
-                   help="the model mode (default: the scene's)")
+    p.add_argument(
+        "--model", choices=("circle", "footprint", "by_height"), help="the model mode (default: the scene's)"
+    )
     p.add_argument("--compare", action="store_true", help="run every model mode side by side (Compare models)")
     p.add_argument("--hz", type=float, default=REPLAY_HZ, help="replay frames per simulated second")
     p.set_defaults(func=main)

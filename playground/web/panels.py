@@ -62,9 +62,14 @@ def marker(rec: ControlRecord, angle_rad: float) -> np.ndarray:
 
 def translational_data(rec: ControlRecord) -> tuple[np.ndarray, ...]:
     """(φ [deg], tμ_o^{h1} … tμ_o^{hH}, tμ_o, tμ_g, tμ_mix, φ_out marker)."""
-    return (phi_deg(rec), *[np.asarray(row, dtype=float) for row in rec.mu_obstacle_h],
-            np.asarray(rec.mu_obstacle, dtype=float), np.asarray(rec.mu_goal, dtype=float),
-            np.asarray(rec.mu_mix, dtype=float), marker(rec, rec.phi_out_rad))
+    return (
+        phi_deg(rec),
+        *[np.asarray(row, dtype=float) for row in rec.mu_obstacle_h],
+        np.asarray(rec.mu_obstacle, dtype=float),
+        np.asarray(rec.mu_goal, dtype=float),
+        np.asarray(rec.mu_mix, dtype=float),
+        marker(rec, rec.phi_out_rad),
+    )
 
 
 def orientation_score_norm(rec: ControlRecord, zeta_rad: float) -> np.ndarray:
@@ -78,9 +83,14 @@ def orientation_score_norm(rec: ControlRecord, zeta_rad: float) -> np.ndarray:
 
 def rotational_data(rec: ControlRecord, zeta_rad: float) -> tuple[np.ndarray, ...]:
     """(ψ [deg], rμ_o^{h1} … rμ_o^{hH}, rμ_g, rμ_mix, h(ψ)/2ζ, ψ_ori marker)."""
-    return (phi_deg(rec), *[np.asarray(row, dtype=float) for row in rec.rot_mu_obstacle_h],
-            np.asarray(rec.rot_mu_goal, dtype=float), np.asarray(rec.rot_mu_mix, dtype=float),
-            orientation_score_norm(rec, zeta_rad), marker(rec, rec.psi_ori_rad))
+    return (
+        phi_deg(rec),
+        *[np.asarray(row, dtype=float) for row in rec.rot_mu_obstacle_h],
+        np.asarray(rec.rot_mu_goal, dtype=float),
+        np.asarray(rec.rot_mu_mix, dtype=float),
+        orientation_score_norm(rec, zeta_rad),
+        marker(rec, rec.psi_ori_rad),
+    )
 
 
 def translational_series(labels: list[str]) -> tuple[dict, ...]:
@@ -110,8 +120,10 @@ def rotational_series(labels: list[str]) -> tuple[dict, ...]:
 
 
 def pmf_axes(x_label: str) -> tuple[dict, ...]:
-    return ({"label": x_label, "splits": DEG_SPLITS, "size": 36, "labelSize": 14},
-            {"label": "grade", "size": 40, "labelSize": 14})
+    return (
+        {"label": x_label, "splits": DEG_SPLITS, "size": 36, "labelSize": 14},
+        {"label": "grade", "size": 40, "labelSize": 14},
+    )
 
 
 def pmf_scales() -> dict:
@@ -134,24 +146,36 @@ def cursor(n: int, index: int | None) -> np.ndarray:
     return c
 
 
-def yaw_data(t_s: list[float], yaw_rad: list[float], bearing_rad: list[float],
-             cursor_index: int | None = None) -> tuple[np.ndarray, ...]:
+def yaw_data(
+    t_s: list[float], yaw_rad: list[float], bearing_rad: list[float], cursor_index: int | None = None
+) -> tuple[np.ndarray, ...]:
     """(t [s], yaw [deg], goal bearing [deg], the step-on-show cursor); a single point at t = 0 if the episode
     has not started. The cursor stands at the record of the step that led to the step on show."""
     if not t_s:
         return (np.zeros(1), np.zeros(1), np.zeros(1), cursor(1, None))
-    return (np.asarray(t_s, dtype=float), np.degrees(np.asarray(yaw_rad, dtype=float)),
-            np.degrees(np.asarray(bearing_rad, dtype=float)), cursor(len(t_s), cursor_index))
+    return (
+        np.asarray(t_s, dtype=float),
+        np.degrees(np.asarray(yaw_rad, dtype=float)),
+        np.degrees(np.asarray(bearing_rad, dtype=float)),
+        cursor(len(t_s), cursor_index),
+    )
 
 
 def yaw_series(runs: list[str] | None = None) -> tuple[dict, ...]:
     """One yaw series (and the goal bearing), or with ``runs`` (Compare models) one per run in its colour."""
     cur = {"label": "shown step", "stroke": css(CURSOR_RGB), "width": 1.0, "dash": (3.0, 3.0)}
     if runs:
-        return ({"label": "t [s]"}, *[{"label": f"yaw {m} [deg]", "stroke": css(run_rgb(m)), "width": 2.0}
-                                      for m in runs], cur)
-    return ({"label": "t [s]"}, {"label": "yaw [deg]", "stroke": css(MIX_RGB), "width": 2.0},
-            {"label": "goal bearing [deg]", "stroke": css(GOAL_RGB), "width": 1.0, "dash": (4.0, 3.0)}, cur)
+        return (
+            {"label": "t [s]"},
+            *[{"label": f"yaw {m} [deg]", "stroke": css(run_rgb(m)), "width": 2.0} for m in runs],
+            cur,
+        )
+    return (
+        {"label": "t [s]"},
+        {"label": "yaw [deg]", "stroke": css(MIX_RGB), "width": 2.0},
+        {"label": "goal bearing [deg]", "stroke": css(GOAL_RGB), "width": 1.0, "dash": (4.0, 3.0)},
+        cur,
+    )
 
 
 def compare_yaw_data(runs, dt: float, cursor_index: int | None) -> tuple[np.ndarray, ...]:
@@ -179,19 +203,25 @@ def run_rgb(model: str) -> tuple[int, int, int]:
 def compare_markdown(runs) -> str:
     """The live table of Compare models: per run its colour, status, time, path length, min clearance and
     total |Δyaw| (playground.metrics, up to the step on show)."""
-    rows = ["| run | status | t [s] | path [m] | min clear. [m] | Σ&#124;Δyaw&#124; [°] |",
-            "|---|---|---:|---:|---:|---:|"]
+    rows = [
+        "| run | status | t [s] | path [m] | min clear. [m] | Σ&#124;Δyaw&#124; [°] |",
+        "|---|---|---:|---:|---:|---:|",
+    ]
     for r in runs:
         m = r.metrics
         status = m["status"] + (f" ({m['collided_with']})" if m.get("collided_with") else "")
-        rows.append(f"| **{r.model}** ({RUN_COLOUR_NAMES.get(r.model, 'grey')}) | {status} | {m['time_s']:.2f} | "
-                    f"{m['path_length_m']:.2f} | {m['min_clearance_m']:.3f} | {m['total_abs_dyaw_deg']:.0f} |")
+        rows.append(
+            f"| **{r.model}** ({RUN_COLOUR_NAMES.get(r.model, 'grey')}) | {status} | {m['time_s']:.2f} | "
+            f"{m['path_length_m']:.2f} | {m['min_clearance_m']:.3f} | {m['total_abs_dyaw_deg']:.0f} |"
+        )
     return "\n".join(rows)
 
 
 def yaw_axes() -> tuple[dict, ...]:
-    return ({"label": "time [s]", "size": 36, "labelSize": 14},
-            {"label": "yaw [deg]", "splits": (-180.0, -90.0, 0.0, 90.0, 180.0), "size": 44, "labelSize": 14})
+    return (
+        {"label": "time [s]", "size": 36, "labelSize": 14},
+        {"label": "yaw [deg]", "splits": (-180.0, -90.0, 0.0, 90.0, 180.0), "size": 44, "labelSize": 14},
+    )
 
 
 def yaw_scales() -> dict:
@@ -208,21 +238,37 @@ def readout_markdown(rec: ControlRecord | None, names: list[str]) -> str:
     rows = ["| height | L_a [m] | L_r [m] | eq. (5) |", "|---|---:|---:|---|"]
     for i, h in enumerate(rec.heights_m):
         need = bool(rec.rotation_needed_h[i])
-        rows.append(f"| {names[i] if i < len(names) else 'h'} {h:.2f} m | {rec.movable_width_h[i]:.2f} | "
-                    f"{rec.robot_width_h[i]:.2f} | {'**rotate**' if need else 'no rotation'} |")
+        rows.append(
+            f"| {names[i] if i < len(names) else 'h'} {h:.2f} m | {rec.movable_width_h[i]:.2f} | "
+            f"{rec.robot_width_h[i]:.2f} | {'**rotate**' if need else 'no rotation'} |"
+        )
     limited = f" (turn limit ×{rec.turn_factor:.2f})" if rec.turn_limited else ""
     rows.append("")
-    rows.append(f"v = **{rec.v:.3f} m/s** toward φ_out = {math.degrees(rec.phi_out_rad):.0f}°, "
-                f"ω = **{rec.omega:+.3f} rad/s**{limited}, ψ_ori = {math.degrees(rec.psi_ori_rad):+.0f}°")
+    rows.append(
+        f"v = **{rec.v:.3f} m/s** toward φ_out = {math.degrees(rec.phi_out_rad):.0f}°, "
+        f"ω = **{rec.omega:+.3f} rad/s**{limited}, ψ_ori = {math.degrees(rec.psi_ori_rad):+.0f}°"
+    )
     return "\n".join(rows)
 
 
-STATUS_TEXT = {"running": "Running", "reached": "Reached the goal", "collided": "COLLIDED",
-               "timeout": "Timed out (did not reach the goal)"}
+STATUS_TEXT = {
+    "running": "Running",
+    "reached": "Reached the goal",
+    "collided": "COLLIDED",
+    "timeout": "Timed out (did not reach the goal)",
+}
 
 
-def status_markdown(status: str, t_s: float, clearance_m: float, min_clearance_m: float,
-                    nearest_part: str | None, nearest_obstacle: str | None, playing: bool, speed: float) -> str:
+def status_markdown(
+    status: str,
+    t_s: float,
+    clearance_m: float,
+    min_clearance_m: float,
+    nearest_part: str | None,
+    nearest_obstacle: str | None,
+    playing: bool,
+    speed: float,
+) -> str:
     """The episode's outcome in plain words, with time and clearance."""
     if status == "collided":
         head = f"**COLLIDED**: {nearest_part or 'robot'} hit **{nearest_obstacle or '?'}**"

@@ -68,29 +68,66 @@ def _baggage_length(scene: Scene) -> float | None:
     return float(baggage.length_m)
 
 
-MODEL = Choice("model", "controller.model", "Model", MODEL_MODES,
-               "circle: one enclosing circle; footprint: all circles at every height; "
-               "by_height: each height's circles against its own scan",
-               lambda s: s.controller.model)
+MODEL = Choice(
+    "model",
+    "controller.model",
+    "Model",
+    MODEL_MODES,
+    "circle: one enclosing circle; footprint: all circles at every height; "
+    "by_height: each height's circles against its own scan",
+    lambda s: s.controller.model,
+)
 
 #: the sliders in the order the page shows them, folder by folder
 SLIDERS: tuple[Slider, ...] = (
     Slider("arm_angle_deg", "robot.arms.angle_deg", "arm angle [deg]", -30.0, 60.0, 1.0, "Robot", _arm_angle_deg),
-    Slider("baggage_length", "robot.baggage.length", "baggage length [m]", 0.2, 1.6, 0.05, "Robot",
-           _baggage_length),
+    Slider("baggage_length", "robot.baggage.length", "baggage length [m]", 0.2, 1.6, 0.05, "Robot", _baggage_length),
     Slider("d_s", "controller.d_s", "d_s [m]", 0.0, 0.6, 0.01, "Controller", lambda s: float(s.controller.d_s)),
     Slider("d_r", "controller.d_r", "d_r [m]", 0.0, 0.6, 0.01, "Controller", lambda s: float(s.controller.d_r)),
-    Slider("zeta_deg", "controller.zeta_deg", "zeta [deg]", 0.0, 45.0, 1.0, "Controller",
-           lambda s: math.degrees(s.controller.zeta_rad)),
+    Slider(
+        "zeta_deg",
+        "controller.zeta_deg",
+        "zeta [deg]",
+        0.0,
+        45.0,
+        1.0,
+        "Controller",
+        lambda s: math.degrees(s.controller.zeta_rad),
+    ),
     Slider("eta", "controller.eta", "eta", 0.0, 0.95, 0.01, "Controller", lambda s: float(s.controller.eta)),
-    Slider("epsilon", "controller.epsilon", "epsilon [m]", 0.05, 2.0, 0.05, "Controller",
-           lambda s: float(s.controller.epsilon)),
-    Slider("influence", "controller.influence", "influence d_inf [m]", 0.7, 4.0, 0.05, "Controller",
-           lambda s: float(s.controller.influence)),
-    Slider("v_max", "robot.limits.v_max", "v_max [m/s]", 0.05, 1.5, 0.05, "Limits",
-           lambda s: float(s.robot.limits.v_max)),
-    Slider("omega_max", "robot.limits.omega_max", "omega_max [rad/s]", 0.1, 3.0, 0.05, "Limits",
-           lambda s: float(s.robot.limits.omega_max)),
+    Slider(
+        "epsilon",
+        "controller.epsilon",
+        "epsilon [m]",
+        0.05,
+        2.0,
+        0.05,
+        "Controller",
+        lambda s: float(s.controller.epsilon),
+    ),
+    Slider(
+        "influence",
+        "controller.influence",
+        "influence d_inf [m]",
+        0.7,
+        4.0,
+        0.05,
+        "Controller",
+        lambda s: float(s.controller.influence),
+    ),
+    Slider(
+        "v_max", "robot.limits.v_max", "v_max [m/s]", 0.05, 1.5, 0.05, "Limits", lambda s: float(s.robot.limits.v_max)
+    ),
+    Slider(
+        "omega_max",
+        "robot.limits.omega_max",
+        "omega_max [rad/s]",
+        0.1,
+        3.0,
+        0.05,
+        "Limits",
+        lambda s: float(s.robot.limits.omega_max),
+    ),
 )
 
 #: every GUI parameter by name

@@ -115,12 +115,13 @@ def extrude(polygon, z0: float, z1: float) -> tuple[np.ndarray, np.ndarray]:
 def merge_meshes(parts: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
     """One mesh of several (vertices, faces) pairs."""
     offsets = np.cumsum([0] + [len(v) for v, _ in parts[:-1]])
-    return (np.concatenate([v for v, _ in parts]).astype(np.float32),
-            np.concatenate([f + np.uint32(k) for (_, f), k in zip(parts, offsets)]).astype(np.uint32))
+    return (
+        np.concatenate([v for v, _ in parts]).astype(np.float32),
+        np.concatenate([f + np.uint32(k) for (_, f), k in zip(parts, offsets)]).astype(np.uint32),
+    )
 
 
-def section_outline(solids, sec, limit: int = MAX_OUTLINE_SEGMENTS, tol: float = OUTLINE_SIMPLIFY_M
-                    ) -> np.ndarray:
+def section_outline(solids, sec, limit: int = MAX_OUTLINE_SEGMENTS, tol: float = OUTLINE_SIMPLIFY_M) -> np.ndarray:
     """The segments (N, 4) that outline a section in the view: all of its segments; when there are more than
     ``limit`` (an imported map: thousands, the steps of its cells, each a line the browser draws every frame),
     the prisms' rings simplified by ``tol`` (about a third as many), the rest as they are. Only the drawing:
@@ -139,14 +140,16 @@ def section_outline(solids, sec, limit: int = MAX_OUTLINE_SEGMENTS, tol: float =
     return np.vstack(parts)
 
 
-def floor_grid(cx: float, cy: float, w: float, h: float, cell: float = 0.5, major: float = 1.0
-               ) -> tuple[np.ndarray, np.ndarray]:
+def floor_grid(
+    cx: float, cy: float, w: float, h: float, cell: float = 0.5, major: float = 1.0
+) -> tuple[np.ndarray, np.ndarray]:
     """Points (N, 2, 3) and colours (N, 2, 3) of a w x h floor grid centred on (cx, cy): a line every ``cell``
     metres, the ones on whole multiples of ``major`` darker."""
     xs = cx + np.arange(-w / 2, w / 2 + 1e-9, cell)
     ys = cy + np.arange(-h / 2, h / 2 + 1e-9, cell)
-    segs = [((x, cy - h / 2, 0.0), (x, cy + h / 2, 0.0)) for x in xs] + \
-           [((cx - w / 2, y, 0.0), (cx + w / 2, y, 0.0)) for y in ys]
+    segs = [((x, cy - h / 2, 0.0), (x, cy + h / 2, 0.0)) for x in xs] + [
+        ((cx - w / 2, y, 0.0), (cx + w / 2, y, 0.0)) for y in ys
+    ]
     on_major = [abs(v / major - round(v / major)) < 1e-6 for v in np.concatenate([xs, ys])]
     rgb = np.array([[(150, 150, 150)] * 2 if m else [(210, 210, 210)] * 2 for m in on_major], dtype=np.uint8)
     return np.array(segs, dtype=np.float32), rgb
@@ -253,8 +256,11 @@ class Scene3D:
                 client.camera.look_at = self.server.initial_camera.look_at
         # the floor grid as plain lines (0.5 m cells, darker every 1 m) on the page's white (viser's grid is a
         # plane with a grid shader run for every pixel of the floor)
-        add(sc.add_line_segments("/world/floor", *floor_grid(cx, cy, math.ceil(w), math.ceil(h)), thickness=1.0,
-                                 thickness_units="screen"))
+        add(
+            sc.add_line_segments(
+                "/world/floor", *floor_grid(cx, cy, math.ceil(w), math.ceil(h)), thickness=1.0, thickness_units="screen"
+            )
+        )
         n_s = len(scene.sensors)
         reach = obstacle_reach(sim)
         labels = len(scene.obstacles) <= MAX_LABELS  # a label is a page element laid out every frame
@@ -266,18 +272,46 @@ class Scene3D:
             name = f"/world/obstacles/{spec.name}"
             if isinstance(solid, BoxSolid):
                 sx, sy, sz = spec.box
-                add(sc.add_box(name, color=rgb, dimensions=(sx, sy, sz), opacity=op, cast_shadow=False,
-                               receive_shadow=False, position=(spec.x_m, spec.y_m, spec.z_min_m + sz / 2),
-                               wxyz=yaw_wxyz(spec.yaw_rad)))
+                add(
+                    sc.add_box(
+                        name,
+                        color=rgb,
+                        dimensions=(sx, sy, sz),
+                        opacity=op,
+                        cast_shadow=False,
+                        receive_shadow=False,
+                        position=(spec.x_m, spec.y_m, spec.z_min_m + sz / 2),
+                        wxyz=yaw_wxyz(spec.yaw_rad),
+                    )
+                )
             elif isinstance(solid, MeshSolid):
-                add(sc.add_mesh_simple(name, vertices=np.asarray(solid.mesh.vertices, dtype=np.float32),
-                                       faces=np.asarray(solid.mesh.faces, dtype=np.uint32), color=rgb, opacity=op,
-                                       flat_shading=True, cast_shadow=False, receive_shadow=False))
+                add(
+                    sc.add_mesh_simple(
+                        name,
+                        vertices=np.asarray(solid.mesh.vertices, dtype=np.float32),
+                        faces=np.asarray(solid.mesh.faces, dtype=np.uint32),
+                        color=rgb,
+                        opacity=op,
+                        flat_shading=True,
+                        cast_shadow=False,
+                        receive_shadow=False,
+                    )
+                )
             elif spec.cylinder is not None:
                 radius, height = spec.cylinder
-                add(sc.add_cylinder(name, radius=radius, height=height, color=rgb, opacity=op, radial_segments=32,
-                                    cast_shadow=False, receive_shadow=False,
-                                    position=(spec.x_m, spec.y_m, spec.z_min_m + height / 2)))
+                add(
+                    sc.add_cylinder(
+                        name,
+                        radius=radius,
+                        height=height,
+                        color=rgb,
+                        opacity=op,
+                        radial_segments=32,
+                        cast_shadow=False,
+                        receive_shadow=False,
+                        position=(spec.x_m, spec.y_m, spec.z_min_m + height / 2),
+                    )
+                )
             elif isinstance(solid, PrismSolid):
                 # polygons: every prism of one colour goes into one mesh node, drawn in one call however many
                 # there are (an imported map has hundreds, thousands of vertices)
@@ -285,15 +319,30 @@ class Scene3D:
             if labels and not wall:
                 seen = ", ".join(scene.sensors[i].name for i in r) or "NO sensor (invisible)"
                 at = (spec.x_m, spec.y_m) if spec.polygon is None else label_point(solid.polygon)
-                add(sc.add_label(f"/world/labels/{spec.name}",
-                                 f"{spec.name} · top {solid.z_max_m:.2f} m · seen by {seen}",
-                                 position=(*at, solid.z_max_m + 0.15), font_screen_scale=0.8))
+                add(
+                    sc.add_label(
+                        f"/world/labels/{spec.name}",
+                        f"{spec.name} · top {solid.z_max_m:.2f} m · seen by {seen}",
+                        position=(*at, solid.z_max_m + 0.15),
+                        font_screen_scale=0.8,
+                    )
+                )
         self.prism_groups = {}
         for k, ((rgb, op), members) in enumerate(prisms.items()):
             node = f"/world/prisms/{k}"
             v, f = merge_meshes([m for _, m in members])
-            add(sc.add_mesh_simple(node, vertices=v, faces=f, color=rgb, opacity=op, flat_shading=True,
-                                   cast_shadow=False, receive_shadow=False))
+            add(
+                sc.add_mesh_simple(
+                    node,
+                    vertices=v,
+                    faces=f,
+                    color=rgb,
+                    opacity=op,
+                    flat_shading=True,
+                    cast_shadow=False,
+                    receive_shadow=False,
+                )
+            )
             self.prism_groups[node] = tuple(n for n, _ in members)
         live = {(s.name, s.polygon.wkb, s.z_min_m, s.z_max_m) for s in sim.world.solids if isinstance(s, PrismSolid)}
         self._prism_cache = {key: m for key, m in self._prism_cache.items() if key in live}
@@ -303,16 +352,45 @@ class Scene3D:
                 continue
             z = sensor.height_m
             seg = section_outline(sim.world.solids, sec)
-            pts = np.stack([np.column_stack([seg[:, 0], seg[:, 1], np.full(len(seg), z)]),
-                            np.column_stack([seg[:, 2], seg[:, 3], np.full(len(seg), z)])], axis=1)
-            add(sc.add_line_segments(f"/world/sections/{sensor.name}", points=pts.astype(np.float32),
-                                     colors=sensor_rgb(i), thickness=3.0, thickness_units="screen"))
+            pts = np.stack(
+                [
+                    np.column_stack([seg[:, 0], seg[:, 1], np.full(len(seg), z)]),
+                    np.column_stack([seg[:, 2], seg[:, 3], np.full(len(seg), z)]),
+                ],
+                axis=1,
+            )
+            add(
+                sc.add_line_segments(
+                    f"/world/sections/{sensor.name}",
+                    points=pts.astype(np.float32),
+                    colors=sensor_rgb(i),
+                    thickness=3.0,
+                    thickness_units="screen",
+                )
+            )
         # goal
-        add(sc.add_cylinder("/world/goal/disc", radius=max(scene.sim.goal_tolerance, 0.08), height=0.02,
-                            color=GOAL_RGB, position=(gx, gy, 0.01), cast_shadow=False,
-                            receive_shadow=False))
-        add(sc.add_cylinder("/world/goal/pole", radius=0.02, height=1.4, color=GOAL_RGB, position=(gx, gy, 0.7),
-                            cast_shadow=False, receive_shadow=False))
+        add(
+            sc.add_cylinder(
+                "/world/goal/disc",
+                radius=max(scene.sim.goal_tolerance, 0.08),
+                height=0.02,
+                color=GOAL_RGB,
+                position=(gx, gy, 0.01),
+                cast_shadow=False,
+                receive_shadow=False,
+            )
+        )
+        add(
+            sc.add_cylinder(
+                "/world/goal/pole",
+                radius=0.02,
+                height=1.4,
+                color=GOAL_RGB,
+                position=(gx, gy, 0.7),
+                cast_shadow=False,
+                receive_shadow=False,
+            )
+        )
         add(sc.add_label("/world/goal/label", "goal", position=(gx, gy, 1.5)))
         self._build_robot(snap)
         self.geometry_version = snap.geometry_version
@@ -331,8 +409,9 @@ class Scene3D:
         sc = self.server.scene
         sim = snap.sim
         robot: RobotModel = sim.robot
-        self._robot = sc.add_frame("/robot", show_axes=False, position=(*snap.pose[:2], 0.0),
-                                   wxyz=yaw_wxyz(snap.pose[2]))
+        self._robot = sc.add_frame(
+            "/robot", show_axes=False, position=(*snap.pose[:2], 0.0), wxyz=yaw_wxyz(snap.pose[2])
+        )
         self._static.append(self._robot)  # removing the frame removes its children
 
         def add(_handle) -> None:
@@ -344,25 +423,52 @@ class Scene3D:
             rgb = colours.get(part.name, (90, 90, 100))
             if part.name == "body":
                 r = float(shapely.minimum_bounding_radius(part.shape))
-                add(sc.add_cylinder(name, radius=r, height=part.z_max_m - part.z_min_m, color=rgb,
-                                    position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2),
-                                    cast_shadow=False, receive_shadow=False))
+                add(
+                    sc.add_cylinder(
+                        name,
+                        radius=r,
+                        height=part.z_max_m - part.z_min_m,
+                        color=rgb,
+                        position=(0.0, 0.0, (part.z_min_m + part.z_max_m) / 2),
+                        cast_shadow=False,
+                        receive_shadow=False,
+                    )
+                )
                 # the front: a small block on top of the body
-                add(sc.add_box("/robot/parts/front", color=(40, 40, 40), dimensions=(0.16, 0.06, 0.04),
-                               position=(r - 0.08, 0.0, part.z_max_m + 0.02), cast_shadow=False,
-                               receive_shadow=False))
+                add(
+                    sc.add_box(
+                        "/robot/parts/front",
+                        color=(40, 40, 40),
+                        dimensions=(0.16, 0.06, 0.04),
+                        position=(r - 0.08, 0.0, part.z_max_m + 0.02),
+                        cast_shadow=False,
+                        receive_shadow=False,
+                    )
+                )
             else:
                 v, f = prism(part.shape, part.z_min_m, part.z_max_m)
-                add(sc.add_mesh_simple(name, vertices=v, faces=f, color=rgb, flat_shading=True, cast_shadow=False,
-                                       receive_shadow=False))
+                add(
+                    sc.add_mesh_simple(
+                        name, vertices=v, faces=f, color=rgb, flat_shading=True, cast_shadow=False, receive_shadow=False
+                    )
+                )
         # the model the controller uses at each sensor height (mode-dependent), as translucent cylinders
         self._circles = sc.add_frame("/robot/circles", show_axes=False, visible=self.show_circles)
         for i, (circ, sensor) in enumerate(zip(sim.controller.circles_h, snap.scene.sensors)):
             for j in range(len(circ)):
                 x, y = circ.xy[j]
-                add(sc.add_cylinder(f"/robot/circles/{sensor.name}_{j}", radius=float(circ.r[j]), height=0.1,
-                                    color=sensor_rgb(i), opacity=0.3, position=(float(x), float(y), sensor.height_m),
-                                    cast_shadow=False, receive_shadow=False))
+                add(
+                    sc.add_cylinder(
+                        f"/robot/circles/{sensor.name}_{j}",
+                        radius=float(circ.r[j]),
+                        height=0.1,
+                        color=sensor_rgb(i),
+                        opacity=0.3,
+                        position=(float(x), float(y), sensor.height_m),
+                        cast_shadow=False,
+                        receive_shadow=False,
+                    )
+                )
 
     def _robot_meshes(self, sim: Simulator) -> list[tuple[np.ndarray, np.ndarray]]:
         return [prism(part.shape, part.z_min_m, part.z_max_m) for part in sim.robot.parts]
@@ -382,11 +488,23 @@ class Scene3D:
         for r in snap.runs:
             rgb = run_rgb(r.model)
             frame = sc.add_frame(f"/runs/{r.model}", show_axes=False)
-            sc.add_mesh_simple(f"/runs/{r.model}/body", vertices=v, faces=f, color=rgb, opacity=0.4,
-                               flat_shading=True, cast_shadow=False, receive_shadow=False)
-            trail = sc.add_line_segments(f"/run_trails/{r.model}", points=np.zeros((TRAIL_MAX, 2, 3), np.float32),
-                                         colors=np.tile(np.array(rgb, np.uint8), (TRAIL_MAX, 2, 1)), thickness=3.0,
-                                         thickness_units="screen")
+            sc.add_mesh_simple(
+                f"/runs/{r.model}/body",
+                vertices=v,
+                faces=f,
+                color=rgb,
+                opacity=0.4,
+                flat_shading=True,
+                cast_shadow=False,
+                receive_shadow=False,
+            )
+            trail = sc.add_line_segments(
+                f"/run_trails/{r.model}",
+                points=np.zeros((TRAIL_MAX, 2, 3), np.float32),
+                colors=np.tile(np.array(rgb, np.uint8), (TRAIL_MAX, 2, 1)),
+                thickness=3.0,
+                thickness_units="screen",
+            )
             self._ghosts[r.model] = (frame, trail)
         self._runs = tuple(r.model for r in snap.runs)
 
@@ -405,16 +523,28 @@ class Scene3D:
         for i, (m, (x, y)) in enumerate(zip(movers, xy)):
             rgb = mover_rgb(i)
             frame = sc.add_frame(f"/movers/{m.name}", show_axes=False, position=(float(x), float(y), 0.0))
-            body = sc.add_cylinder(f"/movers/{m.name}/body", radius=m.radius_m, height=m.height_m, color=rgb,
-                                   opacity=MOVER_OPACITY, radial_segments=24, position=(0.0, 0.0, m.height_m / 2),
-                                   cast_shadow=False, receive_shadow=False)
-            sc.add_label(f"/movers/{m.name}/label", m.name, position=(0.0, 0.0, m.height_m + 0.15),
-                         font_screen_scale=0.8)
+            body = sc.add_cylinder(
+                f"/movers/{m.name}/body",
+                radius=m.radius_m,
+                height=m.height_m,
+                color=rgb,
+                opacity=MOVER_OPACITY,
+                radial_segments=24,
+                position=(0.0, 0.0, m.height_m / 2),
+                cast_shadow=False,
+                receive_shadow=False,
+            )
+            sc.add_label(
+                f"/movers/{m.name}/label", m.name, position=(0.0, 0.0, m.height_m + 0.15), font_screen_scale=0.8
+            )
             self._mover_handles.append(frame)  # removing the frame removes its children
             seg = mover_path_segments(m)
             if len(seg):
-                self._mover_handles.append(sc.add_line_segments(
-                    f"/mover_paths/{m.name}", points=seg, colors=rgb, thickness=1.5, thickness_units="screen"))
+                self._mover_handles.append(
+                    sc.add_line_segments(
+                        f"/mover_paths/{m.name}", points=seg, colors=rgb, thickness=1.5, thickness_units="screen"
+                    )
+                )
             self.mover_frames[m.name], self.mover_bodies[m.name] = frame, body
         self._movers_key = movers
         self.movers_version += 1
@@ -447,25 +577,53 @@ class Scene3D:
         n = [len(range(0, len(scan.angles_rad), HIT_STRIDE)) for scan in snap.scans]
         m = [len(range(0, len(scan.angles_rad), RAY_STRIDE)) for scan in snap.scans]
         hit_rgb = np.concatenate([np.tile(np.array(sensor_rgb(i), np.uint8), (k, 1)) for i, k in enumerate(n)])
-        ray_rgb = np.concatenate([np.tile(np.array(_mix(sensor_rgb(i), (255, 255, 255), 0.2), np.uint8), (k, 2, 1))
-                                  for i, k in enumerate(m)])
-        self._hits = sc.add_point_cloud("/scan/hits", points=np.zeros((sum(n), 3), np.float32), colors=hit_rgb,
-                                        point_size=0.05, point_shape="circle", visible=self.show_rays)
-        self._rays = sc.add_line_segments("/scan/rays", points=np.zeros((sum(m), 2, 3), np.float32),
-                                          colors=ray_rgb, thickness=1.0, thickness_units="screen",
-                                          visible=self.show_rays)
+        ray_rgb = np.concatenate(
+            [np.tile(np.array(_mix(sensor_rgb(i), (255, 255, 255), 0.2), np.uint8), (k, 2, 1)) for i, k in enumerate(m)]
+        )
+        self._hits = sc.add_point_cloud(
+            "/scan/hits",
+            points=np.zeros((sum(n), 3), np.float32),
+            colors=hit_rgb,
+            point_size=0.05,
+            point_shape="circle",
+            visible=self.show_rays,
+        )
+        self._rays = sc.add_line_segments(
+            "/scan/rays",
+            points=np.zeros((sum(m), 2, 3), np.float32),
+            colors=ray_rgb,
+            thickness=1.0,
+            thickness_units="screen",
+            visible=self.show_rays,
+        )
         self._dyn_handles += [self._hits, self._rays]
-        self._trail = sc.add_line_segments("/trail", points=np.zeros((TRAIL_MAX, 2, 3), np.float32),
-                                           colors=np.tile(np.array(MIX_RGB, np.uint8), (TRAIL_MAX, 2, 1)),
-                                           thickness=3.0, thickness_units="screen")
-        self._arrow = sc.add_arrows("/command/velocity", points=np.zeros((1, 2, 3), np.float32),
-                                    colors=np.array([MIX_RGB], np.uint8), shaft_radius=0.025, head_radius=0.06,
-                                    head_length=0.12, visible=False)
-        self._arc = sc.add_line_segments("/command/rotation", points=np.zeros((ARC_N, 2, 3), np.float32),
-                                         colors=np.tile(np.array(H_RGB, np.uint8), (ARC_N, 2, 1)), thickness=4.0,
-                                         thickness_units="screen", visible=False)
-        self._ball = sc.add_icosphere("/command/orientation", radius=0.05, color=H_RGB, cast_shadow=False,
-                                      receive_shadow=False)
+        self._trail = sc.add_line_segments(
+            "/trail",
+            points=np.zeros((TRAIL_MAX, 2, 3), np.float32),
+            colors=np.tile(np.array(MIX_RGB, np.uint8), (TRAIL_MAX, 2, 1)),
+            thickness=3.0,
+            thickness_units="screen",
+        )
+        self._arrow = sc.add_arrows(
+            "/command/velocity",
+            points=np.zeros((1, 2, 3), np.float32),
+            colors=np.array([MIX_RGB], np.uint8),
+            shaft_radius=0.025,
+            head_radius=0.06,
+            head_length=0.12,
+            visible=False,
+        )
+        self._arc = sc.add_line_segments(
+            "/command/rotation",
+            points=np.zeros((ARC_N, 2, 3), np.float32),
+            colors=np.tile(np.array(H_RGB, np.uint8), (ARC_N, 2, 1)),
+            thickness=4.0,
+            thickness_units="screen",
+            visible=False,
+        )
+        self._ball = sc.add_icosphere(
+            "/command/orientation", radius=0.05, color=H_RGB, cast_shadow=False, receive_shadow=False
+        )
         self._dyn_handles += [self._trail, self._arrow, self._arc, self._ball]
         self._dyn_shape = tuple(len(s.angles_rad) for s in snap.scans)
 
@@ -486,18 +644,34 @@ class Scene3D:
         c = snap.control
         colours = [sensor_rgb(i) for i in range(len(c.heights_m))] + [MIX_RGB, H_RGB]
         names = [f"tmu_o_{s.name}" for s in snap.scene.sensors][: len(c.heights_m)] + ["tmu_mix", "rmu_mix"]
-        self._rings = [sc.add_line_segments(f"/pmf_rings/{n}", points=np.zeros((RING_N, 2, 3), np.float32),
-                                            colors=np.tile(np.array(rgb, np.uint8), (RING_N, 2, 1)), thickness=2.0,
-                                            thickness_units="screen", visible=self.show_rings)
-                       for n, rgb in zip(names, colours)]
-        self._rings.append(sc.add_arrows("/pmf_rings/phi_out", points=np.zeros((1, 2, 3), np.float32),
-                                         colors=np.array([MIX_RGB], np.uint8), shaft_radius=0.015, head_radius=0.04,
-                                         head_length=0.08, visible=self.show_rings))
+        self._rings = [
+            sc.add_line_segments(
+                f"/pmf_rings/{n}",
+                points=np.zeros((RING_N, 2, 3), np.float32),
+                colors=np.tile(np.array(rgb, np.uint8), (RING_N, 2, 1)),
+                thickness=2.0,
+                thickness_units="screen",
+                visible=self.show_rings,
+            )
+            for n, rgb in zip(names, colours)
+        ]
+        self._rings.append(
+            sc.add_arrows(
+                "/pmf_rings/phi_out",
+                points=np.zeros((1, 2, 3), np.float32),
+                colors=np.array([MIX_RGB], np.uint8),
+                shaft_radius=0.015,
+                head_radius=0.04,
+                head_length=0.08,
+                visible=self.show_rings,
+            )
+        )
         self._ring_shape = (len(c.heights_m), len(c.phi_rad))
 
     @staticmethod
-    def ring_points(phi: np.ndarray, grade: np.ndarray, centre: tuple[float, float, float], z: float,
-                    r0: float) -> np.ndarray:
+    def ring_points(
+        phi: np.ndarray, grade: np.ndarray, centre: tuple[float, float, float], z: float, r0: float
+    ) -> np.ndarray:
         """(RING_N, 2, 3): a PMF over the direction grid as a closed ring around ``centre`` (x, y, yaw) at
         height z, radius r0 + RING_GAIN_M x grade (the grid resampled to RING_N directions, the PMF's least
         grade in each: a narrow gap in it stays visible)."""
@@ -525,8 +699,9 @@ class Scene3D:
         k = int(np.abs(np.angle(np.exp(1j * (c.phi_rad - c.phi_out_rad)))).argmin())
         a = syaw + c.phi_out_rad
         rr = r0 + RING_GAIN_M * float(c.mu_mix[k])
-        self._rings[n + 2].points = np.array([[[sx, sy, MIX_Z], [sx + rr * math.cos(a), sy + rr * math.sin(a),
-                                                                 MIX_Z]]], dtype=np.float32)
+        self._rings[n + 2].points = np.array(
+            [[[sx, sy, MIX_Z], [sx + rr * math.cos(a), sy + rr * math.sin(a), MIX_Z]]], dtype=np.float32
+        )
 
     def set_show_rays(self, show: bool) -> None:
         self.show_rays = bool(show)
@@ -548,8 +723,9 @@ class Scene3D:
         for scan in snap.scans:
             ang = scan.angles_rad + syaw
             r = np.where(scan.hit, scan.ranges_m, 0.0)
-            end = np.column_stack([sx + r * np.cos(ang), sy + r * np.sin(ang),
-                                   np.full(len(ang), scan.height_m)]).astype(np.float32)
+            end = np.column_stack(
+                [sx + r * np.cos(ang), sy + r * np.sin(ang), np.full(len(ang), scan.height_m)]
+            ).astype(np.float32)
             ends.append(end[::HIT_STRIDE])
             sub = end[::RAY_STRIDE]
             origin = np.array([sx, sy, scan.height_m], dtype=np.float32)
@@ -565,8 +741,9 @@ class Scene3D:
         c = snap.control
         heading = syaw + c.phi_out_rad
         length = 2.0 * c.v  # the distance covered in 2 s
-        self._arrow.points = np.array([[[x, y, TOP_Z], [x + length * math.cos(heading),
-                                                        y + length * math.sin(heading), TOP_Z]]], dtype=np.float32)
+        self._arrow.points = np.array(
+            [[[x, y, TOP_Z], [x + length * math.cos(heading), y + length * math.sin(heading), TOP_Z]]], dtype=np.float32
+        )
         self._arrow.visible = length > 1e-3
         # rotation: an arc from the present front to the chosen orientation ψ_ori, and a ball at its end
         psi = c.psi_ori_rad

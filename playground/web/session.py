@@ -152,8 +152,12 @@ class Session:
 
     def _apply(self, scene: Scene) -> None:
         old = self.sim.scene
-        geometry = (scene.obstacles != old.obstacles or scene.robot.arms != old.robot.arms
-                    or scene.robot.baggage != old.robot.baggage or scene.controller.model != old.controller.model)
+        geometry = (
+            scene.obstacles != old.obstacles
+            or scene.robot.arms != old.robot.arms
+            or scene.robot.baggage != old.robot.baggage
+            or scene.controller.model != old.controller.model
+        )
         set_scene(self.sim, scene)
         if geometry:
             self.geometry_version += 1
@@ -273,7 +277,8 @@ class Session:
     def runs(self) -> list:
         """(model, simulator, history) of every run, this one first."""
         return [(self.sim.scene.controller.model, self.sim, self.history)] + [
-            (r.model, r.sim, r.history) for r in self.others]
+            (r.model, r.sim, r.history) for r in self.others
+        ]
 
     def reset(self) -> None:
         """Restart the episode at the start pose (parameters as they are now)."""
@@ -302,8 +307,16 @@ class Session:
             raise SceneError(self.sim.scene.source, name, f"unknown parameter (known: {', '.join(PARAMS)})")
         self.document.set_field(param.path, value)
 
-    def set_obstacle(self, name: str, *, height: float | None = None, size_x: float | None = None,
-                     size_y: float | None = None, radius: float | None = None, scale: float | None = None) -> None:
+    def set_obstacle(
+        self,
+        name: str,
+        *,
+        height: float | None = None,
+        size_x: float | None = None,
+        size_y: float | None = None,
+        radius: float | None = None,
+        scale: float | None = None,
+    ) -> None:
         """One obstacle's height (a box's, a cylinder's, a polygon's), a box's size, a cylinder's radius or a
         mesh's scale, the rest of it kept: an edit of the document like :meth:`set_param`."""
         o = next((o for o in self.sim.scene.obstacles if o.name == name), None)
@@ -356,9 +369,17 @@ class Session:
             runs = ()
             if self.compare:
                 runs = tuple(h.run_view(m, sim.scene, k) for m, sim, h in self.runs)
-            return self.history.snapshot(self.sim, version=self.version, scene_version=self.scene_version,
-                                         geometry_version=self.geometry_version, playing=self.playing,
-                                         speed=self.speed, at=self.view_step, steps=n, runs=runs)
+            return self.history.snapshot(
+                self.sim,
+                version=self.version,
+                scene_version=self.scene_version,
+                geometry_version=self.geometry_version,
+                playing=self.playing,
+                speed=self.speed,
+                at=self.view_step,
+                steps=n,
+                runs=runs,
+            )
 
     # ------------------------------------------------------------------ the stepping thread
     def tick(self, now: float | None = None) -> int:

@@ -146,8 +146,7 @@ class EpisodeHistory:
         self.yaw.append(rec.pose[2])
         self.bearing.append(wrap_angle(rec.goal_bearing_rad))
         c = rec.control
-        self.rows.append((rec.t_s, *rec.pose, c.v, c.phi_out_rad, c.omega, self.clearances[-1],
-                          int(c.turn_limited)))
+        self.rows.append((rec.t_s, *rec.pose, c.v, c.phi_out_rad, c.omega, self.clearances[-1], int(c.turn_limited)))
         self.poses.append(rec.next_pose)
         self.clearances.append(rec.clearance_m)
         self.statuses.append(rec.status)
@@ -174,7 +173,7 @@ class EpisodeHistory:
         for name in ("yaw_t", "yaw", "bearing", "controller_s", "bearing_err", "turn_limited", "rows"):
             del getattr(self, name)[k:]
         for name in ("poses", "clearances", "statuses", "nearest"):
-            del getattr(self, name)[k + 1:]
+            del getattr(self, name)[k + 1 :]
         self.trail = [p[:2] for p in self.poses]
         self.min_clearance = min(self.clearances)
         self.timeline.truncate(k)
@@ -189,13 +188,21 @@ class EpisodeHistory:
         the arrays of the step records (the same inputs as :meth:`playground.sim.Episode.metrics`)."""
         k = self.steps if k is None else max(0, min(k, self.steps))
         dt = scene.sim.dt
-        traj = np.array([(i * dt, *p) for i, p in enumerate(self.poses[:k + 1])], dtype=float).reshape(-1, 4)
+        traj = np.array([(i * dt, *p) for i, p in enumerate(self.poses[: k + 1])], dtype=float).reshape(-1, 4)
         status = self.statuses[k]
         return episode_metrics(
-            scene_name=scene.name, status=status, collided_with=self.nearest[k] if status == "collided" else None,
-            trajectory=traj, clearances=self.clearances[:k + 1], controller_s=self.controller_s[:k],
-            goal_bearing_err_rad=self.bearing_err[:k], turn_limited_steps=int(sum(self.turn_limited[:k])),
-            steps=k, d_s=scene.controller.d_s, wall_time_s=float(sum(self.controller_s[:k])))
+            scene_name=scene.name,
+            status=status,
+            collided_with=self.nearest[k] if status == "collided" else None,
+            trajectory=traj,
+            clearances=self.clearances[: k + 1],
+            controller_s=self.controller_s[:k],
+            goal_bearing_err_rad=self.bearing_err[:k],
+            turn_limited_steps=int(sum(self.turn_limited[:k])),
+            steps=k,
+            d_s=scene.controller.d_s,
+            wall_time_s=float(sum(self.controller_s[:k])),
+        )
 
     def csv_rows(self, dt: float) -> list[tuple]:
         """The trajectory as :data:`playground.sim.Episode.CSV_HEADER` rows, the final pose last."""
@@ -207,13 +214,30 @@ class EpisodeHistory:
 
     def run_view(self, model: str, scene: Scene, k: int) -> RunView:
         k = max(0, min(k, self.steps))
-        return RunView(model=model, pose=self.poses[k], trail=np.array(self.trail[:k + 1], dtype=float),
-                       yaw_t=tuple(self.yaw_t), yaw=tuple(self.yaw), status=self.statuses[k],
-                       metrics=self.metrics(scene, k), step=k)
+        return RunView(
+            model=model,
+            pose=self.poses[k],
+            trail=np.array(self.trail[: k + 1], dtype=float),
+            yaw_t=tuple(self.yaw_t),
+            yaw=tuple(self.yaw),
+            status=self.statuses[k],
+            metrics=self.metrics(scene, k),
+            step=k,
+        )
 
-    def snapshot(self, sim: Simulator, *, version: int, scene_version: int, geometry_version: int,
-                 playing: bool, speed: float, at: int | None = None, steps: int | None = None,
-                 runs: tuple[RunView, ...] = ()) -> Snapshot:
+    def snapshot(
+        self,
+        sim: Simulator,
+        *,
+        version: int,
+        scene_version: int,
+        geometry_version: int,
+        playing: bool,
+        speed: float,
+        at: int | None = None,
+        steps: int | None = None,
+        runs: tuple[RunView, ...] = (),
+    ) -> Snapshot:
         """The live state (``at`` None, or at the live end), or the episode after ``at`` steps, as the core
         gives it when run again from the timeline's checkpoint before it. ``steps``: the timeline's length
         (Compare models: the longest run's)."""
@@ -228,21 +252,61 @@ class EpisodeHistory:
             else:
                 scans, control, sensed = rec.scans, rec.control, rec.pose
             return Snapshot(
-                version=version, scene_version=scene_version, geometry_version=geometry_version,
-                scene=sim.scene, sim=sim, pose=past.pose, sensed_pose=sensed, scans=scans, control=control,
-                record=rec, t_s=past.t_s, status=past.status, clearance_m=past.clearance_m,
-                min_clearance_m=float(min(self.clearances[:k + 1])), nearest_part=past.nearest_part,
-                nearest_obstacle=past.nearest_obstacle, playing=playing, speed=speed,
-                trail=np.array(self.trail[:k + 1], dtype=float).reshape(-1, 2), yaw_t=tuple(self.yaw_t),
-                yaw=tuple(self.yaw), bearing=tuple(self.bearing), step=k, steps=total,
-                metrics=self.metrics(sim.scene, k), runs=runs, mover_xy=movers_at_step(sim, k))
+                version=version,
+                scene_version=scene_version,
+                geometry_version=geometry_version,
+                scene=sim.scene,
+                sim=sim,
+                pose=past.pose,
+                sensed_pose=sensed,
+                scans=scans,
+                control=control,
+                record=rec,
+                t_s=past.t_s,
+                status=past.status,
+                clearance_m=past.clearance_m,
+                min_clearance_m=float(min(self.clearances[: k + 1])),
+                nearest_part=past.nearest_part,
+                nearest_obstacle=past.nearest_obstacle,
+                playing=playing,
+                speed=speed,
+                trail=np.array(self.trail[: k + 1], dtype=float).reshape(-1, 2),
+                yaw_t=tuple(self.yaw_t),
+                yaw=tuple(self.yaw),
+                bearing=tuple(self.bearing),
+                step=k,
+                steps=total,
+                metrics=self.metrics(sim.scene, k),
+                runs=runs,
+                mover_xy=movers_at_step(sim, k),
+            )
         shown = total if at is None else min(at, total)
         return Snapshot(
-            version=version, scene_version=scene_version, geometry_version=geometry_version,
-            scene=sim.scene, sim=sim, pose=sim.pose, sensed_pose=self.sensed_pose, scans=self.scans,
-            control=self.control, record=self.record, t_s=sim.t_s, status=sim.status,
-            clearance_m=sim.clearance_m, min_clearance_m=self.min_clearance,
-            nearest_part=sim.nearest_part, nearest_obstacle=sim.nearest_obstacle, playing=playing,
-            speed=speed, trail=np.array(self.trail, dtype=float).reshape(-1, 2),
-            yaw_t=tuple(self.yaw_t), yaw=tuple(self.yaw), bearing=tuple(self.bearing),
-            step=shown, steps=total, metrics=self.metrics(sim.scene), runs=runs, mover_xy=movers_at_step(sim, shown))
+            version=version,
+            scene_version=scene_version,
+            geometry_version=geometry_version,
+            scene=sim.scene,
+            sim=sim,
+            pose=sim.pose,
+            sensed_pose=self.sensed_pose,
+            scans=self.scans,
+            control=self.control,
+            record=self.record,
+            t_s=sim.t_s,
+            status=sim.status,
+            clearance_m=sim.clearance_m,
+            min_clearance_m=self.min_clearance,
+            nearest_part=sim.nearest_part,
+            nearest_obstacle=sim.nearest_obstacle,
+            playing=playing,
+            speed=speed,
+            trail=np.array(self.trail, dtype=float).reshape(-1, 2),
+            yaw_t=tuple(self.yaw_t),
+            yaw=tuple(self.yaw),
+            bearing=tuple(self.bearing),
+            step=shown,
+            steps=total,
+            metrics=self.metrics(sim.scene),
+            runs=runs,
+            mover_xy=movers_at_step(sim, shown),
+        )

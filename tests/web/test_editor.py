@@ -96,8 +96,10 @@ def test_upload_of_an_invalid_file_is_refused(setup):
 
 def test_bind_app_nodes_and_switch_document(setup):
     ed, doc, sim, folder = setup
-    nodes = [ed.server.scene.add_box("/world/obstacles/crate", dimensions=(1, 1, 0.6)),
-             ed.server.scene.add_box("/world/goal/disc", dimensions=(0.1, 0.1, 0.1))]
+    nodes = [
+        ed.server.scene.add_box("/world/obstacles/crate", dimensions=(1, 1, 0.6)),
+        ed.server.scene.add_box("/world/goal/disc", dimensions=(0.1, 0.1, 0.1)),
+    ]
     assert ed.bind_obstacles(nodes) == 1
     (folder / "t.yaml").write_text(SCENE.replace("crate", "barrel"))
     other = SceneDocument.open(folder / "t.yaml")

@@ -61,13 +61,19 @@ def screen_point(client, canvas_box, point) -> tuple[float, float]:
     """Where a world point is in the page: the client's own camera (OpenCV convention: +z looks, +y down)."""
     cam = client.camera
     w, x, y, z = cam.wxyz
-    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    R = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     p = R.T @ (np.asarray(point, float) - np.asarray(cam.position, float))
     f = (canvas_box["height"] / 2) / math.tan(cam.fov / 2)
-    return (canvas_box["x"] + canvas_box["width"] / 2 + f * p[0] / p[2],
-            canvas_box["y"] + canvas_box["height"] / 2 + f * p[1] / p[2])
+    return (
+        canvas_box["x"] + canvas_box["width"] / 2 + f * p[0] / p[2],
+        canvas_box["y"] + canvas_box["height"] / 2 + f * p[1] / p[2],
+    )
 
 
 def mouse_drag(page, a, b, steps=5):

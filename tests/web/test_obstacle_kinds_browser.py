@@ -60,11 +60,18 @@ def test_cylinder_and_polygon_in_the_page_drag_click_and_add_cylinder(tmp_path):
                 return page.evaluate(TREE_JS, list(names))
 
             # 1. the page has the cylinder as a cylinder and the prism as a mesh
-            wait_for(lambda: (tree("/world/obstacles/post", node) or {}).get(node) is not None, 20.0,
-                     "the obstacle nodes in the page")
+            wait_for(
+                lambda: (tree("/world/obstacles/post", node) or {}).get(node) is not None,
+                20.0,
+                "the obstacle nodes in the page",
+            )
             got = tree("/world/obstacles/post", node)
-            assert got["/world/obstacles/post"] == {"type": "CylinderMessage", "radius": 0.3, "height": 1.0,
-                                                    "n_vertices": None}
+            assert got["/world/obstacles/post"] == {
+                "type": "CylinderMessage",
+                "radius": 0.3,
+                "height": 1.0,
+                "n_vertices": None,
+            }
             assert got[node]["type"] == "MeshMessage" and got[node]["n_vertices"] >= 16  # 8 corners, 2 caps
 
             # 2. drag the yard out of the merged mesh: grab its south side's top (clear of the label), pull 1 m -x
@@ -101,8 +108,11 @@ def test_cylinder_and_polygon_in_the_page_drag_click_and_add_cylinder(tmp_path):
             assert c.name == "cylinder" and c.cylinder == (0.25, 1.0) and app.editor.selected == "cylinder"
             assert app.sim.scene == app.document.scene
             assert "cylinder: [0.25, 1.0]" in app.document.to_yaml()
-            wait_for(lambda: (tree("/world/obstacles/cylinder") or {}).get("/world/obstacles/cylinder") is not None,
-                     10.0, "the new cylinder in the page")
+            wait_for(
+                lambda: (tree("/world/obstacles/cylinder") or {}).get("/world/obstacles/cylinder") is not None,
+                10.0,
+                "the new cylinder in the page",
+            )
             assert tree("/world/obstacles/cylinder")["/world/obstacles/cylinder"]["radius"] == 0.25
             assert "# a round post" in app.document.to_yaml()
             assert not errors, errors

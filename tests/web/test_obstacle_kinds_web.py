@@ -79,8 +79,11 @@ def test_cylinder_is_a_cylinder_node_and_prisms_of_a_colour_one_mesh(app):
 
 
 def test_prisms_of_one_colour_share_one_node_and_a_big_scene_has_no_labels(tmp_path):
-    rows = [f"  - {{name: p{i}, height: 1.0, polygon: [[0, 0], [0.3, 0], [0.3, 0.3]], x: {i % 10 - 5.0}, "
-            f"y: {3.0 + i // 10}}}" for i in range(MAX_LABELS + 10)]
+    rows = [
+        f"  - {{name: p{i}, height: 1.0, polygon: [[0, 0], [0.3, 0], [0.3, 0.3]], x: {i % 10 - 5.0}, "
+        f"y: {3.0 + i // 10}}}"
+        for i in range(MAX_LABELS + 10)
+    ]
     text = SCENE.split("obstacles:")[0] + "obstacles:\n" + "\n".join(rows) + "\n"
     (tmp_path / "big.yaml").write_text(text)
     a = App(tmp_path / "big.yaml", port=free_port(), start=False)
@@ -98,8 +101,11 @@ def test_prisms_of_one_colour_share_one_node_and_a_big_scene_has_no_labels(tmp_p
 
 def test_ray_and_point_picking_out_of_a_merged_node():
     scene = loads_scene(SCENE)
-    prisms = [(o.name, PrismSolid.from_spec(o).polygon, o.z_min_m, o.z_min_m + o.height_m)
-              for o in scene.obstacles if o.polygon is not None]
+    prisms = [
+        (o.name, PrismSolid.from_spec(o).polygon, o.z_min_m, o.z_min_m + o.height_m)
+        for o in scene.obstacles
+        if o.polygon is not None
+    ]
     down = (0.0, 0.0, -1.0)
     assert ray_pick(prisms, (5.0, -1.5, 5.0), down) == "yard"
     assert ray_pick(prisms, (5.7, -1.6, 5.0), down) is None  # through the hole

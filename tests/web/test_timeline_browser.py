@@ -57,7 +57,9 @@ def canvas(page) -> np.ndarray:
 def chart(page, uuid: str) -> list[list[float]] | None:
     return page.evaluate(
         "(u) => { const t = window.__viserTestpoints && window.__viserTestpoints.uplots"
-        " && window.__viserTestpoints.uplots[u]; return t ? t.chart.data.map(a => Array.from(a)) : null; }", uuid)
+        " && window.__viserTestpoints.uplots[u]; return t ? t.chart.data.map(a => Array.from(a)) : null; }",
+        uuid,
+    )
 
 
 def test_scrubbing_to_step_k_shows_step_k_of_a_fresh_run(app, page):
@@ -83,9 +85,12 @@ def test_scrubbing_to_step_k_shows_step_k_of_a_fresh_run(app, page):
         t, r, y = chart(page, tr), chart(page, rot), chart(page, yaw)
         if not (t and r and y):
             return False
-        return (all(np.allclose(t[1 + i], rec.mu_obstacle_h[i]) for i in range(n_h))
-                and np.allclose(t[n_h + 3], rec.mu_mix) and np.allclose(r[n_h + 2], rec.rot_mu_mix)
-                and int(np.argmax(y[3])) == 44)
+        return (
+            all(np.allclose(t[1 + i], rec.mu_obstacle_h[i]) for i in range(n_h))
+            and np.allclose(t[n_h + 3], rec.mu_mix)
+            and np.allclose(r[n_h + 2], rec.rot_mu_mix)
+            and int(np.argmax(y[3])) == 44
+        )
 
     wait_for(shows_step, 10.0, "the charts to show step 45's record")
     page.get_by_text("L_a").first.wait_for(state="attached")
@@ -114,16 +119,20 @@ def test_compare_models_on_situation_c(app, page):
     assert status == {"by_height": "reached", "circle": "timeout", "footprint": "reached"}
     poses = {m: np.array(h.poses) for m, _, h in app.runs}
     assert poses["circle"][:, 0].max() < 2.5  # stops before obstacle 1 (x = 3 m)
-    near2 = {m: np.degrees(np.abs(p[(p[:, 0] > 6.0) & (p[:, 0] < 7.5), 2]).max()) for m, p in poses.items()
-             if m != "circle"}
+    near2 = {
+        m: np.degrees(np.abs(p[(p[:, 0] > 6.0) & (p[:, 0] < 7.5), 2]).max()) for m, p in poses.items() if m != "circle"
+    }
     assert near2["footprint"] > 45 and near2["by_height"] < 10  # footprint turns at obstacle 2, by_height not
     # the page: the table of the three runs, the yaw of each (Fig. 7), the top view (Fig. 6)
     for m in ("by_height", "circle", "footprint"):
         page.get_by_text(m, exact=True).first.wait_for(state="attached", timeout=10000)
     page.get_by_text("timeout").first.wait_for(state="attached", timeout=10000)
     yaw = app.controls.plots["yaw"]._impl.uuid
-    wait_for(lambda: (chart(page, yaw) or [[]]) and len(chart(page, yaw)) == 5
-             and len(chart(page, yaw)[0]) == 1800, 10.0, "the yaw of three runs")
+    wait_for(
+        lambda: (chart(page, yaw) or [[]]) and len(chart(page, yaw)) == 5 and len(chart(page, yaw)[0]) == 1800,
+        10.0,
+        "the yaw of three runs",
+    )
     y = chart(page, yaw)
     # circle never turns for an obstacle: its yaw only follows the goal's bearing, a few degrees at most
     # (tests/test_paper.py, situation A)

@@ -61,7 +61,8 @@ def chart_data(page, uuid: str, series: int) -> list[float]:
     return page.evaluate(
         "([u, k]) => { const t = window.__viserTestpoints && window.__viserTestpoints.uplots"
         " && window.__viserTestpoints.uplots[u]; return t ? Array.from(t.chart.data[k]) : null; }",
-        [uuid, series])
+        [uuid, series],
+    )
 
 
 def test_page_connects_and_canvas_is_not_blank(page):
