@@ -55,7 +55,13 @@ def run_processes(run: Callable[[JobT], ResultT], jobs: list[JobT], workers: int
     import threading
     from multiprocessing.connection import wait
 
-    from .. import sim  # noqa: F401 - imported before the fork, so workers start warm
+    from .. import (
+        kernels,
+        sim,  # noqa: F401 - imported before the fork, so workers start warm
+    )
+
+    if kernels.enabled():
+        kernels.get()  # compile (or load) the kernels once here: the forked workers inherit them
 
     # Ctrl-C only sets a flag; the loop turns it into KeyboardInterrupt at a point of its own
     stop = threading.Event()
