@@ -67,7 +67,10 @@ def main() -> int:
         default=None,
         help="3-D update rate (the page's '3-D updates'; default: the app's default)",
     )
+    ap.add_argument("--tabs", type=int, default=1, help="browser tabs connected at once (charts counted in the first)")
     a = ap.parse_args()
+    import resource
+
     from playground.malloc_tuning import keep_freed_memory
 
     keep_freed_memory()  # as `playground serve` does
@@ -80,6 +83,12 @@ def main() -> int:
             page = browser.new_page(viewport={"width": 1280, "height": 800})
             page.goto(app.url)
             page.get_by_text("Play", exact=True).first.wait_for(state="visible", timeout=30000)
+            others = []
+            for _ in range(a.tabs - 1):
+                other = browser.new_page(viewport={"width": 1280, "height": 800})
+                other.goto(app.url)
+                other.get_by_text("Play", exact=True).first.wait_for(state="visible", timeout=60000)
+                others.append(other)
             uuids = [h._impl.uuid for h in app.controls.plots.values()]
             end = time.time() + 20
             while time.time() < end and not page.evaluate(
@@ -92,17 +101,26 @@ def main() -> int:
             panel0, scene0 = app.panel_pushes, app.scene_pushes
             sim0 = app.play_sim_s
             t0 = time.perf_counter()
+            cpu0 = resource.getrusage(resource.RUSAGE_SELF)
             app.play()
             samples = []  # (wall, sim) once a second, for the per-second ratios
             while time.perf_counter() - t0 < a.seconds and not app.sim.done:
                 time.sleep(1.0)
                 samples.append((time.perf_counter() - t0, app.play_sim_s - sim0))
             wall = time.perf_counter() - t0
+            cpu1 = resource.getrusage(resource.RUSAGE_SELF)
             sim_s = app.play_sim_s - sim0
             app.pause()
+            clients_open = len(app.server.get_clients())
+            for other in others:
+                other.close()
             counts = page.evaluate("() => window.__benchCounts")
             frames, frames_ms = page.evaluate(FRAMES_JS)
             browser.close()
+        deadline = time.time() + 10
+        while time.time() < deadline and len(app.server.get_clients()) > 0:
+            time.sleep(0.2)
+        clients_left = len(app.server.get_clients())
         panel_pushes, scene_pushes = app.panel_pushes - panel0, app.scene_pushes - scene0
         per_s = [(s1 - s0) / (w1 - w0) for (w0, s0), (w1, s1) in zip([(0.0, 0.0)] + samples[:-1], samples)]
         print(
@@ -122,6 +140,12 @@ def main() -> int:
         for name, u in zip(names, uuids):
             print(f"browser chart updates, {name}: {counts.get(u, 0) / wall:.1f} Hz ({counts.get(u, 0)})")
         print(f"browser 3-D frames rendered: {frames / frames_ms * 1000:.1f} per second")
+        cpu_s = (cpu1.ru_utime + cpu1.ru_stime) - (cpu0.ru_utime + cpu0.ru_stime)
+        print(
+            f"server process CPU (simulation, pushes to {a.tabs} tab(s), the test driver): {100 * cpu_s / wall:.0f} % "
+            f"of one core, {100 * cpu_s / wall / a.tabs:.1f} % per tab; clients connected {clients_open}, "
+            f"after closing every tab {clients_left}"
+        )
         print(f"errors in the push thread: {app.last_error or 'none'}")
     finally:
         app.close()
