@@ -74,6 +74,7 @@ class App(Session):
             show_pmf_rings=self.show_pmf_rings,
             export_replay=self.export_replay,
             download_csv=self.download_csv,
+            download_figures=self.download_figures,
             follow_robot=self.follow_robot,
             view=self.scene3d.set_view,
         )
@@ -182,6 +183,19 @@ class App(Session):
         if client is not None:
             client.send_file_download(f"{self.scene_path.stem}_trajectory.csv", data, save_immediately=True)
         return data
+
+    def download_figures(self, client=None) -> tuple[bytes, bytes]:
+        """Fig. 6 (trajectories) and Fig. 7 (yaw over time) of the episode on show, every run in Compare, as PNGs."""
+        from .figures import fig6_png, fig7_png
+
+        with self.lock:
+            snap = self.snapshot()
+        figs = fig6_png(snap), fig7_png(snap)
+        if client is not None:
+            stem = self.scene_path.stem
+            client.send_file_download(f"{stem}_fig6_trajectories.png", figs[0], save_immediately=True)
+            client.send_file_download(f"{stem}_fig7_yaw.png", figs[1], save_immediately=True)
+        return figs
 
     def set_scene_hz(self, hz: float) -> None:
         if not hz > 0:

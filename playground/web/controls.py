@@ -54,6 +54,7 @@ class ControlActions:
     show_pmf_rings: Callable[[bool], None] | None = None  # the PMFs drawn around the robot at their heights
     export_replay: Callable[[object], None] | None = None  # (the client asking) -> sends the replay HTML
     download_csv: Callable[[object], None] | None = None  # (the client asking) -> sends the trajectory CSV
+    download_figures: Callable[[object], None] | None = None  # (the client asking) -> sends Fig. 6 and 7 PNGs
     follow_robot: Callable[[bool], None] | None = None  # the camera follows the robot
     view: Callable[[str, object], None] | None = None  # ("start" | "top", the client asking) camera presets
 
@@ -159,6 +160,14 @@ class Controls:
             self.csv.on_click(
                 lambda e: (
                     self._guard(lambda: actions.download_csv(e.client), e.client) if actions.download_csv else None
+                )
+            )
+            self.figures = gui.add_button("Download figures", hint="Fig. 6 (trajectories) and Fig. 7 (yaw) as PNGs")
+            self.figures.on_click(
+                lambda e: (
+                    self._guard(lambda: actions.download_figures(e.client), e.client)
+                    if actions.download_figures
+                    else None
                 )
             )
         self.speed = gui.add_dropdown(
