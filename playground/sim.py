@@ -94,7 +94,7 @@ class Simulator:
 
     def set_scene(self, scene: Scene) -> None:
         """Apply an edited scene to the running episode. Geometry changes (obstacles, robot, sensors, model
-        mode, grid) rebuild the caches; parameter-only changes (controller gains, limits, sim) just apply.
+        mode, grid) rebuild the caches; parameter-only changes (controller gains, limits, sim, movers) just apply.
         The robot keeps its pose and time either way; ``reset()`` restarts the episode."""
         old = self.scene
         same_geometry = (
@@ -110,6 +110,8 @@ class Simulator:
         self.scene = scene
         self.controller.p = scene.controller
         self.controller.limits = scene.robot.limits
+        if scene.movers != old.movers or scene.sim.max_time != old.sim.max_time:
+            self.movers = Movers(scene.movers, horizon_s=scene.sim.max_time + 1.0)
 
     def _update_ground_truth(self) -> None:
         self.clearance_m, self.nearest_part, self.nearest_obstacle = self.world.clearance(self.robot, self.pose)

@@ -116,3 +116,16 @@ def test_bad_movers_are_one_line_errors_naming_the_field(mover, field, words):
     with pytest.raises(SceneError) as e:
         scene(mover)
     assert e.value.field_path == field and words in e.value.message and "\n" not in str(e.value)
+
+
+def test_an_edit_of_the_movers_alone_reaches_the_running_episode():
+    s = scene("{name: walker, path: [[3, 2], [3, -2]], speed: 1.0}")
+    sim = Simulator(s)
+    for _ in range(10):
+        sim.step()
+    import dataclasses
+
+    faster = dataclasses.replace(s, movers=(dataclasses.replace(s.movers[0], speed_mps=2.0),))
+    sim.set_scene(faster)
+    assert sim.movers.positions(1.0)[0] == pytest.approx((3.0, 0.0))  # 2 m at 2 m/s: at the middle after 1 s
+    assert sim.steps == 10  # the episode goes on
