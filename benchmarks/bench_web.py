@@ -24,17 +24,7 @@ from playwright.sync_api import sync_playwright  # noqa: E402
 
 from playground.resources import default_scene_path  # noqa: E402
 from playground.web.app import App, free_port  # noqa: E402
-
-ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-]
+from tests.web.browser import ARGS, CHROMIUM  # noqa: E402 - the browser tests' own Chromium and flags
 
 COUNTER_JS = """([uuids]) => {
   window.__benchCounts = {}; window.__benchLast = {};
@@ -79,7 +69,7 @@ def main() -> int:
         app.set_scene_hz(a.scene_hz)
     try:
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=ARGS)
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
             page = browser.new_page(viewport={"width": 1280, "height": 800})
             page.goto(app.url)
             page.get_by_text("Play", exact=True).first.wait_for(state="visible", timeout=30000)

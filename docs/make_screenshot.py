@@ -18,17 +18,7 @@ from playwright.sync_api import sync_playwright  # noqa: E402
 
 from playground.resources import bundled_scenes_dir  # noqa: E402
 from playground.web.app import App, free_port  # noqa: E402
-
-ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-]
+from tests.web.browser import ARGS, CHROMIUM  # noqa: E402 - the browser tests' own Chromium and flags
 
 
 def main() -> int:
@@ -39,7 +29,7 @@ def main() -> int:
             app.step_once()
         app.push(app.snapshot())
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=ARGS)
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
             page = browser.new_page(viewport={"width": 1600, "height": 1000})
             page.goto(app.url)
             page.wait_for_timeout(6000)

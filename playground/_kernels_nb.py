@@ -521,17 +521,26 @@ def _segment_segment(ax, ay, bx, by, cx, cy, dx, dy):
 
 
 @njit(**_JIT)
+def _ring_parity(px, py, xy, v0, v1):
+    """Even–odd crossings of a ray from (px, py) towards +x with the closed ring ``xy[v0:v1]``: True if odd."""
+    odd = False
+    for v in range(v0, v1 - 1):
+        x0, y0 = xy[v, 0], xy[v, 1]
+        x1, y1 = xy[v + 1, 0], xy[v + 1, 1]
+        if (y0 > py) != (y1 > py):
+            xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
+            if px < xc:
+                odd = not odd
+    return odd
+
+
+@njit(**_JIT)
 def _inside(px, py, xy, ring_start, r0, r1):
     """Even–odd: whether (px, py) is inside the area bounded by rings r0 … r1 − 1 (closed rings of ``xy``)."""
     inside = False
     for r in range(r0, r1):
-        for v in range(ring_start[r], ring_start[r + 1] - 1):
-            x0, y0 = xy[v, 0], xy[v, 1]
-            x1, y1 = xy[v + 1, 0], xy[v + 1, 1]
-            if (y0 > py) != (y1 > py):
-                xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
-                if px < xc:
-                    inside = not inside
+        if _ring_parity(px, py, xy, ring_start[r], ring_start[r + 1]):
+            inside = not inside
     return inside
 
 
@@ -676,17 +685,11 @@ def _edge_min(pxy, a0, a1, obs_xy, obs_ring, r0, r1, limit):
 
 @njit(**_JIT)
 def _inside_area(px, py, xy, ring_start, area, r0, r1):
+    """As :func:`_inside`, counting only the rings marked in ``area``."""
     inside = False
     for r in range(r0, r1):
-        if not area[r]:
-            continue
-        for v in range(ring_start[r], ring_start[r + 1] - 1):
-            x0, y0 = xy[v, 0], xy[v, 1]
-            x1, y1 = xy[v + 1, 0], xy[v + 1, 1]
-            if (y0 > py) != (y1 > py):
-                xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
-                if px < xc:
-                    inside = not inside
+        if area[r] and _ring_parity(px, py, xy, ring_start[r], ring_start[r + 1]):
+            inside = not inside
     return inside
 
 

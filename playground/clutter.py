@@ -10,14 +10,11 @@ import math
 
 import numpy as np
 
+from .robots import ROBOTS
 from .scene import scene_from_mapping
 from .specs import Scene
 
-PAPER_ROBOT = {
-    "body": {"radius": 0.3, "height": 1.2},
-    "arms": {"angle_deg": 20.0, "length": 0.35, "shoulder_y": 0.22, "height": 0.6, "thickness": 0.06},
-    "baggage": {"length": 1.15, "depth": 0.2, "z_min": 0.5, "z_max": 0.75},
-}
+PAPER_ROBOT = ROBOTS["long"]  # the paper's robot with long baggage
 HEIGHTS_M = (0.4, 0.8, 1.0)  # below the arms, above them, above the baggage
 
 

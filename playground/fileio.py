@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import io
+import json
 import os
 import tempfile
 from pathlib import Path
@@ -61,11 +62,16 @@ def yaml_rt() -> YAML:
 
 _PARSED: dict[str, Any] = {}  # YAML text -> its round-trip mapping (a sweep loads one file once per seed)
 _PARSED_MAX = 64
+#: from this many characters on (an imported map), a deep copy of the round-trip mapping costs more than parsing
+#: again, so :func:`parse_yaml` does not cache it; :func:`plain_mapping` keeps a plain copy instead
+LARGE_TEXT = 50_000
+_PLAIN: dict[str, str] = {}  # one large YAML text -> its mapping as JSON text
 
 
 def parse_yaml(text: str, file: str | Path | None = None) -> Any:
-    """The round-trip mapping of YAML text. The same text again gets a deep copy of the first parse (line numbers
-    and comments included), several times cheaper than ruamel's parser; the caller may change what it gets."""
+    """The round-trip mapping of YAML text. The same (not large) text again gets a deep copy of the first parse
+    (line numbers and comments included), several times cheaper than ruamel's parser; the caller may change what
+    it gets."""
     hit = _PARSED.get(text)
     if hit is not None:
         return copy.deepcopy(hit)
@@ -76,10 +82,23 @@ def parse_yaml(text: str, file: str | Path | None = None) -> Any:
         raise SceneError(file, "", f"not valid YAML: {e.problem or e.context}", line) from None
     except YAMLError as e:
         raise SceneError(file, "", f"not valid YAML: {e}") from None
-    if len(_PARSED) >= _PARSED_MAX:
-        _PARSED.clear()
-    _PARSED[text] = copy.deepcopy(data)
+    if len(text) < LARGE_TEXT:
+        if len(_PARSED) >= _PARSED_MAX:
+            _PARSED.clear()
+        _PARSED[text] = copy.deepcopy(data)
     return data
+
+
+def plain_mapping(text: str, file: str | Path | None = None) -> Any:
+    """The mapping of YAML text as plain dicts and lists (no line numbers, no comments), parsed once per
+    process and copied cheaply after: for overriding a large scene file (an imported map) in every job of a
+    sweep, where ruamel's round-trip parse takes seconds."""
+    plain = _PLAIN.get(text)
+    if plain is None:
+        plain = json.dumps(parse_yaml(text, file))
+        _PLAIN.clear()  # one large file at a time
+        _PLAIN[text] = plain
+    return json.loads(plain)
 
 
 def read_scene_mapping(path: str | Path) -> Any:

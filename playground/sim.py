@@ -160,7 +160,8 @@ class Simulator:
             raise RuntimeError(f"the episode has ended ({self.status}); call reset()")
         sc = self.scene
         pose = self.pose
-        scans = self.sense()
+        movers_now = self.movers_at(self.t_s)  # where the movers are as the robot senses
+        scans = self.lrf_array.scan(pose, self.rng, movers_now)
         t0 = time.perf_counter()
         rec = self.controller.step(list(scans), self.goal_in_robot_frame(pose), pose, self.t_s)
         ctrl_s = time.perf_counter() - t0
@@ -171,7 +172,7 @@ class Simulator:
         self.clearance_m, self.nearest_part, self.nearest_obstacle = self.world.clearance(self.robot, new_pose)
         mover_xy, mover_clear, by_mover = None, math.inf, False
         if len(self.movers):
-            mover_xy = self.movers.positions((self.steps - 1) * sc.sim.dt)
+            mover_xy = movers_now[0]
             moved_to = self.movers.positions(self.t_s)
             mover_clear, part, name = self.movers.clearance(self.robot, new_pose, moved_to)
             if mover_clear < self.clearance_m:

@@ -10,12 +10,12 @@ on any worker, except the wall-clock columns (:data:`playground.batch.results.TI
 from __future__ import annotations
 
 import itertools
-import json
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..fileio import LARGE_TEXT, plain_mapping
 from ..scene import Scene, SceneError, apply_overrides, check_scene, parse_yaml, scene_from_mapping
 from .results import OVERRIDE_SEP, episode_row
 
@@ -151,25 +151,6 @@ def make_jobs(
 _SCENES: dict[tuple[str, str, tuple[str, ...]], Scene] = {}
 
 
-_BIG_TEXT = 50_000  # characters: a scene this large (an imported map) is parsed once per process, not per job
-_PARSED: dict[tuple[str, str], str] = {}
-
-
-def _parsed(path: str, text: str, will_change: bool) -> Any:
-    """The scene file's mapping. A large file is parsed once per process (ruamel's round-trip parser takes
-    seconds for an imported map), kept as JSON text, and each job gets a fresh plain copy of it to override
-    (its error messages then name fields but not lines)."""
-    if len(text) < _BIG_TEXT or not will_change:
-        return parse_yaml(text, Path(path))
-    key = (path, text)
-    plain = _PARSED.get(key)
-    if plain is None:
-        plain = json.dumps(parse_yaml(text, Path(path)))
-        _PARSED.clear()
-        _PARSED[key] = plain
-    return json.loads(plain)
-
-
 def job_scene(job: Job) -> Scene:
     """The scene of a job, as ``load_scene(path, overrides)`` would give it, from the text carried by the job
     (cached per process: the seeds of one combination share it)."""
@@ -177,7 +158,9 @@ def job_scene(job: Job) -> Scene:
     scene = _SCENES.get(cache_key)
     if scene is None:
         path = Path(job.path)
-        raw = _parsed(job.path, job.text, bool(job.overrides))
+        # a large file (an imported map) with overrides: a plain copy (errors then name fields, not lines)
+        large = job.overrides and len(job.text) >= LARGE_TEXT
+        raw = plain_mapping(job.text, path) if large else parse_yaml(job.text, path)
         if job.overrides:
             apply_overrides(raw, list(job.overrides), path)
         scene = scene_from_mapping(raw, path, path.parent)
