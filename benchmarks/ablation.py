@@ -6,13 +6,15 @@
 Runs seeded clutter at two densities, the turn-swing scene and the paper's situations with the default
 controller and with each addition switched off, and prints one row per variant. ``--cylinder-fields``: the
 anti-chatter additions (docs/method.md §7.9) one at a time off, on the cylinder-field suite
-(playground/scenes/cylinder_fields/), split into the tuning (even) and held-out (odd) worlds.
+(playground/scenes/cylinder_fields/), split into the tuning (even) and held-out (odd) worlds, and on the two
+scenes of tests/test_chatter.py (a row of posts, a box in the blind sector).
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import math
 import multiprocessing as mp
 import sys
 from dataclasses import replace
@@ -23,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 
 from playground import Simulator, load_scene  # noqa: E402
 from playground.clutter import clutter_scene  # noqa: E402
+from playground.scene import scene_from_mapping  # noqa: E402
 
 VARIANTS = {
     "default": {},
@@ -86,7 +89,30 @@ def cylinder_fields(a) -> int:
             f"{sum(r[4] for r in rs)} |",
             flush=True,
         )
+    sys.path.insert(0, str(ROOT / "tests"))
+    from test_chatter import blind_sector, posts_row
+
+    print("\n| variant | posts row, by_height | posts row, circle | blind sector, by_height |\n|---|---|---|---|")
+    for v, (ctrl, limits) in CHATTER_VARIANTS.items():
+        cells = []
+        for mapping in (posts_row(ctrl, "by_height"), posts_row(ctrl, "circle"), blind_sector(ctrl)):
+            if limits:
+                mapping["robot"]["limits"] = {**mapping["robot"].get("limits", {}), **limits}
+            m = Simulator(scene_from_mapping(_file_keys(mapping), "ablation")).run().metrics()
+            hit = f" {m['collided_with']}" if m["collided_with"] else ""
+            cells.append(f"{m['status']}{hit} (chatter {m['chatter_max_s']:.2f} s)")
+        print(f"| {v} | {' | '.join(cells)} |", flush=True)
     return 0
+
+
+def _file_keys(mapping: dict) -> dict:
+    """The controller keys of ``CHATTER_VARIANTS`` (dataclass names) as the scene file names them."""
+    names = {"fov_margin_rad": "fov_margin_deg", "stuck_window_s": "stuck_window"}
+    ctrl = {}
+    for k, v in mapping["controller"].items():
+        key = names.get(k, k)
+        ctrl[key] = math.degrees(v) if key.endswith("_deg") and k.endswith("_rad") else v
+    return {**mapping, "controller": ctrl}
 
 
 def main() -> int:

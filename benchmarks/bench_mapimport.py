@@ -6,7 +6,10 @@ The map is a SLAM-like floor plan: a building (outer walls) in a sea of unknown 
 interior walls and doorways, ragged wall edges, pillars and furniture blobs, unknown pockets behind them and
 isolated scan speckles. It is written as a PGM plus YAML in a temporary folder. Each figure is the median over
 ``--repeats`` runs in this one process of ``read_ros_map`` and ``occupied_polygons`` (unknown = obstacle and
-unknown = free). Target (this 2-core machine): read + polygons <= 10 s for 4000 x 4000 cells.
+unknown = free), then of the whole ``import_map`` as ``playground import-map`` runs it (default start and goal,
+validation, the scene and its GeoJSON polygon file written), and of loading the written scene and running one
+step (``load_scene`` + ``Simulator`` + ``step``). Target (this 2-core machine): the whole import <= 10 s for
+4000 x 4000 cells.
 """
 
 from __future__ import annotations
@@ -24,7 +27,9 @@ import shapely
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from playground import Simulator, load_scene  # noqa: E402
 from playground.mapimport import occupied_polygons, read_ros_map  # noqa: E402
+from playground.mapscene import import_map  # noqa: E402
 
 FREE, UNKNOWN, OCCUPIED = 254, 205, 0  # the grey levels map savers write
 
@@ -106,7 +111,7 @@ def main() -> None:
     img = synthetic_map(args.size, args.seed)
     with tempfile.TemporaryDirectory() as tmp:
         yaml = write_map(Path(tmp), img)
-        times: dict[str, list[float]] = {"read": [], "obstacle": [], "free": []}
+        times: dict[str, list[float]] = {"read": [], "obstacle": [], "free": [], "import": [], "load": []}
         for _ in range(args.repeats):
             t0 = time.perf_counter()
             occ_map = read_ros_map(yaml)
@@ -118,6 +123,16 @@ def main() -> None:
             times["read"].append(t1 - t0)
             times["obstacle"].append(t2 - t1)
             times["free"].append(t3 - t2)
+            out = Path(tmp) / "scenes" / "bench.yaml"
+            t4 = time.perf_counter()
+            import_map(yaml, out)
+            t5 = time.perf_counter()
+            sim = Simulator(load_scene(out))
+            sim.step()
+            t6 = time.perf_counter()
+            times["import"].append(t5 - t4)
+            times["load"].append(t6 - t5)
+        sizes = {f.name: f.stat().st_size for f in out.parent.iterdir()}
     med = {k: statistics.median(v) for k, v in times.items()}
     print(
         f"map {args.size} x {args.size}: {occ_map.occupied.sum():,} occupied, {occ_map.unknown.sum():,} unknown "
@@ -132,6 +147,9 @@ def main() -> None:
             f"{n_holes:,} holes, {n_vertices:,} coordinates)"
         )
         print(f"  read + polygons (unknown={key!r:10}) {med['read'] + med[key]:6.2f} s")
+    files = ", ".join(f"{k} {v / 1e6:.2f} MB" for k, v in sorted(sizes.items()))
+    print(f"  import_map (the whole import-map)  {med['import']:6.2f} s  (wrote {files})")
+    print(f"  load_scene + Simulator + one step  {med['load']:6.2f} s")
 
 
 if __name__ == "__main__":

@@ -353,7 +353,7 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 
 # ---------------------------------------------------------------------------------------------
 # The small per-step PMFs (references: fpm.mu_goal, fpm.orientation_score, fpm.robot_width, fpm.mu_obstacle_rot)
-# and the memory (controller.PointMemory.update)
+# and the memory (memory.PointMemory.update, memory.moving_points)
 
 
 @njit(**_JIT)
@@ -465,6 +465,80 @@ def remember(stored, t_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_
             t[j] = t_stored[i]
             j += 1
     return cand, t
+
+
+@njit(**_JIT)
+def _seen_free(px, py, c, s, tx, ty, ranges, first, res, full, tol):
+    """One point of memory.seen_free."""
+    n = ranges.shape[0]
+    x = c * px - s * py + tx
+    y = s * px + c * py + ty
+    rho = math.sqrt(x * x + y * y)
+    f = (math.atan2(y, x) - first) / res
+    k = math.floor(f)
+    if full:
+        j = int(k) % n
+        j1 = (j + 1) % n
+    else:
+        if not (f >= 0.0 and f <= n - 1.0):
+            return False
+        j = int(min(max(k, 0.0), n - 2.0))
+        j1 = j + 1
+    return min(ranges[j], ranges[j1]) > rho + tol
+
+
+@njit(**_JIT)
+def moving_points(
+    pts,
+    ref_pts,
+    ranges_now,
+    ranges_ref,
+    first,
+    res,
+    full,
+    c1,
+    s1,
+    tx1,
+    ty1,
+    c2,
+    s2,
+    tx2,
+    ty2,
+    tol,
+    spread,
+    min_evidence,
+):
+    """memory.moving_points: (c1, s1, tx1, ty1) takes the present frame into the reference one, (c2, ...) back."""
+    n_p = pts.shape[0]
+    n_r = ref_pts.shape[0]
+    moving = np.zeros(n_p, dtype=np.bool_)
+    if ranges_now.shape[0] < 2:
+        return moving
+    ev = np.empty((n_p + n_r, 2))
+    n_e = 0
+    for i in range(n_p):
+        if _seen_free(pts[i, 0], pts[i, 1], c1, s1, tx1, ty1, ranges_ref, first, res, full, tol):
+            ev[n_e, 0] = pts[i, 0]
+            ev[n_e, 1] = pts[i, 1]
+            n_e += 1
+    for i in range(n_r):
+        qx, qy = ref_pts[i, 0], ref_pts[i, 1]
+        if _seen_free(qx, qy, c2, s2, tx2, ty2, ranges_now, first, res, full, tol):
+            ev[n_e, 0] = c2 * qx - s2 * qy + tx2
+            ev[n_e, 1] = s2 * qx + c2 * qy + ty2
+            n_e += 1
+    if n_e < min_evidence:
+        return moving
+    sp2 = spread * spread
+    for i in range(n_p):
+        count = 0
+        for e in range(n_e):
+            dx = pts[i, 0] - ev[e, 0]
+            dy = pts[i, 1] - ev[e, 1]
+            if dx * dx + dy * dy <= sp2:
+                count += 1
+        moving[i] = count >= min_evidence
+    return moving
 
 
 # ---------------------------------------------------------------------------------------------
@@ -720,6 +794,7 @@ SIGNATURES = {
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
     remember: (A2, A1, A2, f8, f8, f8, f8, f8, b1, f8, f8, f8, f8),
+    moving_points: (A2, A2, A1, A1, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 

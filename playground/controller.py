@@ -13,8 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import fpm, kernels
+from . import fpm
 from .angles import TWO_PI
+from .memory import PointMemory
 from .robot import Circles, RobotModel
 from .sensors import Scan
 from .specs import ControllerParams, Limits
@@ -65,6 +66,8 @@ class ControlRecord:
     recovery_started: bool = False  # a recovery started at this step
     v_cmd: float = 0.0  # the commanded speed: v and φ_out after the acceleration limit (§7.9)
     phi_cmd_rad: float = 0.0  # the commanded travel direction, robot frame
+    #: per height, which of the scan's points (the first ones of ``points_h``) move: used now, not remembered (§7.5)
+    moving_h: tuple[np.ndarray, ...] = ()
 
     @property
     def turn_limited(self) -> bool:
@@ -124,7 +127,13 @@ class Controller:
         self._cs_phi = (np.cos(self.phi), np.sin(self.phi))
 
     def reset(self) -> None:
-        self._memory = PointMemory(self.p.memory_s, self.p.influence + self._model_reach)
+        self._memory = PointMemory(
+            self.p.memory_s,
+            self.p.influence + self._model_reach,
+            self.p.motion_window_s,
+            self.p.motion_tolerance_m,
+            self.p.motion_spread_m,
+        )
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
         self._travel_yaw: float | None = None  # world direction of the previous step's travel
         self._turn_side: float | None = None  # +1: front turned left of the goal, -1: right, for this turn
@@ -268,6 +277,7 @@ class Controller:
             recovery_started=started,
             v_cmd=v_cmd,
             phi_cmd_rad=phi_cmd,
+            moving_h=self._memory.moving_h if p.memory_s > 0 else (),
         )
 
     def _accelerate(
@@ -395,85 +405,3 @@ class Controller:
             k = int(pool[h[pool].argmax()])
         self._target_yaw = float(fpm.wrap(yaw_rad + phi[k]))
         return k
-
-
-class PointMemory:
-    """Short-term memory of what left the field of view (the project's addition to the paper; docs/method.md).
-
-    A turning or side-stepping robot otherwise forgets an obstacle the moment it leaves the ±120° view, and can
-    then drive its back or side into it. Per height, the memory holds the last scan's points plus the remembered
-    points that were out of view then, each with the time it was last seen, for ``memory_s`` seconds. A point
-    that comes back into view is dropped (the new scan sees it, or sees something nearer in front of it), so each
-    remembered point comes from the last scan that saw it. World static, odometry exact: nothing goes stale but
-    by age."""
-
-    def __init__(self, memory_s: float, keep_radius_m: float):
-        self.memory_s = memory_s
-        self.keep_radius_m = keep_radius_m  # beyond this a remembered point cannot touch any PMF: forget it
-        self._pts: list[np.ndarray] = []  # per height, robot frame at ``_pose`` (the previous step's)
-        self._t: list[np.ndarray] = []
-        self._pose: tuple[float, float, float] | None = None
-
-    def update(self, scans: list[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
-        """The points to use now, robot frame, per height: the scan plus what is remembered out of view."""
-        if self._pose is None:
-            self._pts = [np.empty((0, 2)) for _ in scans]
-            self._t = [np.empty(0) for _ in scans]
-            self._pose = pose
-        # the previous robot frame in the present one: p_now = R(yaw0 - yaw) p + R(-yaw)(xy0 - xy)
-        x0, y0, yaw0 = self._pose
-        x, y, yaw = pose
-        c, s = math.cos(yaw0 - yaw), math.sin(yaw0 - yaw)
-        cy, sy = math.cos(yaw), math.sin(yaw)
-        tx, ty = cy * (x0 - x) + sy * (y0 - y), cy * (y0 - y) - sy * (x0 - x)
-        keep2 = self.keep_radius_m**2
-        used = []
-        compiled = kernels.get() if kernels.enabled() else None
-        for i, scan in enumerate(scans):
-            pts = scan.points_m
-            if compiled is not None:  # the same, in one compiled call (playground/_kernels_nb.py remember)
-                cand, self._t[i] = compiled.remember(
-                    self._pts[i],
-                    self._t[i],
-                    pts,
-                    c,
-                    s,
-                    tx,
-                    ty,
-                    scan.range_m**2,
-                    scan.fov_rad < TWO_PI,
-                    math.cos(scan.fov_rad / 2),
-                    keep2,
-                    float(t_s),
-                    float(self.memory_s),
-                )
-                if len(cand) == len(pts):
-                    cand = pts
-                used.append(cand)
-                self._pts[i] = cand
-                continue
-            stored = self._pts[i]
-            px, py = stored[:, 0], stored[:, 1]
-            rx, ry = c * px - s * py + tx, s * px + c * py + ty
-            r2 = rx * rx + ry * ry
-            # out of view: beyond the range, or |bearing| > fov/2, i.e. x < |p| cos(fov/2)
-            out = r2 >= scan.range_m**2
-            if scan.fov_rad < TWO_PI:
-                out |= rx < np.sqrt(r2) * math.cos(scan.fov_rad / 2)
-            unseen = (out & (r2 <= keep2) & ((t_s - self._t[i]) <= self.memory_s)).nonzero()[0]
-            if len(unseen):
-                cand = np.empty((len(pts) + len(unseen), 2))
-                cand[: len(pts)] = pts
-                cand[len(pts) :, 0] = rx.take(unseen)
-                cand[len(pts) :, 1] = ry.take(unseen)
-                t = np.empty(len(cand))
-                t[: len(pts)] = t_s
-                t[len(pts) :] = self._t[i].take(unseen)
-                self._t[i] = t
-            else:
-                cand = pts
-                self._t[i] = np.full(len(pts), t_s)
-            used.append(cand)
-            self._pts[i] = cand
-        self._pose = pose
-        return tuple(used)

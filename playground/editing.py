@@ -241,6 +241,13 @@ class SceneDocument:
         for i, item in enumerate(self._obstacles(m)):
             if isinstance(item, dict) and item.get("name") == name:
                 return i, item
+        spec = next((o for o in self.scene.obstacles if o.name == name), None)
+        if spec is not None and spec.source is not None:
+            raise self._fail(
+                f"obstacles.{name}",
+                f"{name} is one of the polygons of {spec.source}: they change with that file (re-import the map), "
+                "not in the editor",
+            )
         known = ", ".join(self.obstacle_names()) or "none"
         raise self._fail(f"obstacles.{name}", f"no obstacle of that name (known: {known})")
 

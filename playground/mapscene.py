@@ -5,16 +5,20 @@ prism per group of connected cells with its holes, simplified within half a cell
 all of one height. The scene is validated like any scene file before anything is written, so a bad map, a
 start inside a wall or an unreachable default leaves no file behind.
 
-Without ``--start``/``--goal`` the importer picks them itself: the start is the free point of the map with the
-largest clearance, the goal the free point, reachable from it through free cells and with clearance for the
-robot's widest part, farthest from the start.
+Without ``--start``/``--goal`` the importer picks them itself, on a grid of about 0.25 m: the start is the
+free place with the largest clearance, the goal the place farthest from it that is connected to it through free
+space and has clearance for the whole robot turning on the spot (its reach + 0.2 m).
+
+A large map's polygons go to a GeoJSON file beside the scene (``NAME.walls.geojson``, one ``polygons:`` entry
+in the scene), which loads in milliseconds where megabytes of YAML would take minutes.
 """
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 import shapely
@@ -23,7 +27,6 @@ from ruamel.yaml.comments import CommentedMap, CommentedSeq
 from .fileio import atomic_write, dump_yaml
 from .mapimport import MapError, OccupancyMap, occupied_polygons, read_ros_map, read_route_graph
 from .robots import ROBOTS
-from .scene import loads_scene
 from .specs import SceneError
 from .world import connected_components
 
@@ -61,74 +64,115 @@ def _ring(coords, flow: bool = False) -> CommentedSeq:
     return ring
 
 
-def _free_component_points(
-    occ: OccupancyMap, blocked: np.ndarray, polys, clearance_m: float, step_m: float = 0.25
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sample points on a grid over the map's free cells: (xy (N, 2), clearance (N,), free-cell component (N,))."""
+def _pool_blocked(blocked: np.ndarray, stride: int) -> np.ndarray:
+    """The map in cells of ``stride`` × ``stride`` map cells: a coarse cell is blocked when any of its cells is
+    (beyond the map's edge counts as blocked)."""
     h, w = blocked.shape
+    hc, wc = -(-h // stride), -(-w // stride)
+    pad = np.ones((hc * stride, wc * stride), dtype=bool)
+    pad[:h, :w] = blocked
+    return pad.reshape(hc, stride, wc, stride).any(axis=(1, 3))
+
+
+def _chamfer_cells(blocked: np.ndarray, cap: int) -> np.ndarray:
+    """Distance of each cell's centre to the nearest blocked cell's centre, in cells, along 8-neighbour steps
+    (1 and √2; at most 8.3 % above the straight distance), up to ``cap`` cells (inf beyond)."""
+    inf = np.inf
+    d = np.where(blocked, 0.0, inf)
+    steps = [(0, 1, 1.0), (1, 0, 1.0), (1, 1, math.sqrt(2.0)), (1, -1, math.sqrt(2.0))]
+    for _ in range(cap):
+        new = d.copy()
+        for dy, dx, w in steps:
+            for sgn in (1, -1):
+                ay, ax = dy * sgn, dx * sgn
+                src = d[max(ay, 0) : d.shape[0] + min(ay, 0), max(ax, 0) : d.shape[1] + min(ax, 0)]
+                dst = new[max(-ay, 0) : d.shape[0] + min(-ay, 0), max(-ax, 0) : d.shape[1] + min(-ax, 0)]
+                np.minimum(dst, src + w, out=dst)
+        if np.array_equal(new, d):
+            break
+        d = new
+    d[d > cap] = inf
+    return d
+
+
+def _clearance_grid(
+    occ: OccupancyMap, blocked: np.ndarray, step_m: float = 0.25, cap_m: float = 10.0
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """Free places on a grid of about ``step_m``: (xy (N, 2), clearance m (N,), connectivity grid). The clearance
+    is a lower bound of the distance to the nearest blocked map cell (capped at ``cap_m``): the 8-neighbour
+    distance on the coarse grid, less its 8.3 % excess and the reach of a coarse cell's corner."""
     stride = max(1, int(round(step_m / occ.resolution_m)))
-    rows, cols = np.mgrid[stride // 2 : h : stride, stride // 2 : w : stride]
-    rows, cols = rows.ravel(), cols.ravel()
-    keep = ~blocked[rows, cols]
-    rows, cols = rows[keep], cols[keep]
-    x, y = occ.grid_to_world(cols + 0.5, h - rows - 0.5)
-    xy = np.column_stack([x, y])
-    if polys:
-        tree = shapely.STRtree(polys)
-        _, dist = tree.query_nearest(shapely.points(xy), return_distance=True, all_matches=False)
-    else:
-        dist = np.full(len(xy), math.inf)
-    # components of the free cells (4-neighbours) at the map's own resolution
-    free = ~blocked
-    idx = np.full(blocked.shape, -1, dtype=np.int64)
-    idx[free] = np.arange(int(free.sum()))
-    right = free[:, :-1] & free[:, 1:]
-    down = free[:-1, :] & free[1:, :]
+    cell = stride * occ.resolution_m
+    coarse = _pool_blocked(blocked, stride)
+    d = _chamfer_cells(coarse, int(math.ceil(cap_m / cell)) + 2)
+    clear = np.maximum(np.minimum(d * cell, cap_m) / (1.0 + 0.0824) - cell / math.sqrt(2.0), 0.0)
+    clear[coarse] = 0.0
+    h = blocked.shape[0]
+    rows, cols = np.mgrid[0 : coarse.shape[0], 0 : coarse.shape[1]]
+    x, y = occ.grid_to_world(cols * stride + stride / 2, h - (rows * stride + stride / 2))
+    return np.stack([x, y], axis=-1), clear, coarse
+
+
+def _components(mask: np.ndarray) -> np.ndarray:
+    """Component label (4-neighbours) of each True cell of a 2-D mask (-1 elsewhere)."""
+    idx = np.full(mask.shape, -1, dtype=np.int64)
+    n = int(mask.sum())
+    idx[mask] = np.arange(n)
+    right = mask[:, :-1] & mask[:, 1:]
+    down = mask[:-1, :] & mask[1:, :]
     edges = np.concatenate(
         [
             np.column_stack([idx[:, :-1][right], idx[:, 1:][right]]),
             np.column_stack([idx[:-1, :][down], idx[1:, :][down]]),
         ]
     )
-    label = connected_components(edges, int(free.sum()))
-    return xy, np.asarray(dist), label[idx[rows, cols]]
+    label = np.full(mask.shape, -1, dtype=np.int64)
+    label[mask] = connected_components(edges, n)
+    return label
 
 
 def default_start_goal(
     occ: OccupancyMap, polys, unknown: str, reach_m: float, source: str
 ) -> tuple[tuple[float, float, float], tuple[float, float]]:
-    """The start with the most clearance and the reachable goal farthest from it (see the module's docstring)."""
+    """The start with the most clearance, and the goal farthest from it among the places with clearance for the
+    robot (``reach_m`` + 0.2 m) connected to the start through free space. On a grid of about 0.25 m (a coarse
+    cell is free when all its map cells are); the two places are then checked exactly against the polygons."""
     blocked = occ.occupied | (occ.unknown if unknown == "obstacle" else np.zeros_like(occ.occupied))
-    xy, clear, comp = _free_component_points(occ, blocked, polys, reach_m)
-    if not len(xy):
+    xy, clear, coarse = _clearance_grid(occ, blocked)
+    need = reach_m + 0.2
+    if not (~coarse).any():
         raise MapError(source, "image", "expected free cells to place the robot in, found none")
-    s = int(np.argmax(clear))
-    ok = (comp == comp[s]) & (clear >= reach_m + 0.2)
-    if ok.sum() < 2 or clear[s] < reach_m + 0.2:
+    flat = clear.ravel()
+    s = int(np.argmax(flat))
+    label = _components(~coarse).ravel()
+    ok = (label == label[s]) & (flat >= need)
+    if flat[s] < need or ok.sum() < 2:
         raise MapError(
             source,
             "--start",
-            f"expected a free place with {reach_m + 0.2:.2f} m clearance for the "
-            "robot; none found: give --start and --goal",
+            f"expected a free place with {need:.2f} m clearance for the robot; none found: give --start and --goal",
         )
-    d = np.where(ok, np.hypot(*(xy - xy[s]).T), -1.0)
+    pts = xy.reshape(-1, 2)
+    d = np.where(ok, np.hypot(*(pts - pts[s]).T), -1.0)
     g = int(np.argmax(d))
-    sx, sy = xy[s]
-    gx, gy = xy[g]
+    if polys:  # the lower bound is conservative; say so if it ever was not
+        _, exact = shapely.STRtree(polys).query_nearest(shapely.points(pts[[s, g]]), return_distance=True)
+        if np.min(exact) < need - 1e-9:
+            raise MapError(source, "--start", "expected a start and a goal with clearance; give --start and --goal")
+    sx, sy = pts[s]
+    gx, gy = pts[g]
     return (float(sx), float(sy), math.degrees(math.atan2(gy - sy, gx - sx))), (float(gx), float(gy))
 
 
-def map_scene_mapping(
-    map_yaml: str | Path,
-    name: str | None = None,
-    height_m: float = 1.5,
-    unknown: Literal["obstacle", "free"] = "obstacle",
-    start: tuple[float, float, float] | None = None,
-    goal: tuple[float, float] | None = None,
-    robot: str = "long",
-    max_time_s: float | None = None,
-) -> CommentedMap:
-    """The scene mapping of a ROS map (nothing written). Raises :class:`MapError` for a bad map."""
+class _MapRead(NamedTuple):
+    path: Path
+    occ: OccupancyMap
+    polys: list
+    start: tuple[float, float, float]
+    goal: tuple[float, float]
+
+
+def _read_map(map_yaml, height_m, unknown, start, goal, robot) -> _MapRead:
     map_yaml = Path(map_yaml)
     if not height_m > 0:
         raise MapError(map_yaml, "--height", f"expected a positive height in metres, got {height_m:g}")
@@ -140,14 +184,42 @@ def map_scene_mapping(
         s, g = default_start_goal(occ, polys, unknown, robot_reach_m(robot), str(map_yaml))
         start = start if start is not None else s
         goal = goal if goal is not None else g
+    return _MapRead(map_yaml, occ, polys, start, goal)
+
+
+def map_scene_mapping(
+    map_yaml: str | Path,
+    name: str | None = None,
+    height_m: float = 1.5,
+    unknown: Literal["obstacle", "free"] = "obstacle",
+    start: tuple[float, float, float] | None = None,
+    goal: tuple[float, float] | None = None,
+    robot: str = "long",
+    max_time_s: float | None = None,
+    polygons_file: str | None = None,
+) -> CommentedMap:
+    """The scene mapping of a ROS map (nothing written). Raises :class:`MapError` for a bad map. With
+    ``polygons_file``, the obstacles are one entry ``{name: map, polygons: FILE, height}``, the polygons being
+    for the caller to write there (:func:`map_rings`, :func:`playground.polyfile.write_polygons`)."""
+    read = _read_map(map_yaml, height_m, unknown, start, goal, robot)
+    return _mapping(read, name, height_m, unknown, robot, max_time_s, polygons_file)
+
+
+def _mapping(read: _MapRead, name, height_m, unknown, robot, max_time_s, polygons_file) -> CommentedMap:
+    map_yaml, occ, polys, start, goal = read
     obstacles = CommentedSeq()
-    for i, p in enumerate(polys):
-        o = CommentedMap(name=f"map_{i}")
-        o["height"] = float(height_m)
-        o["polygon"] = _ring(p.exterior.coords)
-        if p.interiors:
-            o["holes"] = CommentedSeq(_ring(r.coords, flow=True) for r in p.interiors)
+    if polygons_file is not None:
+        o = CommentedMap(name="map", polygons=polygons_file, height=float(height_m))
+        o.fa.set_flow_style()
         obstacles.append(o)
+    else:
+        for i, p in enumerate(polys):
+            o = CommentedMap(name=f"map_{i}")
+            o["height"] = float(height_m)
+            o["polygon"] = _ring(p.exterior.coords)
+            if p.interiors:
+                o["holes"] = CommentedSeq(_ring(r.coords, flow=True) for r in p.interiors)
+            obstacles.append(o)
     dist = math.hypot(goal[0] - start[0], goal[1] - start[1])
     m = CommentedMap()
     m["name"] = name or map_yaml.stem
@@ -168,23 +240,78 @@ def map_scene_mapping(
     m["sim"] = CommentedMap(max_time=float(max_time_s if max_time_s is not None else max(60.0, round(8 * dist))))
     m["sim"].fa.set_flow_style()
     m["obstacles"] = obstacles
-    m.yaml_set_start_comment(f"Imported by `playground import-map {map_yaml.name}`: {len(polys)} polygon obstacles.")
+    where = f" (in {polygons_file})" if polygons_file else ""
+    m.yaml_set_start_comment(
+        f"Imported by `playground import-map {map_yaml.name}`: {len(polys)} polygon obstacles{where}."
+    )
     return m
 
 
-def import_map(map_yaml: str | Path, out: str | Path, **kw: Any) -> Path:
+def map_rings(polys) -> list[tuple[tuple, tuple]]:
+    """Each polygon's (outer ring, holes), rounded as the scene writes them (shapely's repeated last point
+    dropped)."""
+
+    def ring(coords):
+        return tuple((round(float(x), DECIMALS), round(float(y), DECIMALS)) for x, y in np.asarray(coords)[:-1])
+
+    return [(ring(p.exterior.coords), tuple(ring(r.coords) for r in p.interiors)) for p in polys]
+
+
+#: from this many polygon vertices on, import-map writes the polygons to a GeoJSON file beside the scene
+INLINE_MAX_VERTICES = 5000
+
+
+def import_map(
+    map_yaml: str | Path,
+    out: str | Path,
+    name: str | None = None,
+    height_m: float = 1.5,
+    unknown: Literal["obstacle", "free"] = "obstacle",
+    start: tuple[float, float, float] | None = None,
+    goal: tuple[float, float] | None = None,
+    robot: str = "long",
+    max_time_s: float | None = None,
+    polygons: str = "auto",
+) -> Path:
     """Write the scene of a ROS map to ``out`` (atomically), after validating it; the path written.
-    Raises :class:`MapError` (bad map or option) or :class:`SceneError` (the scene it makes is not valid: a
-    start inside a wall, say); nothing is written then."""
+
+    ``polygons``: ``inline`` writes every polygon into the scene; ``file`` writes them to ``NAME.walls.geojson``
+    beside it (playground/polyfile.py), referenced by one obstacle entry; ``auto`` (default) takes ``file``
+    from :data:`INLINE_MAX_VERTICES` vertices on, where a YAML file of megabytes would take ruamel minutes to
+    read. Raises :class:`MapError` (bad map or option) or :class:`SceneError` (the scene it makes is not
+    valid: a start inside a wall, say); nothing is written then."""
+    from .polyfile import polygons_text
+    from .scene import check_scene, scene_from_mapping
+
     out = Path(out)
-    mapping = map_scene_mapping(map_yaml, **kw)
-    text = dump_yaml(mapping)
+    if polygons not in ("auto", "inline", "file"):
+        raise MapError(map_yaml, "--polygons", f"expected auto, inline or file, got {polygons!r}")
+    read = _read_map(map_yaml, height_m, unknown, start, goal, robot)
+    rings = map_rings(read.polys)
+    n_vertices = sum(len(o) + sum(len(h) for h in hs) for o, hs in rings)
+    to_file = polygons == "file" or (polygons == "auto" and n_vertices >= INLINE_MAX_VERTICES)
+    side = out.with_name(out.stem + ".walls.geojson")
+    mapping = _mapping(read, name, height_m, unknown, robot, max_time_s, side.name if to_file else None)
+    # validated as plain data, the polygons inline (the numbers the file will hold): no YAML re-parse
+    plain = json.loads(json.dumps({k: v for k, v in mapping.items() if k != "obstacles"}))
+    plain["obstacles"] = [
+        {
+            "name": f"map_{i}",
+            "height": float(height_m),
+            "polygon": [list(p) for p in o],
+            **({"holes": [[list(p) for p in r] for r in h]} if h else {}),
+        }
+        for i, (o, h) in enumerate(rings)
+    ]
     try:
-        loads_scene(text, str(out), base_dir=out.parent)
+        check_scene(scene_from_mapping(plain, str(out), out.parent))
     except SceneError as e:
         option = {"robot.start": "--start", "robot.goal": "--goal"}.get(e.field_path, e.field_path)
         raise MapError(map_yaml, option, e.message) from None
+    text = dump_yaml(mapping)
     out.parent.mkdir(parents=True, exist_ok=True)
+    if to_file:
+        atomic_write(side, polygons_text(rings, DECIMALS))
     atomic_write(out, text)
     return out
 
@@ -237,6 +364,13 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--start", help="x,y[,yaw_deg] of the robot's start (default: the most open place)")
     p.add_argument("--goal", help="x,y of the goal (default: the reachable place farthest from the start)")
     p.add_argument("--robot", choices=tuple(ROBOTS), default="long", help="the robot (default: long baggage)")
+    p.add_argument(
+        "--polygons",
+        choices=("auto", "inline", "file"),
+        default="auto",
+        help=f"polygons in the scene, or in NAME.walls.geojson beside it (auto: the file from "
+        f"{INLINE_MAX_VERTICES} vertices on)",
+    )
     p.set_defaults(func=cmd_import_map)
 
 
@@ -249,10 +383,19 @@ def cmd_import_map(args) -> int:
             start = (*start, 0.0)
         goal = _floats(args.goal, (2,), "--goal") if args.goal else None
         out = import_map(
-            args.map, args.out, height_m=args.height, unknown=args.unknown, start=start, goal=goal, robot=args.robot
+            args.map,
+            args.out,
+            height_m=args.height,
+            unknown=args.unknown,
+            start=start,
+            goal=goal,
+            robot=args.robot,
+            polygons=args.polygons,
         )
     except MapError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    print(f"wrote {out}")
+    side = out.with_name(out.stem + ".walls.geojson")
+    in_file = side.exists() and f"polygons: {side.name}" in out.read_text()
+    print(f"wrote {out}" + (f" and {side}" if in_file else ""))
     return 0

@@ -138,6 +138,10 @@ class ControllerParams:
     tie_tolerance: float = 0.05  # near-ties of h(ψ), relative
     travel_tie_tolerance: float = 0.0  # near-ties of tμ_mix, relative (0: the exact argmax, docs/method.md §5.5)
     memory_s: float = 2.0  # keep what left the field of view this long (0: the paper's purely reactive FPM)
+    # moving points are not remembered (docs/method.md §7.5): compared with the scan this long ago (0: no test)
+    motion_window_s: float = 0.25
+    motion_tolerance_m: float = 0.05  # a place counts as seen free when the beams reached this far past it
+    motion_spread_m: float = 0.5  # points within this of two places where something came or left move too
     # travel hysteresis (docs/method.md, "Chatter"): φ_out = argmax of tμ_mix weighted by
     # 1 + travel_hold·max(0, 1 − |φ − φ_prev|/travel_hold_rad) − reverse_penalty·[|φ − φ_prev| > 90°]
     travel_hold: float = 0.15  # relative bonus at the previous travel direction (0: the plain argmax)
@@ -175,6 +179,8 @@ class ObstacleSpec:
     polygon: tuple[tuple[float, float], ...] | None = None
     holes: tuple[tuple[tuple[float, float], ...], ...] = ()
     height_m: float | None = None
+    #: where a polygon came from when an entry ``polygons: FILE`` gave it (None: written in the scene itself)
+    source: str | None = None
 
     @property
     def kind(self) -> str:

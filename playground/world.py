@@ -286,20 +286,26 @@ def _even_odd_faces(seg: np.ndarray) -> list[BaseGeometry]:
 
 
 def connected_components(edges: np.ndarray, n: int) -> np.ndarray:
-    """Component label (0, 1, …) of each of ``n`` nodes joined by ``edges`` (E, 2): label propagation with
-    pointer jumping, vectorised (trimesh's own needs scipy, which the project does not depend on)."""
-    label = np.arange(n)
+    """Component label (0, 1, …, in the order of each component's smallest node) of each of ``n`` nodes joined
+    by ``edges`` (E, 2), vectorised (trimesh's own needs scipy, which the project does not depend on): each round
+    hooks the larger of the two roots of every edge onto the smaller, then follows parents to the roots; a
+    component's root ends as its smallest node. A few rounds, where label propagation needs one per hop of the
+    longest path (hundreds over an occupancy grid)."""
+    parent = np.arange(n)
     edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
     while len(edges):
-        low = np.minimum(label[edges[:, 0]], label[edges[:, 1]])
-        new = label.copy()
-        np.minimum.at(new, edges[:, 0], low)
-        np.minimum.at(new, edges[:, 1], low)
-        new = new[new]  # pointer jumping: follow labels to their roots
-        if np.array_equal(new, label):
+        ru, rv = parent[edges[:, 0]], parent[edges[:, 1]]
+        apart = ru != rv
+        if not apart.any():
             break
-        label = new
-    return np.unique(label, return_inverse=True)[1]
+        edges, ru, rv = edges[apart], ru[apart], rv[apart]
+        np.minimum.at(parent, np.maximum(ru, rv), np.minimum(ru, rv))
+        while True:  # pointer jumping until every node points at its root
+            up = parent[parent]
+            if np.array_equal(up, parent):
+                break
+            parent = up
+    return np.unique(parent, return_inverse=True)[1]
 
 
 def make_solid(spec: ObstacleSpec) -> Solid:
@@ -339,21 +345,36 @@ TILE_VERTICES = 256
 
 
 def tiles(geom: BaseGeometry) -> list[BaseGeometry]:
-    """A footprint as pieces that together are exactly it: itself when small, else its parts on a grid of
-    ``TILE_M`` squares. The ground truth then measures distances to the pieces near the robot only, so a
-    step in a large map (one wall polygon of thousands of vertices) costs what is near, not what is in the
-    map; the distance to the whole is the smallest distance to a piece."""
+    """A footprint as pieces that together are exactly it: itself when small, else cut in halves, again and
+    again, until each piece has at most ``TILE_VERTICES`` vertices or is at most ``TILE_M`` wide. The ground
+    truth then measures distances to the pieces near the robot only, so a step in a large map (one wall polygon
+    of thousands of vertices) costs what is near, not what is in the map; the distance to the whole is the
+    smallest distance to a piece. Halving costs a few passes over the vertices, where cutting the whole
+    footprint by every square of a grid costs one pass per square."""
     if shapely.get_num_coordinates(geom) <= TILE_VERTICES:
         return [geom]
-    x0, y0, x1, y1 = geom.bounds
-    xs = np.arange(math.floor(x0 / TILE_M), math.ceil(x1 / TILE_M)) * TILE_M
-    ys = np.arange(math.floor(y0 / TILE_M), math.ceil(y1 / TILE_M)) * TILE_M
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    boxes = shapely.box(gx.ravel(), gy.ravel(), gx.ravel() + TILE_M, gy.ravel() + TILE_M)
-    boxes = boxes[shapely.intersects(boxes, geom)]
-    parts = shapely.intersection(boxes, geom)
-    keep = ~shapely.is_empty(parts) & (shapely.area(parts) > 0)
-    return list(parts[keep])
+    out: list[BaseGeometry] = []
+    todo = [geom]
+    while todo:
+        g = todo.pop()
+        x0, y0, x1, y1 = g.bounds
+        if shapely.get_num_coordinates(g) <= TILE_VERTICES or max(x1 - x0, y1 - y0) <= TILE_M:
+            out.append(g)
+            continue
+        if x1 - x0 >= y1 - y0:  # cut across the longer side, on a multiple of TILE_M where one falls inside
+            m = math.floor((x0 + x1) / 2 / TILE_M) * TILE_M
+            m = m if x0 < m < x1 else (x0 + x1) / 2
+            halves = (shapely.box(x0 - 1, y0 - 1, m, y1 + 1), shapely.box(m, y0 - 1, x1 + 1, y1 + 1))
+        else:
+            m = math.floor((y0 + y1) / 2 / TILE_M) * TILE_M
+            m = m if y0 < m < y1 else (y0 + y1) / 2
+            halves = (shapely.box(x0 - 1, y0 - 1, x1 + 1, m), shapely.box(x0 - 1, m, x1 + 1, y1 + 1))
+        for h in halves:
+            part = shapely.intersection(g, h)
+            polys = [q for q in shapely.get_parts(part) if q.geom_type == "Polygon" and q.area > 0]
+            if polys:
+                todo.append(polys[0] if len(polys) == 1 else shapely.MultiPolygon(polys))
+    return out
 
 
 @dataclass(frozen=True)
@@ -419,6 +440,7 @@ class World:
         self.names = tuple(s.name for s in solids)
         self._sections: dict[float, Section] = {}
         self._slabs: dict[tuple[float, float], Slab] = {}
+        self._tiles: dict[int, tuple[BaseGeometry, list]] = {}  # id(footprint) -> (footprint, its pieces)
         self._query_cache: tuple[list, list[tuple[Slab, np.ndarray]]] | None = None
         self._packed_cache: tuple[object, list[tuple[Slab, np.ndarray, PackedPieces]]] | None = None
 
@@ -471,7 +493,10 @@ class World:
             for s in self.solids:
                 g = s.slab_footprint(z0, z1)
                 if g is not None and not g.is_empty:
-                    pieces = tiles(g)
+                    hit = self._tiles.get(id(g))
+                    if hit is None or hit[0] is not g:  # a prism's footprint is one object at every height
+                        hit = self._tiles[id(g)] = (g, tiles(g))
+                    pieces = hit[1]
                     geoms += pieces
                     names += [s.name] * len(pieces)
             arr = np.array(geoms, dtype=object)

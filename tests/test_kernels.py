@@ -19,7 +19,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from playground import fpm, kernels
-from playground.controller import PointMemory
+from playground.memory import PointMemory
 from playground.scene import load_scene, loads_scene
 from playground.sensors import Lrf, LrfArray, Scan
 from playground.sim import Simulator

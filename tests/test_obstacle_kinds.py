@@ -148,12 +148,15 @@ def test_the_segment_index_of_a_large_world_gives_the_ranges_of_casting_every_se
 
 
 def test_large_footprints_are_cut_into_tiles_that_give_the_same_clearance():
-    from playground.world import TILE_VERTICES, tiles
+    from playground.world import TILE_M, TILE_VERTICES, tiles
 
     ring = shapely.Point(0, 0).buffer(20.0, 200).difference(shapely.Point(0, 0).buffer(19.0, 200))
     assert shapely.get_num_coordinates(ring) > TILE_VERTICES
     pieces = tiles(ring)
-    assert len(pieces) > 10 and shapely.union_all(pieces).symmetric_difference(ring).area < 1e-6
+    assert len(pieces) >= 4 and shapely.union_all(pieces).symmetric_difference(ring).area < 1e-6
+    for q in pieces:
+        x0, y0, x1, y1 = q.bounds
+        assert shapely.get_num_coordinates(q) <= TILE_VERTICES or max(x1 - x0, y1 - y0) <= TILE_M
     rng = np.random.default_rng(1)
     for x, y in rng.uniform(-25, 25, (40, 2)):
         p = shapely.Point(x, y).buffer(0.3)

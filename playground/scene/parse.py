@@ -158,23 +158,23 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
             if k not in S.OBSTACLE_SHAPES and k not in S.OBSTACLE:
                 ctx.fail(
                     join(p, str(k)),
-                    "unknown field, expected one of: name, box, cylinder, polygon, holes, "
+                    "unknown field, expected one of: name, box, cylinder, polygon, holes, polygons, "
                     "height, mesh, x, y, yaw_deg, z_min, scale",
                     item,
                     k,
                 )
-        given = [k for k in OBSTACLE_KINDS if item.get(k) is not None]
+        given = [k for k in (*OBSTACLE_KINDS, "polygons") if item.get(k) is not None]
         if len(given) != 1:
             ctx.fail(
                 p,
                 "expected exactly one of box: [sx, sy, sz], cylinder: [radius, height], polygon: "
-                f"[[x, y], ...] or mesh: FILE, got {' and '.join(given) if given else 'none'}",
+                f"[[x, y], ...], polygons: FILE or mesh: FILE, got {' and '.join(given) if given else 'none'}",
                 raw,
                 i,
             )
         kind = given[0]
         plain = {k: v for k, v in item.items() if k not in S.OBSTACLE_SHAPES}
-        if kind == "polygon":  # a polygon is placed by its points: x and y default to 0
+        if kind in ("polygon", "polygons"):  # a polygon is placed by its points: x and y default to 0
             plain.setdefault("x", 0.0)
             plain.setdefault("y", 0.0)
         o = section(plain, p, S.OBSTACLE, ctx, raw, i)
@@ -186,17 +186,21 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
                 "scale",
             )
         if kind != "polygon":
-            for k in ("height", "holes"):
+            for k in ("height", "holes") if kind != "polygons" else ("holes",):
                 if item.get(k) is not None:
                     ctx.fail(
                         join(p, k),
-                        f"expected {k} only with polygon: [[x, y], ...] (a {kind} gives its height in its own field)",
+                        f"expected {k} only with polygon: [[x, y], ...] (a {kind} gives its {k} in its own "
+                        + ("file)" if kind == "polygons" else "field)"),
                         item,
                         k,
                     )
         if o["name"] in names:
             ctx.fail(p + ".name", f"expected a name no other obstacle has, got {o['name']!r} again", item, "name")
         names.add(o["name"])
+        if kind == "polygons":
+            out.extend(_polygons_file(item, o, p, ctx, base_dir, names))
+            continue
         shape: dict[str, Any] = {}
         if kind == "box":
             shape["box"] = number_list(item["box"], p + ".box", 3, ctx, item, "box", positive)
@@ -301,6 +305,70 @@ def _ring(raw: Any, path: str, ctx: Ctx, parent: Any, key: Any) -> tuple[tuple[f
     if len(pts) > 3 and pts[0] == pts[-1]:  # a closed ring as shapely writes it: drop the repeated point
         pts = pts[:-1]
     return pts
+
+
+def _polygons_file(item: Any, o: dict, p: str, ctx: Ctx, base_dir: Path | None, names: set[str]) -> list[ObstacleSpec]:
+    """An entry ``polygons: FILE``: one polygon obstacle per polygon of the GeoJSON file (playground/polyfile.py),
+    named ``NAME_0``, ``NAME_1``, ..., each checked like a ``polygon:`` entry; ``source`` names the file."""
+    import numpy as np
+    import shapely
+
+    from ..polyfile import PolygonFileError, read_polygons
+
+    if o["height"] is None:
+        ctx.fail(p + ".height", "required field is missing (expected a number: the prisms' height)", item)
+    path = resolve_asset(o["polygons"], base_dir)
+    if path is None:
+        looked = ", ".join(str(c) for c in asset_candidates(o["polygons"], base_dir))
+        ctx.fail(
+            p + ".polygons",
+            f"expected an existing GeoJSON file, {o['polygons']!r} not found (looked at: {looked})",
+            item,
+            "polygons",
+        )
+    try:
+        rings = read_polygons(path)
+    except (PolygonFileError, OSError) as e:
+        ctx.fail(p + ".polygons", f"{path.name}: {e}", item, "polygons")
+    shells = np.array([shapely.Polygon(outer) for outer, _ in rings], dtype=object)
+    polys = np.array([shapely.Polygon(outer, holes) for outer, holes in rings], dtype=object)
+    bad_shell = ~shapely.is_valid(shells) | (shapely.area(shells) <= 1e-12)
+    bad = ~shapely.is_valid(polys) | (shapely.area(polys) <= 1e-12)
+    for k in np.flatnonzero(bad_shell | bad)[:1]:  # the first bad one
+        what = "outer ring" if bad_shell[k] else "holes"
+        why = shapely.is_valid_reason(shells[k] if bad_shell[k] else polys[k])
+        ctx.fail(
+            p + ".polygons",
+            f"{path.name}, polygon {k}: expected a simple polygon of positive area with holes inside it, "
+            f"its {what} is not ({why})",
+            item,
+            "polygons",
+        )
+    out = []
+    for k, (outer, holes) in enumerate(rings):
+        name = f"{o['name']}_{k}"
+        if name in names:
+            ctx.fail(
+                p + ".name",
+                f"expected a name whose NAME_k polygons no other obstacle has, {name!r} is taken",
+                item,
+                "name",
+            )
+        names.add(name)
+        out.append(
+            ObstacleSpec(
+                name=name,
+                x_m=o["x"],
+                y_m=o["y"],
+                yaw_rad=math.radians(o["yaw_deg"]),
+                z_min_m=o["z_min"],
+                polygon=outer,
+                holes=holes,
+                height_m=o["height"],
+                source=f"{p} (polygons: {o['polygons']})",
+            )
+        )
+    return out
 
 
 def _polygon(item: Any, p: str, ctx: Ctx) -> dict[str, Any]:
@@ -417,6 +485,9 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
         turn_clearance_m=c["turn_clearance"],
         tie_tolerance=c["tie_tolerance"],
         memory_s=c["memory"],
+        motion_window_s=c["motion_window"],
+        motion_tolerance_m=c["motion_tolerance"],
+        motion_spread_m=c["motion_spread"],
         travel_tie_tolerance=c["travel_tie_tolerance"],
         travel_hold=c["travel_hold"],
         travel_hold_rad=math.radians(c["travel_hold_deg"]),

@@ -77,6 +77,9 @@ CONTROLLER = {
     "tie_tolerance": F("number", 0.05, in_range(0.0, 1.0)),
     "travel_tie_tolerance": F("number", 0.0, in_range(0.0, 1.0)),
     "memory": F("number", 2.0, in_range(0.0, 60.0)),
+    "motion_window": F("number", 0.25, in_range(0.0, 5.0)),
+    "motion_tolerance": F("number", 0.05, positive),
+    "motion_spread": F("number", 0.5, non_negative),
     "travel_hold": F("number", 0.15, in_range(0.0, 1.0)),
     "travel_hold_deg": F("number", 45.0, in_range(1.0, 90.0)),
     "reverse_penalty": F("number", 0.3, in_range(0.0, 1.0)),
@@ -99,6 +102,7 @@ OBSTACLE = {
     "yaw_deg": F("number", 0.0),
     "z_min": F("number", 0.0, non_negative),
     "mesh": F("str", None),
+    "polygons": F("str", None),
     "scale": F("number", 1.0, positive),
     "height": F("number", None, positive),
 }

@@ -1,0 +1,173 @@
+"""The short-term memory and its motion test (docs/method.md §7.5): what walked out of view is not remembered,
+what stands still is, and the compiled path is the numpy reference."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from playground import kernels
+from playground.memory import PointMemory, frame_change, moving_points, seen_free
+from playground.scene import load_scene
+from playground.sensors import Scan
+from playground.sim import Simulator
+
+FOV = math.radians(240.0)
+RES = math.radians(0.5)
+RANGE = 4.0
+ANGLES = -FOV / 2 + np.arange(int(round(FOV / RES)) + 1) * RES
+
+
+def synthetic_scan(pose, circles=(), walls=()) -> Scan:
+    """An exact LRF scan (240°, 0.5°, 4 m) from ``pose`` of circles (x, y, r) and wall segments, world frame."""
+    x, y, yaw = pose
+    dx, dy = np.cos(ANGLES + yaw), np.sin(ANGLES + yaw)
+    r = np.full(len(ANGLES), np.inf)
+    for cx, cy, cr in circles:
+        ox, oy = x - cx, y - cy
+        b = ox * dx + oy * dy
+        disc = b * b - (ox * ox + oy * oy - cr * cr)
+        t = -b - np.sqrt(np.maximum(disc, 0.0))
+        r = np.where((disc >= 0) & (t > 0), np.minimum(r, t), r)
+    for ax, ay, bx, by in walls:
+        ex, ey = bx - ax, by - ay
+        den = dx * ey - dy * ex
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = ((ax - x) * ey - (ay - y) * ex) / den
+            u = ((ax - x) * dy - (ay - y) * dx) / den
+        r = np.where((np.abs(den) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1), np.minimum(r, t), r)
+    hit = r <= RANGE
+    ranges = np.where(hit, r, RANGE)
+    pts = np.column_stack((ranges * np.cos(ANGLES), ranges * np.sin(ANGLES)))[hit]
+    return Scan("s", 0.5, RANGE, FOV, ANGLES.copy(), ranges, hit, np.ascontiguousarray(pts))
+
+
+def remembered(mem: PointMemory, scan: Scan, pose, t) -> np.ndarray:
+    used = mem.update([scan], pose, t)[0]
+    return used[len(scan.points_m) :]
+
+
+@pytest.mark.parametrize("mode", kernels.MODES)
+def test_a_person_who_walked_out_of_view_is_not_remembered_a_post_is(mode):
+    """The robot drives along +x at 0.5 m/s; a person (r 0.25 m) walks the other way at 1 m/s along y = 1 and
+    passes it, and a post at (0.8, −0.8) falls behind it: after 3 s both are out of the ±120° view (bearings
+    146° and −131°), the person since 0.6 s."""
+    wall = (-3.0, -2.0, 5.0, -2.0)
+    out = {}
+    with kernels.using(mode):
+        for window in (0.0, 0.25):
+            mem = PointMemory(2.0, 3.0, motion_window_s=window)
+            for k in range(61):
+                t = 0.05 * k
+                pose = (0.5 * t, 0.0, 0.0)
+                scan = synthetic_scan(pose, circles=[(3.0 - 1.0 * t, 1.0, 0.25), (0.8, -0.8, 0.1)], walls=[wall])
+                old = remembered(mem, scan, pose, t) + [pose[0], 0.0]  # world frame (yaw 0)
+            out[window] = old
+    near_person = lambda p: np.hypot(p[:, 0] - 0.9, p[:, 1] - 1.0) < 1.0  # noqa: E731 - where it left the view
+    near_post = lambda p: np.hypot(p[:, 0] - 0.8, p[:, 1] + 0.8) < 0.2  # noqa: E731
+    # without the motion test the person's last seen points stay behind as a wall
+    assert near_person(out[0.0]).sum() >= 5
+    # with it, none of them; the post, out of view now, is remembered either way
+    assert near_person(out[0.25]).sum() == 0
+    assert near_post(out[0.25]).sum() >= 3
+    assert near_post(out[0.25]).sum() == near_post(out[0.0]).sum()
+
+
+def test_a_person_standing_still_is_remembered_like_a_wall():
+    mem = PointMemory(2.0, 3.0, motion_window_s=0.25)
+    for k in range(41):
+        t = 0.05 * k
+        yaw = min(t, 1.5) * 2.0  # turns left by 3 rad, the person ends behind
+        scan = synthetic_scan((0.0, 0.0, yaw), circles=[(1.5, 0.0, 0.25)])
+        old = remembered(mem, scan, (0.0, 0.0, yaw), t)
+        assert not mem.moving_h[0].any()
+    assert len(old) >= 10
+
+
+def test_seen_free_is_exact_for_a_static_wall_seen_from_two_poses():
+    """A static surface is never seen free, even at grazing incidence: seen from another pose, each of its
+    points lies no farther than the nearer beam either side (up to µm)."""
+    wall = [(-3.0, 0.4, 4.0, 0.4), (2.0, -3.0, 2.0, 3.0)]
+    a, b = (0.0, 0.0, 0.1), (0.3, -0.2, -0.4)
+    sa, sb = synthetic_scan(a, walls=wall), synthetic_scan(b, walls=wall)
+    free = seen_free(sb.points_m, *frame_change(b, a), sa.ranges_m, ANGLES[0], RES, False, 1e-3)
+    assert not free.any()
+    assert not moving_points(sb, sa, frame_change(b, a), frame_change(a, b), 0.05, 0.5).any()
+
+
+def test_an_approaching_person_is_moving_and_the_wall_behind_is_not():
+    wall = (3.5, -3.0, 3.5, 3.0)
+    a, b = (0.0, 0.0, 0.0), (0.05, 0.0, 0.02)
+    sa = synthetic_scan(a, circles=[(2.5, 0.3, 0.25)], walls=[wall])
+    sb = synthetic_scan(b, circles=[(2.3, 0.3, 0.25)], walls=[wall])  # 0.2 m nearer in 0.25 s
+    m = moving_points(sb, sa, frame_change(b, a), frame_change(a, b), 0.05, 0.5)
+    on_person = sb.ranges_m[sb.hit] < 3.0
+    assert m[on_person].all()
+    # the wall farther than spread from the person stays static
+    pw = sb.points_m
+    far = np.hypot(pw[:, 0] + b[0] - 2.3, pw[:, 1] + b[1] - 0.3) > 0.25 + 0.5 + 0.1
+    assert far.sum() > 50 and not m[far].any()
+
+
+SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@SETTINGS
+@given(st.integers(0, 2**32 - 1))
+def test_the_compiled_motion_test_is_the_reference(seed):
+    rng = np.random.default_rng(seed)
+    kernels.get()
+    circles = [(*rng.uniform(-3, 3, 2), rng.uniform(0.02, 0.5)) for _ in range(int(rng.integers(0, 8)))]
+    walls = [tuple(rng.uniform(-4, 4, 4)) for _ in range(int(rng.integers(0, 4)))]
+    steps = []
+    pose = np.zeros(3)
+    for k in range(12):
+        pose = pose + rng.normal(0, [0.05, 0.05, 0.1])
+        moved = [(x + rng.normal(0, 0.05), y + rng.normal(0, 0.05), r) for x, y, r in circles]
+        circles = moved if rng.random() < 0.7 else circles
+        steps.append((synthetic_scan(tuple(pose), circles, walls), tuple(float(v) for v in pose), 0.05 * k))
+    spread = float(rng.uniform(0.0, 0.8))
+    out = {}
+    for m in kernels.MODES:
+        with kernels.using(m):
+            mem = PointMemory(0.5, 3.0, motion_window_s=0.1, motion_spread_m=spread)
+            out[m] = [(mem.update([s], p, t)[0], mem.moving_h[0]) for s, p, t in steps]
+    for (u_ref, m_ref), (u_new, m_new) in zip(out["numpy"], out["compiled"]):
+        np.testing.assert_array_equal(m_new, m_ref)
+        np.testing.assert_array_equal(u_new, u_ref)
+
+
+def _ghosts(sim: Simulator, ep) -> int:
+    """Remembered points more than 5 cm from every obstacle and every mover where they are now."""
+    radii = np.array([m.radius_m for m in sim.scene.movers])
+    n = 0
+    for r in ep.records:
+        x, y, yaw = r.pose
+        for i, scan in enumerate(r.scans):
+            old = r.control.points_h[i][len(scan.points_m) :]
+            if not len(old):
+                continue
+            p = np.column_stack((x + np.cos(yaw) * old[:, 0] - np.sin(yaw) * old[:, 1],
+                                 y + np.sin(yaw) * old[:, 0] + np.cos(yaw) * old[:, 1]))  # fmt: skip
+            seg = sim.sections[i].segments
+            a, e = seg[None, :, :2], seg[None, :, 2:] - seg[None, :, :2]
+            t = np.clip(((p[:, None] - a) * e).sum(-1) / (e * e).sum(-1), 0, 1)
+            d = np.linalg.norm(p[:, None] - (a + t[..., None] * e), axis=-1).min(1)
+            dm = (np.linalg.norm(p[:, None] - r.mover_xy[None], axis=-1) - radii).min(1)
+            n += int((np.minimum(d, dm) > 0.05).sum())
+    return n
+
+
+def test_the_overtaking_scene_leaves_no_ghost_with_the_motion_test():
+    """movers_overtaking: a person passes the robot and walks out of its view. Without the motion test the
+    memory keeps where it was last seen (ghosts: remembered, but free now); with it, none."""
+    counts = {}
+    for window in (0.0, 0.25):
+        sim = Simulator(load_scene("movers_overtaking").with_params(controller={"motion_window_s": window}))
+        counts[window] = _ghosts(sim, sim.run(keep_records=True))
+    assert counts[0.0] > 100
+    assert counts[0.25] == 0
