@@ -242,6 +242,8 @@ class Controls:
             "LRFs (rays, hit points, sections, panel series): " + names + "  \n"
             "Obstacles: grey = reaches every LRF height; tinted = reaches only those LRFs; "
             "red = reaches none (invisible to the controller).  \n"
+            "Grey points: remembered by the short-term memory (out of view now); magenta hits: judged moving "
+            "(used now, never remembered).  \n"
             "Red line: trail; red arrow: commanded velocity (2 s); purple arc: turn to ψ_ori; "
             "translucent discs: the model's circles at each LRF height."
         )

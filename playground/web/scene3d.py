@@ -36,6 +36,9 @@ TOP_Z = 1.32  # height of the velocity arrow and the rotation marker (just above
 RAY_STRIDE = 12  # draw every n-th beam as a ray (6 degrees apart at 0.5-degree beams)
 HIT_STRIDE = 2  # and every n-th beam's hit as a point (1 degree apart: the 5 cm points overlap out to 2.5 m)
 TRAIL_MAX = 80  # the trail's segments (the path resampled)
+MEMORY_MAX = 1500  # remembered points drawn (docs/method.md §7.5); the rest of the buffer sits on the LRF
+MEMORY_RGB = (150, 150, 150)  # a remembered point: out of view now, kept by the short-term memory
+MOVING_RGB = (230, 0, 200)  # a hit judged moving: used this step, never remembered
 ARC_N = 12  # the rotation arc's segments
 MAX_LABELS = 40  # a scene with more obstacles (an imported map) gets no text label per obstacle
 MAX_OUTLINE_SEGMENTS = 1000  # a longer section outline draws its prisms' rings simplified by OUTLINE_SIMPLIFY_M
@@ -596,7 +599,16 @@ class Scene3D:
             thickness_units="screen",
             visible=self.show_rays,
         )
-        self._dyn_handles += [self._hits, self._rays]
+        self._hit_rgb = hit_rgb
+        self._memory = sc.add_point_cloud(
+            "/scan/remembered",
+            points=np.zeros((MEMORY_MAX, 3), np.float32),
+            colors=np.tile(np.array(MEMORY_RGB, np.uint8), (MEMORY_MAX, 1)),
+            point_size=0.04,
+            point_shape="circle",
+            visible=self.show_rays,
+        )
+        self._dyn_handles += [self._hits, self._rays, self._memory]
         self._trail = sc.add_line_segments(
             "/trail",
             points=np.zeros((TRAIL_MAX, 2, 3), np.float32),
@@ -703,9 +715,47 @@ class Scene3D:
             [[[sx, sy, MIX_Z], [sx + rr * math.cos(a), sy + rr * math.sin(a), MIX_Z]]], dtype=np.float32
         )
 
+    def _update_memory(self, snap: Snapshot) -> None:
+        """The memory as the control record holds it (docs/method.md §7.5): the hits judged moving in magenta,
+        the remembered points (out of view, kept) grey, each at its LRF's height."""
+        c = snap.control
+        sx, sy, syaw = snap.sensed_pose
+        cos, sin = math.cos(syaw), math.sin(syaw)
+        colors = self._hit_rgb
+        if c.moving_h and any(m.any() for m in c.moving_h):
+            beams = [np.zeros(len(s.angles_rad), bool) for s in snap.scans]
+            for b, s, m in zip(beams, snap.scans, c.moving_h):
+                b[s.hit] = m
+            colors = self._hit_rgb.copy()
+            colors[np.concatenate([b[::HIT_STRIDE] for b in beams])] = MOVING_RGB
+        if colors is not getattr(self, "_hit_rgb_shown", None):
+            self._hits.colors = colors
+            self._hit_rgb_shown = colors
+        pts = []
+        for scan, used in zip(snap.scans, c.points_h):
+            old = used[len(scan.points_m) :]
+            if len(old):
+                pts.append(
+                    np.column_stack(
+                        [
+                            sx + cos * old[:, 0] - sin * old[:, 1],
+                            sy + sin * old[:, 0] + cos * old[:, 1],
+                            np.full(len(old), scan.height_m),
+                        ]
+                    )
+                )
+        z0 = snap.scans[0].height_m if snap.scans else 0.0
+        buf = np.tile(np.array([sx, sy, z0], np.float32), (MEMORY_MAX, 1))
+        if pts:
+            p = np.concatenate(pts)[:MEMORY_MAX]
+            buf[: len(p)] = p
+        if pts or getattr(self, "_memory_drawn", True):
+            self._memory.points = buf
+        self._memory_drawn = bool(pts)
+
     def set_show_rays(self, show: bool) -> None:
         self.show_rays = bool(show)
-        for h in (getattr(self, "_hits", None), getattr(self, "_rays", None)):
+        for h in (getattr(self, "_hits", None), getattr(self, "_rays", None), getattr(self, "_memory", None)):
             if h is not None:
                 h.visible = self.show_rays
 
@@ -732,6 +782,7 @@ class Scene3D:
             rays.append(np.stack([np.broadcast_to(origin, sub.shape), sub], axis=1))
         self._hits.points = np.concatenate(ends)
         self._rays.points = np.concatenate(rays)
+        self._update_memory(snap)
         # trail: the path so far, resampled to a fixed number of segments
         tr = snap.trail
         idx = np.linspace(0, len(tr) - 1, TRAIL_MAX + 1).round().astype(int)

@@ -62,3 +62,35 @@ def test_a_mover_edit_reaches_the_simulation_and_the_page(app):
     assert len(app.sim.movers) == 2
     shown(app)
     assert set(app.scene3d.mover_frames) == {"person", name} and app._movers_bound == app.scene3d.movers_version
+
+
+def test_the_page_draws_the_memory_and_the_moving_hits_as_the_record_holds_them(tmp_path):
+    """movers_overtaking: a person passes the robot. The hits the record judges moving are magenta, the
+    remembered points grey, every one of them drawn (up to MEMORY_MAX)."""
+    from playground.web.scene3d import HIT_STRIDE, MEMORY_MAX, MOVING_RGB
+
+    path = tmp_path / "overtaking.yaml"
+    shutil.copy(bundled_scenes_dir() / "movers_overtaking.yaml", path)
+    a = App(path, port=free_port(), start=False)
+    try:
+        magenta = 0
+        for _ in range(200):
+            rec = a.step_once()
+            a.push(a.snapshot())
+            colors = np.asarray(a.scene3d._hits.colors)
+            expected = 0  # the moving hits among the beams drawn (every HIT_STRIDE-th)
+            for scan, m in zip(rec.scans, rec.control.moving_h):
+                beams = np.zeros(len(scan.angles_rad), bool)
+                beams[scan.hit] = m
+                expected += int(beams[::HIT_STRIDE].sum())
+            assert int((colors == MOVING_RGB).all(axis=1).sum()) == expected
+            magenta += expected > 0
+            pts = np.asarray(a.scene3d._memory.points)
+            n_old = sum(len(u) - len(s.points_m) for u, s in zip(rec.control.points_h, rec.scans))
+            assert pts.shape == (MEMORY_MAX, 3)
+            sx, sy, _ = rec.pose
+            away = np.hypot(pts[:, 0] - sx, pts[:, 1] - sy) > 1e-3
+            assert int(away.sum()) == min(n_old, MEMORY_MAX)
+        assert magenta > 20
+    finally:
+        a.close()
