@@ -507,6 +507,7 @@ def moving_points(
     tol,
     spread,
     min_evidence,
+    reach,
 ):
     """memory.moving_points: (c1, s1, tx1, ty1) takes the present frame into the reference one, (c2, ...) back."""
     n_p = pts.shape[0]
@@ -516,19 +517,33 @@ def moving_points(
         return moving
     ev = np.empty((n_p + n_r, 2))
     n_e = 0
+    r2 = reach * reach
     for i in range(n_p):
-        if _seen_free(pts[i, 0], pts[i, 1], c1, s1, tx1, ty1, ranges_ref, first, res, full, tol):
-            ev[n_e, 0] = pts[i, 0]
-            ev[n_e, 1] = pts[i, 1]
+        px, py = pts[i, 0], pts[i, 1]
+        if px * px + py * py <= r2 and _seen_free(px, py, c1, s1, tx1, ty1, ranges_ref, first, res, full, tol):
+            ev[n_e, 0] = px
+            ev[n_e, 1] = py
             n_e += 1
     for i in range(n_r):
         qx, qy = ref_pts[i, 0], ref_pts[i, 1]
-        if _seen_free(qx, qy, c2, s2, tx2, ty2, ranges_now, first, res, full, tol):
-            ev[n_e, 0] = c2 * qx - s2 * qy + tx2
-            ev[n_e, 1] = s2 * qx + c2 * qy + ty2
+        x = c2 * qx - s2 * qy + tx2
+        y = s2 * qx + c2 * qy + ty2
+        if x * x + y * y <= r2 and _seen_free(qx, qy, c2, s2, tx2, ty2, ranges_now, first, res, full, tol):
+            ev[n_e, 0] = x
+            ev[n_e, 1] = y
             n_e += 1
     if n_e < min_evidence:
         return moving
+    sp2 = spread * spread
+    for i in range(n_p):
+        count = 0
+        for e in range(n_e):
+            dx = pts[i, 0] - ev[e, 0]
+            dy = pts[i, 1] - ev[e, 1]
+            if dx * dx + dy * dy <= sp2:
+                count += 1
+        moving[i] = count >= min_evidence
+    return moving
     sp2 = spread * spread
     for i in range(n_p):
         count = 0
@@ -794,7 +809,7 @@ SIGNATURES = {
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
     remember: (A2, A1, A2, f8, f8, f8, f8, f8, b1, f8, f8, f8, f8),
-    moving_points: (A2, A2, A1, A1, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8),
+    moving_points: (A2, A2, A1, A1, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 

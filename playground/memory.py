@@ -56,7 +56,9 @@ def seen_free(points, c, s, tx, ty, ranges_m, first_rad, res_rad, full, tol_m) -
     return inside & (np.minimum(ranges_m[j], ranges_m[j1]) > rho + tol_m)
 
 
-def moving_points(now: Scan, ref: Scan, now_to_ref, ref_to_now, tol_m, spread_m, min_evidence=2) -> np.ndarray:
+def moving_points(
+    now: Scan, ref: Scan, now_to_ref, ref_to_now, tol_m, spread_m, min_evidence=2, reach_m=math.inf
+) -> np.ndarray:
     """Which points of the scan ``now`` belong to something that moved since the scan ``ref`` (docs/method.md
     §7.5), as a bool mask over ``now.points_m``.
 
@@ -65,18 +67,23 @@ def moving_points(now: Scan, ref: Scan, now_to_ref, ref_to_now, tol_m, spread_m,
     sees through (something left). A present point is moving when at least ``min_evidence`` such places lie
     within ``spread_m`` of it — a person is one thing, so its trailing side moves with its leading side, while a
     single flickering beam on a post thinner than the beam spacing is not enough. Both scans are of one LRF;
-    the odometry poses give the frame changes."""
+    the odometry poses give the frame changes. Only places within ``reach_m`` of the robot now are evidence
+    (the memory keeps nothing beyond its radius, so nothing farther than that plus the spread can matter)."""
     pts, ref_pts = now.points_m, ref.points_m
     full = now.fov_rad >= TWO_PI - 1e-9
     first, res = float(now.angles_rad[0]), float(now.angles_rad[1] - now.angles_rad[0])
-    came = seen_free(pts, *now_to_ref, ref.ranges_m, first, res, full, tol_m)
-    left = seen_free(ref_pts, *ref_to_now, now.ranges_m, first, res, full, tol_m)
+    c, s, tx, ty = ref_to_now
+    ref_now = np.column_stack((c * ref_pts[:, 0] - s * ref_pts[:, 1] + tx, s * ref_pts[:, 0] + c * ref_pts[:, 1] + ty))
+    r2 = reach_m * reach_m
+    near = pts[:, 0] * pts[:, 0] + pts[:, 1] * pts[:, 1] <= r2
+    near_ref = ref_now[:, 0] * ref_now[:, 0] + ref_now[:, 1] * ref_now[:, 1] <= r2
+    came = np.zeros(len(pts), dtype=bool)
+    left = np.zeros(len(ref_pts), dtype=bool)
+    came[near] = seen_free(pts[near], *now_to_ref, ref.ranges_m, first, res, full, tol_m)
+    left[near_ref] = seen_free(ref_pts[near_ref], *ref_to_now, now.ranges_m, first, res, full, tol_m)
     if came.sum() + left.sum() < min_evidence:
         return np.zeros(len(pts), dtype=bool)
-    c, s, tx, ty = ref_to_now
-    gone = ref_pts[left]
-    gone = np.column_stack((c * gone[:, 0] - s * gone[:, 1] + tx, s * gone[:, 0] + c * gone[:, 1] + ty))
-    evidence = np.concatenate((pts[came], gone))
+    evidence = np.concatenate((pts[came], ref_now[left]))
     d2 = (pts[:, None, 0] - evidence[None, :, 0]) ** 2 + (pts[:, None, 1] - evidence[None, :, 1]) ** 2
     return (d2 <= spread_m * spread_m).sum(axis=1) >= min_evidence
 
@@ -127,12 +134,12 @@ class PointMemory:
             return tuple(np.zeros(len(s.points_m), dtype=bool) for s in scans)
         now_to_ref, ref_to_now = frame_change(pose, ref[1]), frame_change(ref[1], pose)
         compiled = kernels.get() if kernels.enabled() else None
+        tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
+        reach = float(self.keep_radius_m + spread)
         out = []
         for scan, past in zip(scans, ref[2]):
             if compiled is None:
-                out.append(
-                    moving_points(scan, past, now_to_ref, ref_to_now, self.motion_tolerance_m, self.motion_spread_m)
-                )
+                out.append(moving_points(scan, past, now_to_ref, ref_to_now, tol, spread, 2, reach))
                 continue
             out.append(
                 compiled.moving_points(  # the same, compiled (playground/_kernels_nb.py moving_points)
@@ -145,9 +152,10 @@ class PointMemory:
                     scan.fov_rad >= TWO_PI - 1e-9,
                     *now_to_ref,
                     *ref_to_now,
-                    float(self.motion_tolerance_m),
-                    float(self.motion_spread_m),
+                    tol,
+                    spread,
                     2,
+                    reach,
                 )
             )
         return tuple(out)
