@@ -9,7 +9,9 @@ remembered like walls). Per run, from the step records and the simulator's groun
 - *ghosts*: remembered points (kept from earlier scans, out of view now) that lie more than 5 cm from every
   obstacle and every mover where they are now: places remembered as occupied that are free;
   the share of steps with at least one ghost, and the most ghosts in one step;
-- *mover points flagged*: of the scan points within 5 cm of a mover that is walking, the share judged moving;
+- *mover points flagged*: of the scan points within 5 cm of a mover that is walking, the share judged moving
+  (the run again with ``Simulator(scene, explain=True)``, as the page runs it: every scan judged whole; the
+  trajectory must be the same);
 - *static points flagged*: of the scan points within 5 cm of a fixed obstacle and more than 1 m from every
   mover, the share judged moving (a false alarm: such a point would not be remembered);
 - the outcome, and the least clearance to a mover.
@@ -53,11 +55,13 @@ def one(job):
     name, mode, window = job
     scene = load_scene(name).with_params(controller={"model": mode, **({} if window else {"motion_window_s": 0.0})})
     sim = Simulator(scene)
-    ep = sim.run(keep_records=True)
+    ep = sim.run(keep_records=True)  # the controller as it runs anywhere: ghosts, outcome
+    shown = Simulator(scene, explain=True).run(keep_records=True)  # as in the page: every scan judged whole
+    same = np.array_equal(ep.trajectory, shown.trajectory)
     radii = np.array([m.radius_m for m in scene.movers])
     ghost_steps, ghost_max, mover_pts, mover_flag, static_pts, static_flag = 0, 0, 0, 0, 0, 0
     prev_xy = None
-    for r in ep.records:
+    for r, r_shown in zip(ep.records, shown.records):
         mxy = r.mover_xy if r.mover_xy is not None else np.empty((0, 2))
         walking = np.hypot(*(mxy - prev_xy).T) > 1e-6 if prev_xy is not None and len(mxy) else np.zeros(len(mxy), bool)
         prev_xy = mxy
@@ -74,7 +78,7 @@ def one(job):
                 else np.full(len(pts), np.inf)
             )
             ghosts += int((np.minimum(d_static[n_scan:], d_mover[n_scan:]) > NEAR_M).sum())
-            moving = r.control.moving_h[i] if r.control.moving_h else np.zeros(n_scan, bool)
+            moving = r_shown.control.moving_h[i] if r_shown.control.moving_h else np.zeros(n_scan, bool)
             if len(mxy):
                 dm = np.hypot(pts[:n_scan, None, 0] - mxy[None, :, 0], pts[:n_scan, None, 1] - mxy[None, :, 1])
                 on_walker = ((dm - radii[None] <= NEAR_M) & walking[None]).any(1)
@@ -103,6 +107,7 @@ def one(job):
         static_flagged_pct=100.0 * static_flag / max(static_pts, 1),
         static_pts=static_pts,
         static_flag=static_flag,
+        explain_same=same,
     )
 
 
@@ -135,7 +140,8 @@ def main() -> int:
             f"\nmotion test {test}: {len(rs)} runs, steps with a ghost (median over runs) {np.median(ghost):.1f} %, "
             f"max {max(ghost):.1f} %; most ghosts in a step {max(r['ghost_max'] for r in rs)}; walking-mover points "
             f"flagged (median) {np.median([r['mover_flagged_pct'] for r in rs]):.1f} %; static points flagged "
-            f"{sum(r['static_flag'] for r in rs)} of {sum(r['static_pts'] for r in rs)}; {outcomes}"
+            f"{sum(r['static_flag'] for r in rs)} of {sum(r['static_pts'] for r in rs)}; {outcomes}; trajectories "
+            f"the same with the page's explain on: {all(r['explain_same'] for r in rs)}"
         )
     return 0
 

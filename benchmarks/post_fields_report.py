@@ -27,6 +27,7 @@ import numpy as np
 from playground.clutter import PAPER_ROBOT
 from playground.scene import scene_from_mapping
 from playground.sim import Simulator
+from playground.world import grid_components
 
 FIELD_X = (0.0, 10.0)
 FIELD_Y = (-4.0, 4.0)
@@ -59,8 +60,6 @@ def _has_passage(
     res: float = 0.05,
 ) -> bool:
     """A disk of radius ``half_m`` can slide from start to goal between posts (squares, side 2·h) and walls."""
-    from scipy import ndimage
-
     xs = np.arange(FIELD_X[0] + res / 2, FIELD_X[1], res)
     ys = np.arange(FIELD_Y[0] + res / 2, FIELD_Y[1], res)
     X, Y = np.meshgrid(xs, ys, indexing="ij")
@@ -74,7 +73,7 @@ def _has_passage(
         dx = np.maximum(np.abs(X - px) - h, 0.0)
         dy = np.maximum(np.abs(Y - py) - h, 0.0)
         free &= dx * dx + dy * dy >= half_m * half_m
-    lab, _ = ndimage.label(free)
+    lab = grid_components(free) + 1  # 0: blocked
     i0 = (int((start[0] - FIELD_X[0]) / res), int((start[1] - FIELD_Y[0]) / res))
     i1 = (int((goal[0] - FIELD_X[0]) / res), int((goal[1] - FIELD_Y[0]) / res))
     return lab[i0] != 0 and lab[i0] == lab[i1]

@@ -431,9 +431,27 @@ def mu_obstacle_rot(la, widths, d_s, d_r):
 
 
 @njit(**_JIT)
-def remember(stored, t_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s):
+def remember(
+    stored,
+    t_stored,
+    s_stored,
+    pts,
+    c,
+    s,
+    tx,
+    ty,
+    range2,
+    limited_fov,
+    cos_half_fov,
+    keep2,
+    t_s,
+    memory_s,
+    s_now,
+    memory_travel,
+):
     """One height of PointMemory.update: the scan's points, then the stored points (moved into the present
-    frame) that are out of view, near enough and young enough; and the time each was last seen."""
+    frame) that are out of view, near enough and young enough (in time or in travel); and, for each, the time
+    and the odometry path length at which it was last seen."""
     n_s = stored.shape[0]
     n_p = pts.shape[0]
     rx = np.empty(n_s)
@@ -448,23 +466,27 @@ def remember(stored, t_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_
         out = r2 >= range2
         if limited_fov:
             out = out or x < math.sqrt(r2) * cos_half_fov
-        k = out and r2 <= keep2 and (t_s - t_stored[i]) <= memory_s
+        young = (t_s - t_stored[i]) <= memory_s or (s_now - s_stored[i]) <= memory_travel
+        k = out and r2 <= keep2 and young
         rx[i], ry[i], keep[i] = x, y, k
         n_u += k
     cand = np.empty((n_p + n_u, 2))
     t = np.empty(n_p + n_u)
+    sv = np.empty(n_p + n_u)
     for i in range(n_p):
         cand[i, 0] = pts[i, 0]
         cand[i, 1] = pts[i, 1]
         t[i] = t_s
+        sv[i] = s_now
     j = n_p
     for i in range(n_s):
         if keep[i]:
             cand[j, 0] = rx[i]
             cand[j, 1] = ry[i]
             t[j] = t_stored[i]
+            sv[j] = s_stored[i]
             j += 1
-    return cand, t
+    return cand, t, sv
 
 
 @njit(**_JIT)
@@ -489,71 +511,97 @@ def _seen_free(px, py, c, s, tx, ty, ranges, first, res, full, tol):
 
 @njit(**_JIT)
 def moving_points(
-    pts,
-    ref_pts,
-    ranges_now,
-    ranges_ref,
-    first,
-    res,
-    full,
-    c1,
-    s1,
-    tx1,
-    ty1,
-    c2,
-    s2,
-    tx2,
-    ty2,
-    tol,
-    spread,
-    min_evidence,
-    reach,
-):
-    """memory.moving_points: (c1, s1, tx1, ty1) takes the present frame into the reference one, (c2, ...) back."""
+    pts, cand, ranges_now, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol,
+    spread, min_evidence, reach, every
+):  # fmt: skip
+    """memory.moving_points for the points ``cand`` of ``pts`` (a mask over ``cand``): (c1, s1, tx1, ty1) takes
+    the scan's frame into the reference one, (c2, ...) back; the reference scan's points are its ranges below
+    ``range_m`` along the beams (cos, sin). Evidence is looked for only within ``spread`` of a candidate (all of
+    it when ``every``): farther evidence counts for no candidate, so the answer is the same."""
     n_p = pts.shape[0]
-    n_r = ref_pts.shape[0]
-    moving = np.zeros(n_p, dtype=np.bool_)
-    if ranges_now.shape[0] < 2:
+    n_r = ranges_ref.shape[0]
+    n_c = cand.shape[0]
+    moving = np.zeros(n_c, dtype=np.bool_)
+    if ranges_now.shape[0] < 2 or n_c == 0:
         return moving
+    sp2 = spread * spread
+    r2 = reach * reach
     ev = np.empty((n_p + n_r, 2))
     n_e = 0
-    r2 = reach * reach
     for i in range(n_p):
         px, py = pts[i, 0], pts[i, 1]
-        if px * px + py * py <= r2 and _seen_free(px, py, c1, s1, tx1, ty1, ranges_ref, first, res, full, tol):
+        if not px * px + py * py <= r2 or not (every or _near_any(px, py, pts, cand, sp2)):
+            continue
+        if _seen_free(px, py, c1, s1, tx1, ty1, ranges_ref, first, res, full, tol):
             ev[n_e, 0] = px
             ev[n_e, 1] = py
             n_e += 1
     for i in range(n_r):
-        qx, qy = ref_pts[i, 0], ref_pts[i, 1]
+        if not ranges_ref[i] < range_m:
+            continue
+        qx, qy = ranges_ref[i] * cos[i], ranges_ref[i] * sin[i]
         x = c2 * qx - s2 * qy + tx2
         y = s2 * qx + c2 * qy + ty2
-        if x * x + y * y <= r2 and _seen_free(qx, qy, c2, s2, tx2, ty2, ranges_now, first, res, full, tol):
+        if not x * x + y * y <= r2 or not (every or _near_any(x, y, pts, cand, sp2)):
+            continue
+        if _seen_free(qx, qy, c2, s2, tx2, ty2, ranges_now, first, res, full, tol):
             ev[n_e, 0] = x
             ev[n_e, 1] = y
             n_e += 1
     if n_e < min_evidence:
         return moving
-    sp2 = spread * spread
-    for i in range(n_p):
+    for k in range(n_c):
+        i = cand[k]
         count = 0
         for e in range(n_e):
             dx = pts[i, 0] - ev[e, 0]
             dy = pts[i, 1] - ev[e, 1]
             if dx * dx + dy * dy <= sp2:
                 count += 1
-        moving[i] = count >= min_evidence
+        moving[k] = count >= min_evidence
     return moving
-    sp2 = spread * spread
-    for i in range(n_p):
-        count = 0
-        for e in range(n_e):
-            dx = pts[i, 0] - ev[e, 0]
-            dy = pts[i, 1] - ev[e, 1]
-            if dx * dx + dy * dy <= sp2:
-                count += 1
-        moving[i] = count >= min_evidence
-    return moving
+
+
+@njit(**_JIT)
+def forget_moving(
+    stored, n_fresh, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, ranges_last, ranges_ref, cos, sin,
+    range_m, first, res, full, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread, min_evidence, reach
+):  # fmt: skip
+    """memory.PointMemory.update's vetting: the indices of the first ``n_fresh`` stored points (the last scan's)
+    that are out of view now (moved into the present frame by (c, s, tx, ty)), within the memory's radius,
+    and judged moving by moving_points against the reference scan."""
+    cand = np.empty(n_fresh, dtype=np.int64)
+    n_c = 0
+    for i in range(n_fresh):
+        px, py = stored[i, 0], stored[i, 1]
+        x = c * px - s * py + tx
+        y = s * px + c * py + ty
+        r2 = x * x + y * y
+        out = r2 >= range2
+        if limited_fov:
+            out = out or x < math.sqrt(r2) * cos_half_fov
+        if out and r2 <= keep2:
+            cand[n_c] = i
+            n_c += 1
+    if n_c == 0:
+        return cand[:0]
+    cand = cand[:n_c].copy()
+    moving = moving_points(
+        stored[:n_fresh], cand, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1,
+        c2, s2, tx2, ty2, tol, spread, min_evidence, reach, False,
+    )  # fmt: skip
+    return cand[moving]
+
+
+@njit(**_JIT)
+def _near_any(x, y, pts, cand, sp2):
+    """Whether (x, y) lies within sqrt(sp2) of one of the points ``pts[cand]``."""
+    for k in range(cand.shape[0]):
+        dx = x - pts[cand[k], 0]
+        dy = y - pts[cand[k], 1]
+        if dx * dx + dy * dy <= sp2:
+            return True
+    return False
 
 
 # ---------------------------------------------------------------------------------------------
@@ -808,8 +856,40 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
-    remember: (A2, A1, A2, f8, f8, f8, f8, f8, b1, f8, f8, f8, f8),
-    moving_points: (A2, A2, A1, A1, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8),
+    remember: (A2, A1, A1, A2, f8, f8, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8),
+    moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
+    forget_moving: (
+        A2,
+        i8,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
+        b1,
+        f8,
+        f8,
+        A1,
+        A1,
+        A1,
+        A1,
+        f8,
+        f8,
+        f8,
+        b1,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
+        i8,
+        f8,
+    ),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 

@@ -66,8 +66,12 @@ class ControlRecord:
     recovery_started: bool = False  # a recovery started at this step
     v_cmd: float = 0.0  # the commanded speed: v and φ_out after the acceleration limit (§7.9)
     phi_cmd_rad: float = 0.0  # the commanded travel direction, robot frame
-    #: per height, which of the scan's points (the first ones of ``points_h``) move: used now, not remembered (§7.5)
+    #: per height, which of the scan's points (the first ones of ``points_h``) move (§7.5); only when the
+    #: controller explains (the page's), else ()
     moving_h: tuple[np.ndarray, ...] = ()
+    #: per height, the points of the previous scan that left the view at this step and were not remembered
+    #: because they moved (robot frame)
+    forgotten_h: tuple[np.ndarray, ...] = ()
 
     @property
     def turn_limited(self) -> bool:
@@ -88,8 +92,10 @@ class Controller:
         heights_m: list[float],
         limits: Limits,
         dt_s: float | None = None,
+        explain: bool = False,
     ):
         self.p = params
+        self.explain = explain  # also judge every scan whole for the record's moving_h (docs/method.md §7.5)
         self.limits = limits
         self.dt_s = dt_s  # the control period, for the acceleration limits (None: from the step times)
         self.heights_m = tuple(heights_m)
@@ -133,6 +139,8 @@ class Controller:
             self.p.motion_window_s,
             self.p.motion_tolerance_m,
             self.p.motion_spread_m,
+            self.p.memory_travel_m,
+            self.explain,
         )
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
         self._travel_yaw: float | None = None  # world direction of the previous step's travel
@@ -278,6 +286,7 @@ class Controller:
             v_cmd=v_cmd,
             phi_cmd_rad=phi_cmd,
             moving_h=self._memory.moving_h if p.memory_s > 0 else (),
+            forgotten_h=self._memory.dropped_h if p.memory_s > 0 else (),
         )
 
     def _accelerate(

@@ -28,7 +28,7 @@ from .fileio import atomic_write, dump_yaml
 from .mapimport import MapError, OccupancyMap, occupied_polygons, read_ros_map, read_route_graph
 from .robots import ROBOTS
 from .specs import SceneError
-from .world import connected_components
+from .world import grid_components
 
 DECIMALS = 6
 
@@ -113,24 +113,6 @@ def _clearance_grid(
     return np.stack([x, y], axis=-1), clear, coarse
 
 
-def _components(mask: np.ndarray) -> np.ndarray:
-    """Component label (4-neighbours) of each True cell of a 2-D mask (-1 elsewhere)."""
-    idx = np.full(mask.shape, -1, dtype=np.int64)
-    n = int(mask.sum())
-    idx[mask] = np.arange(n)
-    right = mask[:, :-1] & mask[:, 1:]
-    down = mask[:-1, :] & mask[1:, :]
-    edges = np.concatenate(
-        [
-            np.column_stack([idx[:, :-1][right], idx[:, 1:][right]]),
-            np.column_stack([idx[:-1, :][down], idx[1:, :][down]]),
-        ]
-    )
-    label = np.full(mask.shape, -1, dtype=np.int64)
-    label[mask] = connected_components(edges, n)
-    return label
-
-
 def default_start_goal(
     occ: OccupancyMap, polys, unknown: str, reach_m: float, source: str
 ) -> tuple[tuple[float, float, float], tuple[float, float]]:
@@ -144,7 +126,7 @@ def default_start_goal(
         raise MapError(source, "image", "expected free cells to place the robot in, found none")
     flat = clear.ravel()
     s = int(np.argmax(flat))
-    label = _components(~coarse).ravel()
+    label = grid_components(~coarse).ravel()
     ok = (label == label[s]) & (flat >= need)
     if flat[s] < need or ok.sum() < 2:
         raise MapError(

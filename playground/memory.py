@@ -57,10 +57,10 @@ def seen_free(points, c, s, tx, ty, ranges_m, first_rad, res_rad, full, tol_m) -
 
 
 def moving_points(
-    now: Scan, ref: Scan, now_to_ref, ref_to_now, tol_m, spread_m, min_evidence=2, reach_m=math.inf
+    now: Scan, ref_ranges_m: np.ndarray, now_to_ref, ref_to_now, tol_m, spread_m, min_evidence=2, reach_m=math.inf
 ) -> np.ndarray:
-    """Which points of the scan ``now`` belong to something that moved since the scan ``ref`` (docs/method.md
-    §7.5), as a bool mask over ``now.points_m``.
+    """Which points of the scan ``now`` belong to something that moved since the same LRF's earlier scan of
+    ranges ``ref_ranges_m`` (docs/method.md §7.5), as a bool mask over ``now.points_m``.
 
     Evidence of motion is a place that one scan saw occupied and the other saw free (:func:`seen_free`): a
     present point where the reference scan saw through (something came), or a reference point the present scan
@@ -69,7 +69,11 @@ def moving_points(
     single flickering beam on a post thinner than the beam spacing is not enough. Both scans are of one LRF;
     the odometry poses give the frame changes. Only places within ``reach_m`` of the robot now are evidence
     (the memory keeps nothing beyond its radius, so nothing farther than that plus the spread can matter)."""
-    pts, ref_pts = now.points_m, ref.points_m
+    pts = now.points_m
+    hit = ref_ranges_m < now.range_m  # the earlier scan's hits, and its points (r cos a, r sin a)
+    ref_pts = np.column_stack(
+        (ref_ranges_m[hit] * np.cos(now.angles_rad)[hit], ref_ranges_m[hit] * np.sin(now.angles_rad)[hit])
+    )
     full = now.fov_rad >= TWO_PI - 1e-9
     first, res = float(now.angles_rad[0]), float(now.angles_rad[1] - now.angles_rad[0])
     c, s, tx, ty = ref_to_now
@@ -79,7 +83,7 @@ def moving_points(
     near_ref = ref_now[:, 0] * ref_now[:, 0] + ref_now[:, 1] * ref_now[:, 1] <= r2
     came = np.zeros(len(pts), dtype=bool)
     left = np.zeros(len(ref_pts), dtype=bool)
-    came[near] = seen_free(pts[near], *now_to_ref, ref.ranges_m, first, res, full, tol_m)
+    came[near] = seen_free(pts[near], *now_to_ref, ref_ranges_m, first, res, full, tol_m)
     left[near_ref] = seen_free(ref_pts[near_ref], *ref_to_now, now.ranges_m, first, res, full, tol_m)
     if came.sum() + left.sum() < min_evidence:
         return np.zeros(len(pts), dtype=bool)
@@ -91,12 +95,15 @@ def moving_points(
 class PointMemory:
     """Short-term memory of what left the field of view (docs/method.md §7.5).
 
-    Per height, it holds the last scan's static points plus the remembered points that were out of view then,
-    each with the time it was last seen, for ``memory_s`` seconds. A point that comes back into view is dropped
-    (the new scan sees it, or sees something nearer in front of it), so each remembered point comes from the last
-    scan that saw it. Points of something that moves (compared with the scan ``motion_window_s`` earlier) are
-    never stored: a person who walked out of view is not remembered where it was; one who stands still is,
-    like a wall. Odometry is exact in the simulator; nothing goes stale but by age."""
+    Per height, it holds the last scan's points plus the remembered points that were out of view then, each
+    with the time (and odometry path length) at which it was last seen, for ``memory_s`` seconds (or
+    ``memory_travel_m`` of travel). A point that comes back into view is dropped (the new scan sees it, or sees
+    something nearer in front of it), so each remembered point comes from the last scan that saw it. A point of
+    the last scan that leaves the view is vetted before it is remembered: if it belonged to something that
+    moved (that scan against the one ``motion_window_s`` before it, :func:`moving_points`) it is not kept, so a
+    person who walked out of view is not remembered where it was; one who stands still is, like a wall. Only
+    those few points are vetted, not every scan: what matters is what would be remembered (``explain`` also
+    judges every scan whole, for the record). Odometry is exact in the simulator."""
 
     def __init__(
         self,
@@ -105,21 +112,32 @@ class PointMemory:
         motion_window_s: float = 0.0,
         motion_tolerance_m: float = 0.05,
         motion_spread_m: float = 0.5,
+        memory_travel_m: float = 0.0,
+        explain: bool = False,
     ):
         self.memory_s = memory_s
         self.keep_radius_m = keep_radius_m  # beyond this a remembered point cannot touch any PMF: forget it
         self.motion_window_s = motion_window_s  # 0: no motion test, moving things are remembered like walls
         self.motion_tolerance_m = motion_tolerance_m
         self.motion_spread_m = motion_spread_m
+        self.memory_travel_m = memory_travel_m  # and kept while the robot has travelled less than this since
+        self.explain = explain
+        self.travel_m = 0.0  # the odometry path length so far
         self._pts: list[np.ndarray] = []  # per height, robot frame at ``_pose`` (the previous step's)
         self._t: list[np.ndarray] = []
+        self._s: list[np.ndarray] = []  # per point, the odometry path length when it was last seen
+        self._fresh: list[int] = []  # per height, how many of the stored points (the first) are the last scan's
         self._pose: tuple[float, float, float] | None = None
-        self._past: deque = deque()  # (t_s, pose, scans) of the last motion_window_s, for the motion test
-        #: per height, the last update's moving points (a mask over that scan's points)
+        self._past: deque = deque()  # (t_s, pose, ranges per height) of recent scans, for the motion test
+        self._cos_sin: list[tuple[np.ndarray, np.ndarray]] = []  # per height, of the beam angles
+        #: per height, the points of the last scan that left the view at this update and were not remembered
+        #: because they moved (robot frame now)
+        self.dropped_h: tuple[np.ndarray, ...] = ()
+        #: ``explain``: per height, which points of this update's scan move (a mask over its points); else ()
         self.moving_h: tuple[np.ndarray, ...] = ()
 
     def _reference(self, t_s: float):
-        """The newest past (t, pose, scans) at least ``motion_window_s`` old, or None."""
+        """The newest past (t, pose, ranges per height) at least ``motion_window_s`` older than ``t_s``, or None."""
         ref = None
         for past in self._past:
             if past[0] <= t_s - self.motion_window_s + 1e-9:
@@ -128,60 +146,96 @@ class PointMemory:
                 break
         return ref
 
-    def _moving(self, scans: list[Scan], pose, t_s: float) -> tuple[np.ndarray, ...]:
+    def _test_args(self, scans):
+        """(tol, spread, reach) of the motion test; the beams' cos and sin cached per height."""
+        if len(self._cos_sin) != len(scans):
+            self._cos_sin = [(np.cos(s.angles_rad), np.sin(s.angles_rad)) for s in scans]
+        tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
+        return tol, spread, float(self.keep_radius_m + spread)
+
+    def _moving_whole(self, scans: list[Scan], pose, t_s: float) -> tuple[np.ndarray, ...]:
+        """``explain``: every point of these scans judged (the record's ``moving_h``)."""
         ref = self._reference(t_s) if self.motion_window_s > 0 else None
         if ref is None:
             return tuple(np.zeros(len(s.points_m), dtype=bool) for s in scans)
+        tol, spread, reach = self._test_args(scans)
         now_to_ref, ref_to_now = frame_change(pose, ref[1]), frame_change(ref[1], pose)
-        compiled = kernels.get() if kernels.enabled() else None
-        tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
-        reach = float(self.keep_radius_m + spread)
-        out = []
-        for scan, past in zip(scans, ref[2]):
-            if compiled is None:
-                out.append(moving_points(scan, past, now_to_ref, ref_to_now, tol, spread, 2, reach))
-                continue
-            out.append(
-                compiled.moving_points(  # the same, compiled (playground/_kernels_nb.py moving_points)
-                    scan.points_m,
-                    past.points_m,
-                    scan.ranges_m,
-                    past.ranges_m,
-                    float(scan.angles_rad[0]),
-                    float(scan.angles_rad[1] - scan.angles_rad[0]),
-                    scan.fov_rad >= TWO_PI - 1e-9,
-                    *now_to_ref,
-                    *ref_to_now,
-                    tol,
-                    spread,
-                    2,
-                    reach,
-                )
-            )
-        return tuple(out)
+        return tuple(
+            self._vet(scan, scan.points_m, scan.ranges_m, past, cs, now_to_ref, ref_to_now, tol, spread, reach, None)
+            for scan, past, cs in zip(scans, ref[2], self._cos_sin)
+        )
+
+    @staticmethod
+    def _vet(scan, pts, ranges, ref_ranges, cos_sin, to_ref, to_now, tol, spread, reach, cand) -> np.ndarray:
+        """Which of the points ``pts`` of a scan (ranges ``ranges``; ``cand``: only these indices, None: all) move,
+        against the earlier ranges ``ref_ranges`` of the same LRF."""
+        full = scan.fov_rad >= TWO_PI - 1e-9
+        if not kernels.enabled():  # the reference: the whole scan judged, the candidates read off it
+            like = Scan(scan.name, scan.height_m, scan.range_m, scan.fov_rad, scan.angles_rad, ranges, None, pts)
+            whole = moving_points(like, ref_ranges, to_ref, to_now, tol, spread, 2, reach)
+            return whole if cand is None else whole[cand]
+        every = cand is None
+        return kernels.get().moving_points(  # the same, compiled, near the candidates only (_kernels_nb.py)
+            pts,
+            np.arange(len(pts), dtype=np.int64) if every else cand,
+            ranges,
+            ref_ranges,
+            cos_sin[0],
+            cos_sin[1],
+            float(scan.range_m),
+            float(scan.angles_rad[0]),
+            float(scan.angles_rad[1] - scan.angles_rad[0]),
+            full,
+            *to_ref,
+            *to_now,
+            tol,
+            spread,
+            2,
+            reach,
+            every,
+        )
 
     def update(self, scans: list[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
         """The points to use now, robot frame, per height: the scan plus what is remembered out of view."""
         if self._pose is None:
             self._pts = [np.empty((0, 2)) for _ in scans]
             self._t = [np.empty(0) for _ in scans]
+            self._s = [np.empty(0) for _ in scans]
+            self._fresh = [0 for _ in scans]
             self._pose = pose
-        self.moving_h = self._moving(scans, pose, t_s)
-        if self.motion_window_s > 0:
-            self._past.append((t_s, pose, scans))
-            while len(self._past) > 1 and self._past[1][0] <= t_s - self.motion_window_s + 1e-9:
-                self._past.popleft()
+        # the last scan and the one motion_window_s before it, to vet the last scan's points that leave the view
+        last = self._past[-1] if self._past else None
+        ref = self._reference(last[0]) if last is not None and self.motion_window_s > 0 else None
+        if ref is not None:
+            self._test_args(scans)
+            last_to_ref, ref_to_last = frame_change(last[1], ref[1]), frame_change(ref[1], last[1])
+        self.moving_h = self._moving_whole(scans, pose, t_s) if self.explain else ()
         # the previous robot frame in the present one
         c, s, tx, ty = frame_change(self._pose, pose)
+        self.travel_m += math.hypot(pose[0] - self._pose[0], pose[1] - self._pose[1])
+        s_now, travel = float(self.travel_m), float(self.memory_travel_m)
         keep2 = self.keep_radius_m**2
-        used = []
+        used, dropped = [], []
         compiled = kernels.get() if kernels.enabled() else None
         for i, scan in enumerate(scans):
             pts = scan.points_m
+            stored, t_st, s_st = self._pts[i], self._t[i], self._s[i]
+            if ref is not None and self._fresh[i]:
+                # the last scan's points that would be remembered now: vetted, the moving ones forgotten
+                gone = self._forget(i, scan, stored, c, s, tx, ty, keep2, last, ref, last_to_ref, ref_to_last, compiled)
+                if len(gone):
+                    gx, gy = stored[gone, 0], stored[gone, 1]
+                    dropped.append(np.column_stack((c * gx - s * gy + tx, s * gx + c * gy + ty)))
+                    keep = np.ones(len(stored), dtype=bool)
+                    keep[gone] = False
+                    stored, t_st, s_st = stored[keep], t_st[keep], s_st[keep]
+            if len(dropped) < i + 1:
+                dropped.append(np.empty((0, 2)))
             if compiled is not None:  # the same, in one compiled call (playground/_kernels_nb.py remember)
-                cand, t = compiled.remember(
-                    self._pts[i],
-                    self._t[i],
+                cand_pts, t, sv = compiled.remember(
+                    stored,
+                    t_st,
+                    s_st,
                     pts,
                     c,
                     s,
@@ -193,37 +247,68 @@ class PointMemory:
                     keep2,
                     float(t_s),
                     float(self.memory_s),
+                    s_now,
+                    travel,
                 )
-                if len(cand) == len(pts):
-                    cand = pts
+                if len(cand_pts) == len(pts):
+                    cand_pts = pts
             else:
-                stored = self._pts[i]
                 px, py = stored[:, 0], stored[:, 1]
                 rx, ry = c * px - s * py + tx, s * px + c * py + ty
                 r2 = rx * rx + ry * ry
-                # out of view: beyond the range, or |bearing| > fov/2, i.e. x < |p| cos(fov/2)
-                out = r2 >= scan.range_m**2
-                if scan.fov_rad < TWO_PI:
-                    out |= rx < np.sqrt(r2) * math.cos(scan.fov_rad / 2)
-                unseen = (out & (r2 <= keep2) & ((t_s - self._t[i]) <= self.memory_s)).nonzero()[0]
+                young = ((t_s - t_st) <= self.memory_s) | ((s_now - s_st) <= travel)
+                unseen = (self._out_of_view(rx, ry, scan) & (r2 <= keep2) & young).nonzero()[0]
                 if len(unseen):
-                    cand = np.empty((len(pts) + len(unseen), 2))
-                    cand[: len(pts)] = pts
-                    cand[len(pts) :, 0] = rx.take(unseen)
-                    cand[len(pts) :, 1] = ry.take(unseen)
-                    t = np.empty(len(cand))
+                    cand_pts = np.empty((len(pts) + len(unseen), 2))
+                    cand_pts[: len(pts)] = pts
+                    cand_pts[len(pts) :, 0] = rx.take(unseen)
+                    cand_pts[len(pts) :, 1] = ry.take(unseen)
+                    t = np.empty(len(cand_pts))
                     t[: len(pts)] = t_s
-                    t[len(pts) :] = self._t[i].take(unseen)
+                    t[len(pts) :] = t_st.take(unseen)
+                    sv = np.empty(len(cand_pts))
+                    sv[: len(pts)] = s_now
+                    sv[len(pts) :] = s_st.take(unseen)
                 else:
-                    cand = pts
+                    cand_pts = pts
                     t = np.full(len(pts), t_s)
-            used.append(cand)
-            moving = self.moving_h[i]
-            if moving.any():  # used now, never stored
-                keep = np.ones(len(cand), dtype=bool)
-                keep[: len(pts)] = ~moving
-                self._pts[i], self._t[i] = cand[keep], t[keep]
-            else:
-                self._pts[i], self._t[i] = cand, t
+                    sv = np.full(len(pts), s_now)
+            used.append(cand_pts)
+            self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
+        self.dropped_h = tuple(dropped)
+        if self.motion_window_s > 0:
+            self._past.append((t_s, pose, tuple(s.ranges_m for s in scans)))
+            while len(self._past) > 1 and self._past[1][0] <= t_s - self.motion_window_s + 1e-9:
+                self._past.popleft()
         self._pose = pose
         return tuple(used)
+
+    def _forget(self, i, scan, stored, c, s, tx, ty, keep2, last, ref, to_ref, to_last, compiled) -> np.ndarray:
+        """Indices of the last scan's stored points (the first ``_fresh[i]``) that leave the view now and moved."""
+        tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
+        reach = float(self.keep_radius_m + spread)
+        n = self._fresh[i]
+        if compiled is not None:  # the same, in one compiled call (playground/_kernels_nb.py forget_moving)
+            cos, sin = self._cos_sin[i]
+            return compiled.forget_moving(
+                stored, n, c, s, tx, ty, scan.range_m**2, scan.fov_rad < TWO_PI, math.cos(scan.fov_rad / 2), keep2,
+                last[2][i], ref[2][i], cos, sin, float(scan.range_m), float(scan.angles_rad[0]),
+                float(scan.angles_rad[1] - scan.angles_rad[0]), scan.fov_rad >= TWO_PI - 1e-9, *to_ref, *to_last,
+                tol, spread, 2, reach,
+            )  # fmt: skip
+        px, py = stored[:n, 0], stored[:n, 1]
+        rx, ry = c * px - s * py + tx, s * px + c * py + ty
+        cand = np.flatnonzero(self._out_of_view(rx, ry, scan) & (rx * rx + ry * ry <= keep2))
+        if not len(cand):
+            return cand
+        moving = self._vet(scan, stored[:n], last[2][i], ref[2][i], None, to_ref, to_last, tol, spread, reach, cand)
+        return cand[moving]
+
+    @staticmethod
+    def _out_of_view(rx: np.ndarray, ry: np.ndarray, scan: Scan) -> np.ndarray:
+        """Beyond the range, or |bearing| > fov/2, i.e. x < |p| cos(fov/2) (the compiled remember's test)."""
+        r2 = rx * rx + ry * ry
+        out = r2 >= scan.range_m**2
+        if scan.fov_rad < TWO_PI:
+            out |= rx < np.sqrt(r2) * math.cos(scan.fov_rad / 2)
+        return out

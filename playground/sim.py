@@ -68,8 +68,9 @@ def integrate_se2(
 class Simulator:
     """One episode of a scene. ``rebuild()`` after a geometry edit; parameters may change between steps."""
 
-    def __init__(self, scene: Scene):
+    def __init__(self, scene: Scene, explain: bool = False):
         self.scene = scene
+        self.explain = explain  # the controller's records also say which points of every scan move (the page's)
         self.rebuild()
 
     def rebuild(self, scene: Scene | None = None, keep_state: bool = False) -> None:
@@ -85,7 +86,12 @@ class Simulator:
         self.lrf_array = LrfArray(self.lrfs, self.sections)
         self.movers = Movers(sc.movers, horizon_s=sc.sim.max_time + 1.0)
         self.controller = Controller(
-            sc.controller, self.robot, [s.height_m for s in sc.sensors], sc.robot.limits, dt_s=sc.sim.dt
+            sc.controller,
+            self.robot,
+            [s.height_m for s in sc.sensors],
+            sc.robot.limits,
+            dt_s=sc.sim.dt,
+            explain=self.explain,
         )
         if keep_state:
             self._update_ground_truth()

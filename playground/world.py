@@ -308,6 +308,17 @@ def connected_components(edges: np.ndarray, n: int) -> np.ndarray:
     return np.unique(parent, return_inverse=True)[1]
 
 
+def grid_components(mask: np.ndarray) -> np.ndarray:
+    """Component label (4-neighbours, labels as :func:`connected_components` gives them) of each True cell of a
+    2-D mask, -1 elsewhere."""
+    ny, nx = mask.shape
+    idx = np.arange(ny * nx).reshape(ny, nx)
+    right = np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()])[(mask[:, :-1] & mask[:, 1:]).ravel()]
+    down = np.column_stack([idx[:-1].ravel(), idx[1:].ravel()])[(mask[:-1] & mask[1:]).ravel()]
+    lab = connected_components(np.vstack([right, down]), ny * nx).reshape(ny, nx)
+    return np.where(mask, lab, -1)
+
+
 def make_solid(spec: ObstacleSpec) -> Solid:
     """The one place that knows the obstacle kinds (a new kind is a Solid class and a line here)."""
     kind = spec.kind

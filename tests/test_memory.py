@@ -58,6 +58,7 @@ def test_a_person_who_walked_out_of_view_is_not_remembered_a_post_is(mode):
     146° and −131°), the person since 0.6 s."""
     wall = (-3.0, -2.0, 5.0, -2.0)
     out = {}
+    dropped = 0
     with kernels.using(mode):
         for window in (0.0, 0.25):
             mem = PointMemory(2.0, 3.0, motion_window_s=window)
@@ -66,7 +67,9 @@ def test_a_person_who_walked_out_of_view_is_not_remembered_a_post_is(mode):
                 pose = (0.5 * t, 0.0, 0.0)
                 scan = synthetic_scan(pose, circles=[(3.0 - 1.0 * t, 1.0, 0.25), (0.8, -0.8, 0.1)], walls=[wall])
                 old = remembered(mem, scan, pose, t) + [pose[0], 0.0]  # world frame (yaw 0)
+                dropped += sum(len(d) for d in mem.dropped_h) if window else 0
             out[window] = old
+    assert dropped >= 5  # the person's points that left the view were forgotten for moving, as they left
     near_person = lambda p: np.hypot(p[:, 0] - 0.9, p[:, 1] - 1.0) < 1.0  # noqa: E731 - where it left the view
     near_post = lambda p: np.hypot(p[:, 0] - 0.8, p[:, 1] + 0.8) < 0.2  # noqa: E731
     # without the motion test the person's last seen points stay behind as a wall
@@ -78,13 +81,13 @@ def test_a_person_who_walked_out_of_view_is_not_remembered_a_post_is(mode):
 
 
 def test_a_person_standing_still_is_remembered_like_a_wall():
-    mem = PointMemory(2.0, 3.0, motion_window_s=0.25)
+    mem = PointMemory(2.0, 3.0, motion_window_s=0.25, explain=True)
     for k in range(41):
         t = 0.05 * k
         yaw = min(t, 1.5) * 2.0  # turns left by 3 rad, the person ends behind
         scan = synthetic_scan((0.0, 0.0, yaw), circles=[(1.5, 0.0, 0.25)])
         old = remembered(mem, scan, (0.0, 0.0, yaw), t)
-        assert not mem.moving_h[0].any()
+        assert not mem.moving_h[0].any() and not len(mem.dropped_h[0])
     assert len(old) >= 10
 
 
@@ -96,7 +99,7 @@ def test_seen_free_is_exact_for_a_static_wall_seen_from_two_poses():
     sa, sb = synthetic_scan(a, walls=wall), synthetic_scan(b, walls=wall)
     free = seen_free(sb.points_m, *frame_change(b, a), sa.ranges_m, ANGLES[0], RES, False, 1e-3)
     assert not free.any()
-    assert not moving_points(sb, sa, frame_change(b, a), frame_change(a, b), 0.05, 0.5).any()
+    assert not moving_points(sb, sa.ranges_m, frame_change(b, a), frame_change(a, b), 0.05, 0.5).any()
 
 
 def test_an_approaching_person_is_moving_and_the_wall_behind_is_not():
@@ -104,7 +107,7 @@ def test_an_approaching_person_is_moving_and_the_wall_behind_is_not():
     a, b = (0.0, 0.0, 0.0), (0.05, 0.0, 0.02)
     sa = synthetic_scan(a, circles=[(2.5, 0.3, 0.25)], walls=[wall])
     sb = synthetic_scan(b, circles=[(2.3, 0.3, 0.25)], walls=[wall])  # 0.2 m nearer in 0.25 s
-    m = moving_points(sb, sa, frame_change(b, a), frame_change(a, b), 0.05, 0.5)
+    m = moving_points(sb, sa.ranges_m, frame_change(b, a), frame_change(a, b), 0.05, 0.5)
     on_person = sb.ranges_m[sb.hit] < 3.0
     assert m[on_person].all()
     # the wall farther than spread from the person stays static
@@ -134,11 +137,18 @@ def test_the_compiled_motion_test_is_the_reference(seed):
     out = {}
     for m in kernels.MODES:
         with kernels.using(m):
-            mem = PointMemory(0.5, 3.0, motion_window_s=0.1, motion_spread_m=spread)
-            out[m] = [(mem.update([s], p, t)[0], mem.moving_h[0]) for s, p, t in steps]
-    for (u_ref, m_ref), (u_new, m_new) in zip(out["numpy"], out["compiled"]):
+            for explain in (False, True):
+                mem = PointMemory(0.5, 3.0, motion_window_s=0.1, motion_spread_m=spread, explain=explain)
+                out[m, explain] = [
+                    (mem.update([s], p, t)[0], mem.moving_h[0] if explain else None, mem.dropped_h[0])
+                    for s, p, t in steps
+                ]
+    for key in out:  # the points used and those forgotten for moving: the same on both paths, explained or not
+        for (u_ref, _, d_ref), (u, _, d) in zip(out["numpy", False], out[key]):
+            np.testing.assert_array_equal(u, u_ref)
+            np.testing.assert_array_equal(d, d_ref)
+    for (_, m_ref, _), (_, m_new, _) in zip(out["numpy", True], out["compiled", True]):
         np.testing.assert_array_equal(m_new, m_ref)
-        np.testing.assert_array_equal(u_new, u_ref)
 
 
 def _ghosts(sim: Simulator, ep) -> int:
@@ -171,3 +181,30 @@ def test_the_overtaking_scene_leaves_no_ghost_with_the_motion_test():
         counts[window] = _ghosts(sim, sim.run(keep_records=True))
     assert counts[0.0] > 100
     assert counts[0.25] == 0
+
+
+@pytest.mark.parametrize("mode", kernels.MODES)
+def test_memory_travel_keeps_what_a_robot_that_stands_still_has_beside_it(mode):
+    """A post seen ahead, then behind the robot (it turned in its first 0.5 s) while the robot only dithers
+    (±1 mm a step) for 3 s: by time alone (memory 2 s) it is forgotten; with memory_travel 1 m it is still there; after
+    1.5 m of travel it is forgotten too."""
+    post = [(1.0, 0.0, 0.1)]
+
+    def run(travel, steps, drive_from=None):
+        mem = PointMemory(2.0, 3.0, motion_window_s=0.25, memory_travel_m=travel)
+        for k in range(steps):
+            t = 0.05 * k
+            yaw = math.pi * min(1.0, t / 0.5)
+            x = 0.001 * (-1) ** k if drive_from is None or k < drive_from else 0.05 * (k - drive_from)
+            pose = (x, 0.0, yaw)
+            old = remembered(mem, synthetic_scan(pose, circles=post), pose, t)
+        near = np.hypot(old[:, 0] - (1.0 - pose[0]) * -1, old[:, 1]) < 0.2  # the post, robot frame (yaw π)
+        return int(near.sum()), mem.travel_m
+
+    with kernels.using(mode):
+        by_time, _ = run(0.0, 70)  # 3.5 s: last seen at 0.5 s
+        by_travel, travelled = run(1.0, 70)
+        moved_on, far = run(1.0, 100, drive_from=60)  # 40 steps of 5 cm: 2 m along +x
+    assert by_time == 0
+    assert by_travel >= 3 and travelled < 1.0
+    assert moved_on == 0 and far > 1.5

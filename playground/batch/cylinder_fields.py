@@ -43,7 +43,7 @@ is a necessary condition, not a sufficient one: at a sharp bend a robot turned s
 width (the carved passages are never narrower than 1.4 × 1.20 m, so their bends have room).
 
 **Connectivity**: the points whose clearance is at least r_needed + ``step_m``/2 are joined to their 4
-neighbours and labelled with :func:`playground.world.connected_components`; start and goal pass when their
+neighbours and labelled with :func:`playground.world.grid_components`; start and goal pass when their
 nearest points share a label (and their own clearance is ≥ r_needed). The half step makes the grid sound:
 clearance changes by at most the distance moved, so on the segment between two such points it never drops
 below r_needed. Each world's description also gives the widest route across the field: the largest r for which
@@ -71,7 +71,7 @@ from ..robot import Circles, RobotModel
 from ..robots import ROBOT_TEXT, ROBOTS
 from ..scene import load_scene, loads_scene, scene_from_mapping
 from ..specs import ControllerParams, Scene
-from ..world import World, connected_components
+from ..world import World, grid_components
 from .blocks import SENSORS, WALL_H, WALL_T, rounded, scene_yaml
 
 D_S = ControllerParams.d_s  # the controller's default safety distance (m)
@@ -142,13 +142,7 @@ class ClearanceMap:
 
     def labels(self, threshold_m: float) -> np.ndarray:
         """(ny, nx) component labels of the points with clearance ≥ ``threshold_m`` (4-neighbour), -1 elsewhere."""
-        ok = self.clearance >= threshold_m
-        ny, nx = ok.shape
-        idx = np.arange(ny * nx).reshape(ny, nx)
-        h = np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()])[(ok[:, :-1] & ok[:, 1:]).ravel()]
-        v = np.column_stack([idx[:-1].ravel(), idx[1:].ravel()])[(ok[:-1] & ok[1:]).ravel()]
-        lab = connected_components(np.vstack([h, v]), ny * nx).reshape(ny, nx)
-        return np.where(ok, lab, -1)
+        return grid_components(self.clearance >= threshold_m)
 
     def connects(self, a: tuple[float, float], b: tuple[float, float], threshold_m: float) -> bool:
         """Whether the grid points nearest ``a`` and ``b`` are joined through points of clearance ≥ ``threshold_m``."""

@@ -485,6 +485,7 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
         turn_clearance_m=c["turn_clearance"],
         tie_tolerance=c["tie_tolerance"],
         memory_s=c["memory"],
+        memory_travel_m=c["memory_travel"],
         motion_window_s=c["motion_window"],
         motion_tolerance_m=c["motion_tolerance"],
         motion_spread_m=c["motion_spread"],

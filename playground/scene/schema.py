@@ -77,6 +77,7 @@ CONTROLLER = {
     "tie_tolerance": F("number", 0.05, in_range(0.0, 1.0)),
     "travel_tie_tolerance": F("number", 0.0, in_range(0.0, 1.0)),
     "memory": F("number", 2.0, in_range(0.0, 60.0)),
+    "memory_travel": F("number", 0.0, in_range(0.0, 100.0)),
     "motion_window": F("number", 0.25, in_range(0.0, 5.0)),
     "motion_tolerance": F("number", 0.05, positive),
     "motion_spread": F("number", 0.5, non_negative),

@@ -43,7 +43,7 @@ class Run:
 
     def __init__(self, model: str, scene: Scene):
         self.model = model
-        self.sim = Simulator(model_scene(scene, model))
+        self.sim = Simulator(model_scene(scene, model), explain=True)
         self.history = EpisodeHistory(self.sim)
 
 
@@ -81,7 +81,7 @@ class Session:
         self.scene_path = Path(scene_path) if scene_path is not None else scene.source
         self.lock = threading.RLock()
         self.document = self._open(self.scene_path)
-        self.sim = Simulator(scene)
+        self.sim = Simulator(scene, explain=True)
         self.playing = False
         self.speed = 1.0
         self.version = 0
@@ -352,7 +352,7 @@ class Session:
             self.document.on_change.remove(self._document_changed)  # the old file's edits no longer apply
             self.document = document
             self.scene_path = Path(path)
-            self.sim = Simulator(scene)
+            self.sim = Simulator(scene, explain=True)
             self.scene_version += 1
             self.geometry_version += 1
             self.history.restart(self.sim)
