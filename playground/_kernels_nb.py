@@ -526,11 +526,19 @@ def moving_points(
         return moving
     sp2 = spread * spread
     r2 = reach * reach
+    # the candidates' box grown by the spread: a cheap first test before the distance to each candidate
+    x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
+    for k in range(n_c):
+        x0, x1 = min(x0, pts[cand[k], 0]), max(x1, pts[cand[k], 0])
+        y0, y1 = min(y0, pts[cand[k], 1]), max(y1, pts[cand[k], 1])
+    x0, y0, x1, y1 = x0 - spread, y0 - spread, x1 + spread, y1 + spread
     ev = np.empty((n_p + n_r, 2))
     n_e = 0
     for i in range(n_p):
         px, py = pts[i, 0], pts[i, 1]
-        if not px * px + py * py <= r2 or not (every or _near_any(px, py, pts, cand, sp2)):
+        if not px * px + py * py <= r2:
+            continue
+        if not every and not (x0 <= px <= x1 and y0 <= py <= y1 and _near_any(px, py, pts, cand, sp2)):
             continue
         if _seen_free(px, py, c1, s1, tx1, ty1, ranges_ref, first, res, full, tol):
             ev[n_e, 0] = px
@@ -542,7 +550,9 @@ def moving_points(
         qx, qy = ranges_ref[i] * cos[i], ranges_ref[i] * sin[i]
         x = c2 * qx - s2 * qy + tx2
         y = s2 * qx + c2 * qy + ty2
-        if not x * x + y * y <= r2 or not (every or _near_any(x, y, pts, cand, sp2)):
+        if not x * x + y * y <= r2:
+            continue
+        if not every and not (x0 <= x <= x1 and y0 <= y <= y1 and _near_any(x, y, pts, cand, sp2)):
             continue
         if _seen_free(qx, qy, c2, s2, tx2, ty2, ranges_now, first, res, full, tol):
             ev[n_e, 0] = x
@@ -591,6 +601,35 @@ def forget_moving(
         c2, s2, tx2, ty2, tol, spread, min_evidence, reach, False,
     )  # fmt: skip
     return cand[moving]
+
+
+@njit(**_JIT)
+def remember_vetted(
+    stored, t_stored, s_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s, s_now,
+    memory_travel, n_fresh, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2,
+    tx2, ty2, tol, spread, min_evidence, reach
+):  # fmt: skip
+    """One height of PointMemory.update in one call: forget_moving on the last scan's points (when
+    ``n_fresh`` > 0), then remember; and the points forgotten for moving (present frame)."""
+    gone = forget_moving(
+        stored, n_fresh, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, ranges_last, ranges_ref, cos, sin,
+        range_m, first, res, full, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread, min_evidence, reach,
+    ) if n_fresh > 0 else np.empty(0, dtype=np.int64)  # fmt: skip
+    dropped = np.empty((gone.shape[0], 2))
+    if gone.shape[0]:
+        keep = np.ones(stored.shape[0], dtype=np.bool_)
+        for k in range(gone.shape[0]):
+            i = gone[k]
+            keep[i] = False
+            px, py = stored[i, 0], stored[i, 1]
+            dropped[k, 0] = c * px - s * py + tx
+            dropped[k, 1] = s * px + c * py + ty
+        stored, t_stored, s_stored = stored[keep], t_stored[keep], s_stored[keep]
+    cand, t, sv = remember(
+        stored, t_stored, s_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s, s_now,
+        memory_travel,
+    )  # fmt: skip
+    return cand, t, sv, dropped
 
 
 @njit(**_JIT)

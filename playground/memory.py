@@ -18,6 +18,9 @@ from . import kernels
 from .angles import TWO_PI
 from .sensors import Scan
 
+_EMPTY = np.empty(0)
+_NO_TEST = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2, 0.0)  # frame changes and test args, unused
+
 
 def frame_change(pose_from, pose_to) -> tuple[float, float, float, float]:
     """(c, s, tx, ty) taking a point of the robot frame at ``pose_from`` into the robot frame at ``pose_to``:
@@ -207,7 +210,7 @@ class PointMemory:
         last = self._past[-1] if self._past else None
         ref = self._reference(last[0]) if last is not None and self.motion_window_s > 0 else None
         if ref is not None:
-            self._test_args(scans)
+            tol, spread, reach = self._test_args(scans)
             last_to_ref, ref_to_last = frame_change(last[1], ref[1]), frame_change(ref[1], last[1])
         self.moving_h = self._moving_whole(scans, pose, t_s) if self.explain else ()
         # the previous robot frame in the present one
@@ -220,9 +223,31 @@ class PointMemory:
         for i, scan in enumerate(scans):
             pts = scan.points_m
             stored, t_st, s_st = self._pts[i], self._t[i], self._s[i]
-            if ref is not None and self._fresh[i]:
+            vet = ref is not None and self._fresh[i] > 0
+            if compiled is not None:  # vetting and remembering in one compiled call (_kernels_nb.remember_vetted)
+                if vet:
+                    cos, sin = self._cos_sin[i]
+                    ranges_last, ranges_ref = last[2][i], ref[2][i]
+                    beams = (float(scan.angles_rad[0]), float(scan.angles_rad[1] - scan.angles_rad[0]))
+                    args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)
+                else:
+                    cos = sin = ranges_last = ranges_ref = _EMPTY
+                    beams, args = (0.0, 1.0), _NO_TEST
+                cand_pts, t, sv, gone = compiled.remember_vetted(
+                    stored, t_st, s_st, pts, c, s, tx, ty, scan.range_m**2, scan.fov_rad < TWO_PI,
+                    math.cos(scan.fov_rad / 2), keep2, float(t_s), float(self.memory_s), s_now, travel,
+                    self._fresh[i] if vet else 0, ranges_last, ranges_ref, cos, sin, float(scan.range_m),
+                    *beams, scan.fov_rad >= TWO_PI - 1e-9, *args,
+                )  # fmt: skip
+                if len(cand_pts) == len(pts):
+                    cand_pts = pts
+                dropped.append(gone)
+                used.append(cand_pts)
+                self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
+                continue
+            if vet:
                 # the last scan's points that would be remembered now: vetted, the moving ones forgotten
-                gone = self._forget(i, scan, stored, c, s, tx, ty, keep2, last, ref, last_to_ref, ref_to_last, compiled)
+                gone = self._forget(i, scan, stored, c, s, tx, ty, keep2, last, ref, last_to_ref, ref_to_last)
                 if len(gone):
                     gx, gy = stored[gone, 0], stored[gone, 1]
                     dropped.append(np.column_stack((c * gx - s * gy + tx, s * gx + c * gy + ty)))
@@ -231,48 +256,27 @@ class PointMemory:
                     stored, t_st, s_st = stored[keep], t_st[keep], s_st[keep]
             if len(dropped) < i + 1:
                 dropped.append(np.empty((0, 2)))
-            if compiled is not None:  # the same, in one compiled call (playground/_kernels_nb.py remember)
-                cand_pts, t, sv = compiled.remember(
-                    stored,
-                    t_st,
-                    s_st,
-                    pts,
-                    c,
-                    s,
-                    tx,
-                    ty,
-                    scan.range_m**2,
-                    scan.fov_rad < TWO_PI,
-                    math.cos(scan.fov_rad / 2),
-                    keep2,
-                    float(t_s),
-                    float(self.memory_s),
-                    s_now,
-                    travel,
-                )
-                if len(cand_pts) == len(pts):
-                    cand_pts = pts
+            # the numpy reference
+            px, py = stored[:, 0], stored[:, 1]
+            rx, ry = c * px - s * py + tx, s * px + c * py + ty
+            r2 = rx * rx + ry * ry
+            young = ((t_s - t_st) <= self.memory_s) | ((s_now - s_st) <= travel)
+            unseen = (self._out_of_view(rx, ry, scan) & (r2 <= keep2) & young).nonzero()[0]
+            if len(unseen):
+                cand_pts = np.empty((len(pts) + len(unseen), 2))
+                cand_pts[: len(pts)] = pts
+                cand_pts[len(pts) :, 0] = rx.take(unseen)
+                cand_pts[len(pts) :, 1] = ry.take(unseen)
+                t = np.empty(len(cand_pts))
+                t[: len(pts)] = t_s
+                t[len(pts) :] = t_st.take(unseen)
+                sv = np.empty(len(cand_pts))
+                sv[: len(pts)] = s_now
+                sv[len(pts) :] = s_st.take(unseen)
             else:
-                px, py = stored[:, 0], stored[:, 1]
-                rx, ry = c * px - s * py + tx, s * px + c * py + ty
-                r2 = rx * rx + ry * ry
-                young = ((t_s - t_st) <= self.memory_s) | ((s_now - s_st) <= travel)
-                unseen = (self._out_of_view(rx, ry, scan) & (r2 <= keep2) & young).nonzero()[0]
-                if len(unseen):
-                    cand_pts = np.empty((len(pts) + len(unseen), 2))
-                    cand_pts[: len(pts)] = pts
-                    cand_pts[len(pts) :, 0] = rx.take(unseen)
-                    cand_pts[len(pts) :, 1] = ry.take(unseen)
-                    t = np.empty(len(cand_pts))
-                    t[: len(pts)] = t_s
-                    t[len(pts) :] = t_st.take(unseen)
-                    sv = np.empty(len(cand_pts))
-                    sv[: len(pts)] = s_now
-                    sv[len(pts) :] = s_st.take(unseen)
-                else:
-                    cand_pts = pts
-                    t = np.full(len(pts), t_s)
-                    sv = np.full(len(pts), s_now)
+                cand_pts = pts
+                t = np.full(len(pts), t_s)
+                sv = np.full(len(pts), s_now)
             used.append(cand_pts)
             self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
         self.dropped_h = tuple(dropped)
@@ -283,19 +287,12 @@ class PointMemory:
         self._pose = pose
         return tuple(used)
 
-    def _forget(self, i, scan, stored, c, s, tx, ty, keep2, last, ref, to_ref, to_last, compiled) -> np.ndarray:
-        """Indices of the last scan's stored points (the first ``_fresh[i]``) that leave the view now and moved."""
+    def _forget(self, i, scan, stored, c, s, tx, ty, keep2, last, ref, to_ref, to_last) -> np.ndarray:
+        """Indices of the last scan's stored points (the first ``_fresh[i]``) that leave the view now and moved
+        (the numpy reference of _kernels_nb.forget_moving)."""
         tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
         reach = float(self.keep_radius_m + spread)
         n = self._fresh[i]
-        if compiled is not None:  # the same, in one compiled call (playground/_kernels_nb.py forget_moving)
-            cos, sin = self._cos_sin[i]
-            return compiled.forget_moving(
-                stored, n, c, s, tx, ty, scan.range_m**2, scan.fov_rad < TWO_PI, math.cos(scan.fov_rad / 2), keep2,
-                last[2][i], ref[2][i], cos, sin, float(scan.range_m), float(scan.angles_rad[0]),
-                float(scan.angles_rad[1] - scan.angles_rad[0]), scan.fov_rad >= TWO_PI - 1e-9, *to_ref, *to_last,
-                tol, spread, 2, reach,
-            )  # fmt: skip
         px, py = stored[:n, 0], stored[:n, 1]
         rx, ry = c * px - s * py + tx, s * px + c * py + ty
         cand = np.flatnonzero(self._out_of_view(rx, ry, scan) & (rx * rx + ry * ry <= keep2))
