@@ -65,7 +65,8 @@ _PARSED_MAX = 64
 #: from this many characters on (an imported map), a deep copy of the round-trip mapping costs more than parsing
 #: again, so :func:`parse_yaml` does not cache it; :func:`plain_mapping` keeps a plain copy instead
 LARGE_TEXT = 50_000
-_PLAIN: dict[str, str] = {}  # one large YAML text -> its mapping as JSON text
+_PLAIN: dict[str, str] = {}  # large YAML texts -> their mappings as JSON text, least recently used first
+_PLAIN_MAX = 8  # a sweep over several imported maps (or one map and several robots) interleaves their jobs
 
 
 def parse_yaml(text: str, file: str | Path | None = None) -> Any:
@@ -93,11 +94,12 @@ def plain_mapping(text: str, file: str | Path | None = None) -> Any:
     """The mapping of YAML text as plain dicts and lists (no line numbers, no comments), parsed once per
     process and copied cheaply after: for overriding a large scene file (an imported map) in every job of a
     sweep, where ruamel's round-trip parse takes seconds."""
-    plain = _PLAIN.get(text)
+    plain = _PLAIN.pop(text, None)
     if plain is None:
         plain = json.dumps(parse_yaml(text, file))
-        _PLAIN.clear()  # one large file at a time
-        _PLAIN[text] = plain
+        while len(_PLAIN) >= _PLAIN_MAX:  # the least recently used goes
+            _PLAIN.pop(next(iter(_PLAIN)))
+    _PLAIN[text] = plain  # (re)inserted last: the most recently used
     return json.loads(plain)
 
 

@@ -343,3 +343,19 @@ def test_heatmap_of_a_sweep(tiny: Path, tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     top = tmp_path / "fig" / "topview_tiny.png"
     assert top.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and f"wrote {top}" in r.stdout
+
+
+def test_large_scene_texts_are_parsed_once_each_when_a_sweep_interleaves_them(monkeypatch):
+    """A sweep over two imported maps (or one map and two robots) alternates between their texts: each is
+    parsed once, not once per job (the parse of a large file takes ruamel seconds)."""
+    from playground import fileio
+
+    calls = []
+    real = fileio.parse_yaml
+    monkeypatch.setattr(fileio, "parse_yaml", lambda text, file=None: calls.append(file) or real(text, file))
+    monkeypatch.setattr(fileio, "_PLAIN", {})
+    texts = [f"name: map {k}\nobstacles: []\n# {'x' * fileio.LARGE_TEXT}\n" for k in range(3)]
+    for _ in range(4):
+        for k, text in enumerate(texts):
+            assert fileio.plain_mapping(text, f"map{k}.yaml")["name"] == f"map {k}"
+    assert sorted(calls) == ["map0.yaml", "map1.yaml", "map2.yaml"]

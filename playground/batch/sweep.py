@@ -61,15 +61,14 @@ def sweep(
     ``scheduler`` (an address or a ``distributed.Client``) runs on Dask. Ctrl-C stops the run and keeps the
     finished rows (``interrupted`` is then True); the caller decides the exit code."""
     t0 = time.perf_counter()
-    # validate every (scene, overrides) combination before anything runs or is written: a typo fails at once
-    for job in {(j.path, j.text, j.overrides): j for j in jobs}.values():
-        job_scene(job)
+    # validate every (scene, overrides) combination before anything runs or is written: a typo fails at once;
+    # a job without an explicit seed runs with the scene's own seed, kept here for its key
+    own_seed = {k: job_scene(j).sim.seed for k, j in {(j.path, j.text, j.overrides): j for j in jobs}.items()}
     results = ResultsFile(out)
     all_keys = set()
     todo = []
     for job in jobs:
-        # a job without an explicit seed runs with the scene's own seed: resolve it for the key
-        key = job.key(job.seed if job.seed is not None else job_scene(job).sim.seed)
+        key = job.key(job.seed if job.seed is not None else own_seed[(job.path, job.text, job.overrides)])
         if key not in all_keys and key not in results.done:
             todo.append(job)
         all_keys.add(key)
