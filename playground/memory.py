@@ -133,6 +133,7 @@ class PointMemory:
         self._pose: tuple[float, float, float] | None = None
         self._past: deque = deque()  # (t_s, pose, ranges per height) of recent scans, for the motion test
         self._cos_sin: list[tuple[np.ndarray, np.ndarray]] = []  # per height, of the beam angles
+        self._consts: list[tuple] = []  # per height, the LRF's constants for the compiled update
         #: per height, the points of the last scan that left the view at this update and were not remembered
         #: because they moved (robot frame now)
         self.dropped_h: tuple[np.ndarray, ...] = ()
@@ -148,6 +149,22 @@ class PointMemory:
             else:
                 break
         return ref
+
+    def _beam_consts(self, scans) -> list[tuple]:
+        """Per height, what the compiled update needs of the LRF (it does not change within an episode)."""
+        self._consts = [
+            (
+                s.range_m**2,
+                s.fov_rad < TWO_PI,
+                math.cos(s.fov_rad / 2),
+                float(s.range_m),
+                float(s.angles_rad[0]) if len(s.angles_rad) > 1 else 0.0,
+                float(s.angles_rad[1] - s.angles_rad[0]) if len(s.angles_rad) > 1 else 1.0,
+                s.fov_rad >= TWO_PI - 1e-9,
+            )
+            for s in scans
+        ]
+        return self._consts
 
     def _test_args(self, scans):
         """(tol, spread, reach) of the motion test; the beams' cos and sin cached per height."""
@@ -212,11 +229,13 @@ class PointMemory:
         if ref is not None:
             tol, spread, reach = self._test_args(scans)
             last_to_ref, ref_to_last = frame_change(last[1], ref[1]), frame_change(ref[1], last[1])
+            vet_args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)
         self.moving_h = self._moving_whole(scans, pose, t_s) if self.explain else ()
         # the previous robot frame in the present one
         c, s, tx, ty = frame_change(self._pose, pose)
         self.travel_m += math.hypot(pose[0] - self._pose[0], pose[1] - self._pose[1])
         s_now, travel = float(self.travel_m), float(self.memory_travel_m)
+        t_s, memory_s = float(t_s), float(self.memory_s)
         keep2 = self.keep_radius_m**2
         used, dropped = [], []
         compiled = kernels.get() if kernels.enabled() else None
@@ -225,20 +244,19 @@ class PointMemory:
             stored, t_st, s_st = self._pts[i], self._t[i], self._s[i]
             vet = ref is not None and self._fresh[i] > 0
             if compiled is not None:  # vetting and remembering in one compiled call (_kernels_nb.remember_vetted)
+                consts = self._consts[i] if i < len(self._consts) else self._beam_consts(scans)[i]
                 if vet:
                     cos, sin = self._cos_sin[i]
-                    ranges_last, ranges_ref = last[2][i], ref[2][i]
-                    beams = (float(scan.angles_rad[0]), float(scan.angles_rad[1] - scan.angles_rad[0]))
-                    args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)
+                    cand_pts, t, sv, gone = compiled.remember_vetted(
+                        stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
+                        s_now, travel, self._fresh[i], last[2][i], ref[2][i], cos, sin, consts[3], consts[4],
+                        consts[5], consts[6], *vet_args,
+                    )  # fmt: skip
                 else:
-                    cos = sin = ranges_last = ranges_ref = _EMPTY
-                    beams, args = (0.0, 1.0), _NO_TEST
-                cand_pts, t, sv, gone = compiled.remember_vetted(
-                    stored, t_st, s_st, pts, c, s, tx, ty, scan.range_m**2, scan.fov_rad < TWO_PI,
-                    math.cos(scan.fov_rad / 2), keep2, float(t_s), float(self.memory_s), s_now, travel,
-                    self._fresh[i] if vet else 0, ranges_last, ranges_ref, cos, sin, float(scan.range_m),
-                    *beams, scan.fov_rad >= TWO_PI - 1e-9, *args,
-                )  # fmt: skip
+                    cand_pts, t, sv, gone = compiled.remember_vetted(
+                        stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
+                        s_now, travel, 0, _EMPTY, _EMPTY, _EMPTY, _EMPTY, consts[3], 0.0, 1.0, consts[6], *_NO_TEST,
+                    )  # fmt: skip
                 if len(cand_pts) == len(pts):
                     cand_pts = pts
                 dropped.append(gone)
