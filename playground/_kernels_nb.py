@@ -431,65 +431,6 @@ def mu_obstacle_rot(la, widths, d_s, d_r):
 
 
 @njit(**_JIT)
-def remember(
-    stored,
-    t_stored,
-    s_stored,
-    pts,
-    c,
-    s,
-    tx,
-    ty,
-    range2,
-    limited_fov,
-    cos_half_fov,
-    keep2,
-    t_s,
-    memory_s,
-    s_now,
-    memory_travel,
-):
-    """One height of PointMemory.update: the scan's points, then the stored points (moved into the present
-    frame) that are out of view, near enough and young enough (in time or in travel); and, for each, the time
-    and the odometry path length at which it was last seen."""
-    n_s = stored.shape[0]
-    n_p = pts.shape[0]
-    rx = np.empty(n_s)
-    ry = np.empty(n_s)
-    keep = np.empty(n_s, dtype=np.bool_)
-    n_u = 0
-    for i in range(n_s):
-        px, py = stored[i, 0], stored[i, 1]
-        x = c * px - s * py + tx
-        y = s * px + c * py + ty
-        r2 = x * x + y * y
-        out = r2 >= range2
-        if limited_fov:
-            out = out or x < math.sqrt(r2) * cos_half_fov
-        young = (t_s - t_stored[i]) <= memory_s or (s_now - s_stored[i]) <= memory_travel
-        k = out and r2 <= keep2 and young
-        rx[i], ry[i], keep[i] = x, y, k
-        n_u += k
-    cand = np.empty((n_p + n_u, 2))
-    t = np.empty(n_p + n_u)
-    sv = np.empty(n_p + n_u)
-    for i in range(n_p):
-        cand[i, 0] = pts[i, 0]
-        cand[i, 1] = pts[i, 1]
-        t[i] = t_s
-        sv[i] = s_now
-    j = n_p
-    for i in range(n_s):
-        if keep[i]:
-            cand[j, 0] = rx[i]
-            cand[j, 1] = ry[i]
-            t[j] = t_stored[i]
-            sv[j] = s_stored[i]
-            j += 1
-    return cand, t, sv
-
-
-@njit(**_JIT)
 def _seen_free(px, py, c, s, tx, ty, ranges, first, res, full, tol):
     """One point of memory.seen_free."""
     n = ranges.shape[0]
@@ -526,19 +467,29 @@ def moving_points(
         return moving
     sp2 = spread * spread
     r2 = reach * reach
-    # the candidates' box grown by the spread: a cheap first test before the distance to each candidate
-    x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
+    # the candidates in runs of consecutive points (a wall's, a person's), each run's box grown by the spread:
+    # a cheap first test before the distance to each candidate of the run
+    starts = np.empty(n_c + 1, dtype=np.int64)
+    n_runs = 0
     for k in range(n_c):
-        x0, x1 = min(x0, pts[cand[k], 0]), max(x1, pts[cand[k], 0])
-        y0, y1 = min(y0, pts[cand[k], 1]), max(y1, pts[cand[k], 1])
-    x0, y0, x1, y1 = x0 - spread, y0 - spread, x1 + spread, y1 + spread
+        if k == 0 or cand[k] != cand[k - 1] + 1:
+            starts[n_runs] = k
+            n_runs += 1
+    starts[n_runs] = n_c
+    boxes = np.empty((n_runs, 4))
+    for r in range(n_runs):
+        x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
+        for k in range(starts[r], starts[r + 1]):
+            x0, x1 = min(x0, pts[cand[k], 0]), max(x1, pts[cand[k], 0])
+            y0, y1 = min(y0, pts[cand[k], 1]), max(y1, pts[cand[k], 1])
+        boxes[r, 0], boxes[r, 1], boxes[r, 2], boxes[r, 3] = x0 - spread, y0 - spread, x1 + spread, y1 + spread
     ev = np.empty((n_p + n_r, 2))
     n_e = 0
     for i in range(n_p):
         px, py = pts[i, 0], pts[i, 1]
         if not px * px + py * py <= r2:
             continue
-        if not every and not (x0 <= px <= x1 and y0 <= py <= y1 and _near_any(px, py, pts, cand, sp2)):
+        if not every and not _near_runs(px, py, pts, cand, starts, boxes, n_runs, sp2):
             continue
         if _seen_free(px, py, c1, s1, tx1, ty1, ranges_ref, first, res, full, tol):
             ev[n_e, 0] = px
@@ -552,7 +503,7 @@ def moving_points(
         y = s2 * qx + c2 * qy + ty2
         if not x * x + y * y <= r2:
             continue
-        if not every and not (x0 <= x <= x1 and y0 <= y <= y1 and _near_any(x, y, pts, cand, sp2)):
+        if not every and not _near_runs(x, y, pts, cand, starts, boxes, n_runs, sp2):
             continue
         if _seen_free(qx, qy, c2, s2, tx2, ty2, ranges_now, first, res, full, tol):
             ev[n_e, 0] = x
@@ -573,16 +524,25 @@ def moving_points(
 
 
 @njit(**_JIT)
-def forget_moving(
-    stored, n_fresh, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, ranges_last, ranges_ref, cos, sin,
-    range_m, first, res, full, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread, min_evidence, reach
+def remember_vetted(
+    stored, t_stored, s_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s, s_now,
+    memory_travel, n_fresh, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2,
+    tx2, ty2, tol, spread, min_evidence, reach
 ):  # fmt: skip
-    """memory.PointMemory.update's vetting: the indices of the first ``n_fresh`` stored points (the last scan's)
-    that are out of view now (moved into the present frame by (c, s, tx, ty)), within the memory's radius,
-    and judged moving by moving_points against the reference scan."""
+    """One height of PointMemory.update (and its references PointMemory._forget and the numpy update): the
+    stored points moved into the present frame; of the first ``n_fresh`` (the last scan's) those that leave the
+    view now within the memory's radius are vetted by moving_points against the reference scan, and the moving
+    ones forgotten; then the scan's points, and the stored points that are out of view, near enough and young
+    enough (in time or in travel), with the time and the odometry path length each was last seen; and the
+    points forgotten for moving (present frame)."""
+    n_s = stored.shape[0]
+    n_p = pts.shape[0]
+    rx = np.empty(n_s)
+    ry = np.empty(n_s)
+    keep = np.empty(n_s, dtype=np.bool_)
     cand = np.empty(n_fresh, dtype=np.int64)
     n_c = 0
-    for i in range(n_fresh):
+    for i in range(n_s):
         px, py = stored[i, 0], stored[i, 1]
         x = c * px - s * py + tx
         y = s * px + c * py + ty
@@ -590,56 +550,64 @@ def forget_moving(
         out = r2 >= range2
         if limited_fov:
             out = out or x < math.sqrt(r2) * cos_half_fov
-        if out and r2 <= keep2:
+        near = out and r2 <= keep2
+        if near and i < n_fresh:
             cand[n_c] = i
             n_c += 1
-    if n_c == 0:
-        return cand[:0]
-    cand = cand[:n_c].copy()
-    moving = moving_points(
-        stored[:n_fresh], cand, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1,
-        c2, s2, tx2, ty2, tol, spread, min_evidence, reach, False,
-    )  # fmt: skip
-    return cand[moving]
+        young = (t_s - t_stored[i]) <= memory_s or (s_now - s_stored[i]) <= memory_travel
+        rx[i], ry[i], keep[i] = x, y, near and young
+    n_d = 0
+    moving = np.zeros(n_c, dtype=np.bool_)
+    if n_c > 0:
+        cand = cand[:n_c].copy()
+        moving = moving_points(
+            stored[:n_fresh], cand, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1,
+            c2, s2, tx2, ty2, tol, spread, min_evidence, reach, False,
+        )  # fmt: skip
+        for k in range(n_c):
+            if moving[k]:
+                keep[cand[k]] = False
+                n_d += 1
+    dropped = np.empty((n_d, 2))
+    d = 0
+    for k in range(n_c):
+        if moving[k]:
+            dropped[d, 0] = rx[cand[k]]
+            dropped[d, 1] = ry[cand[k]]
+            d += 1
+    n_u = 0
+    for i in range(n_s):
+        n_u += keep[i]
+    out_pts = np.empty((n_p + n_u, 2))
+    t = np.empty(n_p + n_u)
+    sv = np.empty(n_p + n_u)
+    for i in range(n_p):
+        out_pts[i, 0] = pts[i, 0]
+        out_pts[i, 1] = pts[i, 1]
+        t[i] = t_s
+        sv[i] = s_now
+    j = n_p
+    for i in range(n_s):
+        if keep[i]:
+            out_pts[j, 0] = rx[i]
+            out_pts[j, 1] = ry[i]
+            t[j] = t_stored[i]
+            sv[j] = s_stored[i]
+            j += 1
+    return out_pts, t, sv, dropped
 
 
 @njit(**_JIT)
-def remember_vetted(
-    stored, t_stored, s_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s, s_now,
-    memory_travel, n_fresh, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2,
-    tx2, ty2, tol, spread, min_evidence, reach
-):  # fmt: skip
-    """One height of PointMemory.update in one call: forget_moving on the last scan's points (when
-    ``n_fresh`` > 0), then remember; and the points forgotten for moving (present frame)."""
-    gone = forget_moving(
-        stored, n_fresh, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, ranges_last, ranges_ref, cos, sin,
-        range_m, first, res, full, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread, min_evidence, reach,
-    ) if n_fresh > 0 else np.empty(0, dtype=np.int64)  # fmt: skip
-    dropped = np.empty((gone.shape[0], 2))
-    if gone.shape[0]:
-        keep = np.ones(stored.shape[0], dtype=np.bool_)
-        for k in range(gone.shape[0]):
-            i = gone[k]
-            keep[i] = False
-            px, py = stored[i, 0], stored[i, 1]
-            dropped[k, 0] = c * px - s * py + tx
-            dropped[k, 1] = s * px + c * py + ty
-        stored, t_stored, s_stored = stored[keep], t_stored[keep], s_stored[keep]
-    cand, t, sv = remember(
-        stored, t_stored, s_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s, s_now,
-        memory_travel,
-    )  # fmt: skip
-    return cand, t, sv, dropped
-
-
-@njit(**_JIT)
-def _near_any(x, y, pts, cand, sp2):
-    """Whether (x, y) lies within sqrt(sp2) of one of the points ``pts[cand]``."""
-    for k in range(cand.shape[0]):
-        dx = x - pts[cand[k], 0]
-        dy = y - pts[cand[k], 1]
-        if dx * dx + dy * dy <= sp2:
-            return True
+def _near_runs(x, y, pts, cand, starts, boxes, n_runs, sp2):
+    """Whether (x, y) lies within sqrt(sp2) of one of the points ``pts[cand]`` (runs ``starts``, boxes grown by the
+    spread: only the runs whose box holds (x, y) are looked at)."""
+    for r in range(n_runs):
+        if boxes[r, 0] <= x <= boxes[r, 2] and boxes[r, 1] <= y <= boxes[r, 3]:
+            for k in range(starts[r], starts[r + 1]):
+                dx = x - pts[cand[k], 0]
+                dy = y - pts[cand[k], 1]
+                if dx * dx + dy * dy <= sp2:
+                    return True
     return False
 
 
@@ -895,23 +863,14 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
-    remember: (A2, A1, A1, A2, f8, f8, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
-    forget_moving: (
+    remember_vetted: (
         A2,
-        i8,
-        f8,
-        f8,
-        f8,
-        f8,
-        f8,
-        b1,
-        f8,
-        f8,
         A1,
         A1,
-        A1,
-        A1,
+        A2,
+        f8,
+        f8,
         f8,
         f8,
         f8,
@@ -922,13 +881,28 @@ SIGNATURES = {
         f8,
         f8,
         f8,
+        i8,
+        A1,
+        A1,
+        A1,
+        A1,
+        f8,
+        f8,
+        f8,
+        b1,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
+        f8,
         f8,
         f8,
         f8,
         f8,
         i8,
         f8,
-    ),
+    ),  # fmt: skip
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 
