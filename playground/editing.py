@@ -172,6 +172,10 @@ class SceneDocument:
     def obstacle_names(self) -> list[str]:
         return [o.name for o in self.scene.obstacles]
 
+    def editable_obstacle_names(self) -> list[str]:
+        """The obstacles written in the scene itself (not the polygons of a ``polygons: FILE`` entry)."""
+        return [o.name for o in self.scene.obstacles if o.source is None]
+
     def mover_names(self) -> list[str]:
         return [m.name for m in self.scene.movers]
 

@@ -155,3 +155,17 @@ def test_large_footprints_are_cut_into_exact_pieces():
     whole = shapely.distance(pts, g)
     split = np.min([shapely.distance(pts, q) for q in pieces], axis=0)
     np.testing.assert_allclose(split, whole, atol=1e-9)
+
+
+def test_the_page_editor_offers_no_polygon_of_a_file_and_says_why_on_a_click(tmp_path):
+    from playground.web.app import App, free_port
+
+    app = App(_with_file(tmp_path), port=free_port(), start=False)
+    try:
+        ed = app.editor
+        assert set(ed.pick.options) == {ed.pick.options[0]}  # only "none": both obstacles come from the file
+        ed.select("m_1")
+        assert ed.selected is None and "m_1 is one of the polygons of obstacles[0]" in ed.last_message
+        assert "walls.geojson" in ed.last_message
+    finally:
+        app.close()

@@ -521,7 +521,11 @@ class Editor:
 
     def select(self, name: str | None) -> None:
         with self._lock:
-            self.selected = name if name in self.doc.obstacle_names() else None
+            spec = next((o for o in self.doc.scene.obstacles if o.name == name), None)
+            if spec is not None and spec.source is not None:  # a polygon of a file: shown, not edited here
+                self.show(f"{name} is one of the polygons of {spec.source}: read-only here (re-import the map)")
+                name = None
+            self.selected = name if name in self.doc.editable_obstacle_names() else None
             self.refresh()
 
     def show(self, text: str, error: bool = False) -> None:
@@ -546,7 +550,7 @@ class Editor:
         """Show the document: status, fields, handles and (draw_obstacles) the solids."""
         with self._lock, self.server.atomic():
             doc, scene = self.doc, self.doc.scene
-            names = doc.obstacle_names()
+            names = doc.editable_obstacle_names()  # a polygon file's polygons are not offered (thousands, read-only)
             if self.selected not in names:
                 self.selected = None
             dirty = " (unsaved changes)" if doc.dirty else ""
