@@ -28,7 +28,6 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..editing import SceneDocument
-from ..movers import Movers
 from ..resources import default_scene_path
 from ..scene import load_scene
 from ..sim import Simulator, StepRecord
@@ -45,15 +44,6 @@ class Run:
         self.model = model
         self.sim = Simulator(model_scene(scene, model), explain=True)
         self.history = EpisodeHistory(self.sim)
-
-
-def set_scene(sim: Simulator, scene: Scene) -> None:
-    """``sim.set_scene(scene)``, and the movers rebuilt when the scene's movers changed (an editor's edit of
-    a mover: ``Simulator.set_scene`` rebuilds what depends on geometry, the movers are built in ``rebuild``)."""
-    old = sim.scene.movers
-    sim.set_scene(scene)
-    if scene.movers != old or len(sim.movers) != len(scene.movers):
-        sim.movers = Movers(scene.movers, horizon_s=scene.sim.max_time + 1.0)
 
 
 def model_scene(scene: Scene, model: str) -> Scene:
@@ -158,7 +148,7 @@ class Session:
             or scene.robot.baggage != old.robot.baggage
             or scene.controller.model != old.controller.model
         )
-        set_scene(self.sim, scene)
+        self.sim.set_scene(scene)
         if geometry:
             self.geometry_version += 1
         self.history.edited(self.sim)
@@ -167,7 +157,7 @@ class Session:
                 self._start_compare()  # other models to compare with: start them all again
             else:
                 for r in self.others:
-                    set_scene(r.sim, model_scene(scene, r.model))
+                    r.sim.set_scene(model_scene(scene, r.model))
                     r.history.edited(r.sim)
         if not self.playing:
             self._refresh_preview()
@@ -247,7 +237,7 @@ class Session:
                 sim = freeze(cp) if cp is not None else freeze(owner.history.state_at(kk)[0])
                 scene = self.sim.scene if owner is self else model_scene(self.sim.scene, owner.model)
                 if sim.scene is not scene:
-                    set_scene(sim, scene)
+                    sim.set_scene(scene)
                 owner.history.truncate(kk)
                 owner.sim = sim
                 owner.history.edited(sim)
