@@ -64,13 +64,13 @@ class Session:
     MAX_STEPS_PER_TICK = 200
 
     def __init__(self, scene_path: str | Path | None = None, scene: Scene | None = None):
-        if scene is None:
-            if scene_path is None:
-                scene_path = default_scene_path()
-            scene = load_scene(scene_path)
+        if scene is None and scene_path is None:
+            scene_path = default_scene_path()
         self.scene_path = Path(scene_path) if scene_path is not None else scene.source
         self.lock = threading.RLock()
         self.document = self._open(self.scene_path)
+        if scene is None:  # the document's scene: the file read, checked and its world built once, not twice
+            scene = self.document.scene
         self.sim = Simulator(scene, explain=True)
         self.playing = False
         self.speed = 1.0

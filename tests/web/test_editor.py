@@ -114,10 +114,8 @@ def test_bind_app_nodes_and_switch_document(setup):
 # ---------------------------------------------------------------------- movers (people who walk)
 @pytest.fixture
 def mover_setup(setup):
-    from playground.web.session import set_scene
-
     ed, doc, sim, folder = setup
-    ed.on_scene_changed = lambda scene: set_scene(sim, scene)  # as the app's session applies an edit
+    ed.on_scene_changed = sim.set_scene  # as the app's session applies an edit (movers included)
     return ed, doc, sim, folder
 
 

@@ -161,6 +161,9 @@ def test_background_thread_runs_episode_to_the_end_and_stops_cleanly():
         while not a.sim.done and time.time() < deadline:
             time.sleep(0.1)
         assert a.sim.status == "reached"
+        # the stepper's last push reaches the page after the step that ended the episode: wait for it
+        while ("Reached the goal" not in a.controls.status.content or a.playing) and time.time() < deadline:
+            time.sleep(0.05)
         assert not a.playing and a.last_error is None and a.pushes > 2
         assert "Reached the goal" in a.controls.status.content
     finally:
