@@ -188,32 +188,18 @@ class PointMemory:
     @staticmethod
     def _vet(scan, pts, ranges, ref_ranges, cos_sin, to_ref, to_now, tol, spread, reach, cand) -> np.ndarray:
         """Which of the points ``pts`` of a scan (ranges ``ranges``; ``cand``: only these indices, None: all) move,
-        against the earlier ranges ``ref_ranges`` of the same LRF."""
-        full = scan.fov_rad >= TWO_PI - 1e-9
-        if not kernels.enabled():  # the reference: the whole scan judged, the candidates read off it
-            like = Scan(scan.name, scan.height_m, scan.range_m, scan.fov_rad, scan.angles_rad, ranges, None, pts)
-            whole = moving_points(like, ref_ranges, to_ref, to_now, tol, spread, 2, reach)
-            return whole if cand is None else whole[cand]
-        every = cand is None
-        return kernels.get().moving_points(  # the same, compiled, near the candidates only (_kernels_nb.py)
-            pts,
-            np.arange(len(pts), dtype=np.int64) if every else cand,
-            ranges,
-            ref_ranges,
-            cos_sin[0],
-            cos_sin[1],
-            float(scan.range_m),
-            float(scan.angles_rad[0]),
-            float(scan.angles_rad[1] - scan.angles_rad[0]),
-            full,
-            *to_ref,
-            *to_now,
-            tol,
-            spread,
-            2,
-            reach,
-            every,
-        )
+        against the earlier ranges ``ref_ranges`` of the same LRF. Compiled only for a whole scan (``explain``):
+        the compiled vetting of candidates runs inside ``remember_vetted``."""
+        if cand is None and kernels.enabled():
+            return kernels.get().moving_points(  # the same, compiled (playground/_kernels_nb.py)
+                pts, np.arange(len(pts), dtype=np.int64), ranges, ref_ranges, cos_sin[0], cos_sin[1],
+                float(scan.range_m), float(scan.angles_rad[0]), float(scan.angles_rad[1] - scan.angles_rad[0]),
+                scan.fov_rad >= TWO_PI - 1e-9, *to_ref, *to_now, tol, spread, 2, reach, True,
+            )  # fmt: skip
+        # the reference: the whole scan judged, the candidates read off it
+        like = Scan(scan.name, scan.height_m, scan.range_m, scan.fov_rad, scan.angles_rad, ranges, None, pts)
+        whole = moving_points(like, ref_ranges, to_ref, to_now, tol, spread, 2, reach)
+        return whole if cand is None else whole[cand]
 
     def update(self, scans: list[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
         """The points to use now, robot frame, per height: the scan plus what is remembered out of view."""
@@ -265,7 +251,8 @@ class PointMemory:
                 continue
             if vet:
                 # the last scan's points that would be remembered now: vetted, the moving ones forgotten
-                gone = self._forget(i, scan, stored, c, s, tx, ty, keep2, last, ref, last_to_ref, ref_to_last)
+                test = (tol, spread, reach)
+                gone = self._forget(i, scan, stored, c, s, tx, ty, keep2, last, ref, last_to_ref, ref_to_last, test)
                 if len(gone):
                     gx, gy = stored[gone, 0], stored[gone, 1]
                     dropped.append(np.column_stack((c * gx - s * gy + tx, s * gx + c * gy + ty)))
@@ -305,11 +292,10 @@ class PointMemory:
         self._pose = pose
         return tuple(used)
 
-    def _forget(self, i, scan, stored, c, s, tx, ty, keep2, last, ref, to_ref, to_last) -> np.ndarray:
+    def _forget(self, i, scan, stored, c, s, tx, ty, keep2, last, ref, to_ref, to_last, test) -> np.ndarray:
         """Indices of the last scan's stored points (the first ``_fresh[i]``) that leave the view now and moved
-        (the numpy reference of _kernels_nb.forget_moving)."""
-        tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
-        reach = float(self.keep_radius_m + spread)
+        (the numpy reference of the vetting in _kernels_nb.remember_vetted); ``test``: (tol, spread, reach)."""
+        tol, spread, reach = test
         n = self._fresh[i]
         px, py = stored[:n, 0], stored[:n, 1]
         rx, ry = c * px - s * py + tx, s * px + c * py + ty

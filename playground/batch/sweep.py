@@ -32,7 +32,7 @@ from .summary import print_summary, summarise
 @dataclass
 class SweepResult:
     out: Path
-    total: int  # jobs in the sweep
+    total: int  # episodes in the sweep (distinct jobs)
     skipped: int  # already in the CSV
     ran: int  # finished in this call
     interrupted: bool
@@ -56,14 +56,32 @@ def sweep(
     scheduler: Any = None,
     progress: bool = True,
     on_row: Callable[[dict], None] | None = None,
+    leave_out_unplaced: bool = False,
 ) -> SweepResult:
     """Run the jobs not yet in ``out``; rows are appended as they finish. ``workers=1`` runs in this process;
     ``scheduler`` (an address or a ``distributed.Client``) runs on Dask. Ctrl-C stops the run and keeps the
-    finished rows (``interrupted`` is then True); the caller decides the exit code."""
+    finished rows (``interrupted`` is then True); the caller decides the exit code. ``leave_out_unplaced``
+    (route sweeps): a job whose start or goal the robot does not fit on (a route node placed for a smaller
+    robot, too close to a wall) is left out, and said so, instead of failing the sweep."""
     t0 = time.perf_counter()
     # validate every (scene, overrides) combination before anything runs or is written: a typo fails at once;
     # a job without an explicit seed runs with the scene's own seed, kept here for its key
-    own_seed = {k: job_scene(j).sim.seed for k, j in {(j.path, j.text, j.overrides): j for j in jobs}.items()}
+    own_seed, unplaced = {}, {}
+    for k, j in {(j.path, j.text, j.overrides): j for j in jobs}.items():
+        try:
+            own_seed[k] = job_scene(j).sim.seed
+        except SceneError as e:
+            if not leave_out_unplaced or e.field_path not in ("robot.start", "robot.goal"):
+                raise
+            unplaced[k] = e.field_path
+    if unplaced:
+        jobs = [j for j in jobs if (j.path, j.text, j.overrides) not in unplaced]
+        starts = sum(1 for f in unplaced.values() if f == "robot.start")
+        print(
+            f"{len(unplaced)} route edge(s) left out: the robot does not fit at the start ({starts}) or goal "
+            f"({len(unplaced) - starts}) node",
+            file=sys.stderr,
+        )
     results = ResultsFile(out)
     all_keys = set()
     todo = []
@@ -72,7 +90,7 @@ def sweep(
         if key not in all_keys and key not in results.done:
             todo.append(job)
         all_keys.add(key)
-    skipped = len(jobs) - len(todo)
+    skipped = len(all_keys & results.done)  # a job listed twice (two equal route edges) is one episode
     bar = _progress_bar(len(todo)) if progress and todo else None
     workers = workers or os.cpu_count() or 1
     if scheduler is not None:
@@ -101,7 +119,7 @@ def sweep(
         if bar is not None:
             bar.close()
         results.close()
-    return SweepResult(Path(out), len(jobs), skipped, ran, interrupted, time.perf_counter() - t0, all_keys)
+    return SweepResult(Path(out), len(all_keys), skipped, ran, interrupted, time.perf_counter() - t0, all_keys)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -164,28 +182,6 @@ def add_parser(sub: Any) -> None:
     parser.set_defaults(func=cmd_sweep)
 
 
-def _feasible_route_jobs(jobs: list[Job]) -> list[Job]:
-    """The route edges this robot can be put on: an edge whose start or goal node is inside an obstacle for
-    the scene's robot (nodes placed for a smaller robot, too close to a wall) is left out, and said so."""
-    keep, left_out = [], {}
-    for job in jobs:
-        try:
-            job_scene(job)
-            keep.append(job)
-        except SceneError as e:
-            if e.field_path not in ("robot.start", "robot.goal"):
-                raise
-            left_out[job.overrides_text] = e.field_path
-    if left_out:
-        starts = sum(1 for f in left_out.values() if f == "robot.start")
-        print(
-            f"{len(left_out)} route edge(s) left out: the robot does not fit at the start ({starts}) or goal "
-            f"({len(left_out) - starts}) node",
-            file=sys.stderr,
-        )
-    return keep
-
-
 def cmd_sweep(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise SceneError(None, "--workers", f"expected at least 1, got {args.workers}")
@@ -198,9 +194,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
         routes = [overrides for _, overrides in route_overrides(args.routes)]
     jobs = make_jobs(args.scenes, grid, args.set, args.seeds, routes=routes)
-    if routes is not None:
-        jobs = _feasible_route_jobs(jobs)
-    result = sweep(jobs, args.out, workers=args.workers, scheduler=args.scheduler, progress=not args.no_progress)
+    result = sweep(
+        jobs,
+        args.out,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=not args.no_progress,
+        leave_out_unplaced=routes is not None,
+    )
     rows = [r for r in read_rows(args.out) if row_key(r) in result.keys]
     by = args.by or [f for f, _ in grid] or ["scene"]
     if rows:
