@@ -527,14 +527,14 @@ def moving_points(
 def remember_vetted(
     stored, t_stored, s_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s, s_now,
     memory_travel, n_fresh, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2,
-    tx2, ty2, tol, spread, min_evidence, reach
+    tx2, ty2, tol, spread, min_evidence, reach, spacing
 ):  # fmt: skip
     """One height of PointMemory.update (and its references PointMemory._forget and the numpy update): the
     stored points moved into the present frame; of the first ``n_fresh`` (the last scan's) those that leave the
     view now within the memory's radius are vetted by moving_points against the reference scan, and the moving
     ones forgotten; then the scan's points, and the stored points that are out of view, near enough and young
     enough (in time or in travel), with the time and the odometry path length each was last seen; and the
-    points forgotten for moving (present frame)."""
+    points forgotten for moving (present frame). ``spacing`` > 0 thins what is remembered (_thin)."""
     n_s = stored.shape[0]
     n_p = pts.shape[0]
     rx = np.empty(n_s)
@@ -542,6 +542,7 @@ def remember_vetted(
     keep = np.empty(n_s, dtype=np.bool_)
     cand = np.empty(n_fresh, dtype=np.int64)
     n_c = 0
+    vet = ranges_ref.shape[0] > 0  # no reference scan: nothing to vet (the last scan's points are still thinned)
     for i in range(n_s):
         px, py = stored[i, 0], stored[i, 1]
         x = c * px - s * py + tx
@@ -551,7 +552,7 @@ def remember_vetted(
         if limited_fov:
             out = out or x < math.sqrt(r2) * cos_half_fov
         near = out and r2 <= keep2
-        if near and i < n_fresh:
+        if near and i < n_fresh and vet:
             cand[n_c] = i
             n_c += 1
         young = (t_s - t_stored[i]) <= memory_s or (s_now - s_stored[i]) <= memory_travel
@@ -568,6 +569,9 @@ def remember_vetted(
             if moving[k]:
                 keep[cand[k]] = False
                 n_d += 1
+    if spacing > 0.0:
+        t_stored, s_stored = t_stored.copy(), s_stored.copy()
+        _thin(rx, ry, keep, t_stored, s_stored, n_fresh, spacing)
     dropped = np.empty((n_d, 2))
     d = 0
     for k in range(n_c):
@@ -595,6 +599,54 @@ def remember_vetted(
             sv[j] = s_stored[i]
             j += 1
     return out_pts, t, sv, dropped
+
+
+@njit(**_JIT)
+def _thin(rx, ry, keep, t, sv, n_fresh, spacing):
+    """Thin the remembered points to one per ``spacing`` (reference: memory.thin). A newly remembered point (kept
+    among the first ``n_fresh``) closer than ``spacing`` to an older remembered one is dropped, and that older
+    one's times ``t``, ``sv`` become the newer sighting's; of the rest, nearest to the robot first, each closer
+    than ``spacing`` to one taken before it is dropped."""
+    sp2 = spacing * spacing
+    n_new = 0
+    for i in range(n_fresh):
+        n_new += keep[i]
+    new = np.empty(n_new, dtype=np.int64)
+    r2 = np.empty(n_new)
+    n_new = 0
+    for i in range(n_fresh):
+        if not keep[i]:
+            continue
+        x, y = rx[i], ry[i]
+        seen = False
+        for j in range(n_fresh, len(rx)):
+            if keep[j]:
+                dx = rx[j] - x
+                dy = ry[j] - y
+                if dx * dx + dy * dy < sp2:
+                    t[j], sv[j] = t[i], sv[i]
+                    seen = True
+        if seen:
+            keep[i] = False
+        else:
+            new[n_new] = i
+            r2[n_new] = x * x + y * y
+            n_new += 1
+    order = np.argsort(r2[:n_new], kind="mergesort")  # stable: equal ranges keep the scan's order
+    acc = np.empty(n_new, dtype=np.int64)
+    n_acc = 0
+    for o in range(n_new):
+        i = new[order[o]]
+        x, y = rx[i], ry[i]
+        for a in range(n_acc):
+            dx = rx[acc[a]] - x
+            dy = ry[acc[a]] - y
+            if dx * dx + dy * dy < sp2:
+                keep[i] = False
+                break
+        if keep[i]:
+            acc[n_acc] = i
+            n_acc += 1
 
 
 @njit(**_JIT)
@@ -865,8 +917,10 @@ SIGNATURES = {
     mu_obstacle_rot: (f8, A1, f8, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, t, s, pts, c, s, tx, ty, range2 | limited_fov | cos_half, keep2, t_s, memory_s, s_now, travel | n_fresh |
-    # ranges_last, ranges_ref, cos, sin | range_m, first, res | full | 8 frame changes, tol, spread | min_ev | reach
-    remember_vetted: (A2, A1, A1, A2, *(f8,) * 5, b1, *(f8,) * 6, i8, *(A1,) * 4, *(f8,) * 3, b1, *(f8,) * 10, i8, f8),
+    # ranges_last, ranges_ref, cos, sin | range_m, first, res | full | 8 frame changes, tol, spread | min_ev |
+    # reach, spacing
+    remember_vetted: (A2, A1, A1, A2, *(f8,) * 5, b1, *(f8,) * 6, i8, *(A1,) * 4, *(f8,) * 3, b1, *(f8,) * 10)
+    + (i8, f8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 

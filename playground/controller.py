@@ -141,6 +141,7 @@ class Controller:
             self.p.motion_spread_m,
             self.p.memory_travel_m,
             self.explain,
+            self.p.memory_spacing_m,
         )
         self._target_yaw: float | None = None  # world yaw chosen at the previous step while turning
         self._travel_yaw: float | None = None  # world direction of the previous step's travel

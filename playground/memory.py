@@ -95,6 +95,36 @@ def moving_points(
     return (d2 <= spread_m * spread_m).sum(axis=1) >= min_evidence
 
 
+def thin(rx, ry, kept: np.ndarray, n_fresh: int, spacing_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """The remembered points thinned to one per ``spacing_m`` (docs/method.md §7.5). ``kept`` (ascending indices
+    into rx, ry) are the points to remember, the first ``n_fresh`` indices the last scan's, the rest remembered
+    before. A newly remembered point closer than ``spacing_m`` to an older remembered one is dropped, and the
+    older one counts as seen again (the place is kept where it was first remembered, so a wall passed slowly
+    does not shrink into its newest sighting). Of the others, nearest to the robot first (a mirrored scene makes
+    the mirrored choice), each closer than ``spacing_m`` to one taken before it is dropped. The older ones are
+    already that far apart, so what is kept stays so: at most one point per place however long the robot
+    dithers. Returns (the indices kept, ascending; the older ones seen again)."""
+    sp2 = spacing_m * spacing_m
+    new, old = kept[kept < n_fresh], kept[kept >= n_fresh]
+    if not len(new):
+        return kept, new
+    dx = rx[old][None, :] - rx[new][:, None]
+    dy = ry[old][None, :] - ry[new][:, None]
+    close = dx * dx + dy * dy < sp2  # (new, old)
+    again = old[close.any(axis=0)]
+    new = new[~close.any(axis=1)]
+    new = new[np.argsort(rx[new] * rx[new] + ry[new] * ry[new], kind="stable")]
+    acc: list[int] = []
+    for i in new:  # greedy (a few dozen points leave the view at a step)
+        if acc:
+            a = np.array(acc)
+            ax, ay = rx[a] - rx[i], ry[a] - ry[i]
+            if (ax * ax + ay * ay < sp2).any():
+                continue
+        acc.append(int(i))
+    return np.concatenate((np.sort(np.array(acc, dtype=np.int64)), old)), again
+
+
 class PointMemory:
     """Short-term memory of what left the field of view (docs/method.md §7.5).
 
@@ -117,6 +147,7 @@ class PointMemory:
         motion_spread_m: float = 0.5,
         memory_travel_m: float = 0.0,
         explain: bool = False,
+        spacing_m: float = 0.0,
     ):
         self.memory_s = memory_s
         self.keep_radius_m = keep_radius_m  # beyond this a remembered point cannot touch any PMF: forget it
@@ -125,6 +156,7 @@ class PointMemory:
         self.motion_spread_m = motion_spread_m
         self.memory_travel_m = memory_travel_m  # and kept while the robot has travelled less than this since
         self.explain = explain
+        self.spacing_m = spacing_m  # > 0: one remembered point per this much (thin)
         self.travel_m = 0.0  # the odometry path length so far
         self._pts: list[np.ndarray] = []  # per height, robot frame at ``_pose`` (the previous step's)
         self._t: list[np.ndarray] = []
@@ -220,7 +252,7 @@ class PointMemory:
         # the previous robot frame in the present one
         c, s, tx, ty = frame_change(self._pose, pose)
         self.travel_m += math.hypot(pose[0] - self._pose[0], pose[1] - self._pose[1])
-        s_now, travel = float(self.travel_m), float(self.memory_travel_m)
+        s_now, travel, spacing = float(self.travel_m), float(self.memory_travel_m), float(self.spacing_m)
         t_s, memory_s = float(t_s), float(self.memory_s)
         keep2 = self.keep_radius_m**2
         used, dropped = [], []
@@ -236,12 +268,14 @@ class PointMemory:
                     cand_pts, t, sv, gone = compiled.remember_vetted(
                         stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
                         s_now, travel, self._fresh[i], last[2][i], ref[2][i], cos, sin, consts[3], consts[4],
-                        consts[5], consts[6], *vet_args,
+                        consts[5], consts[6], *vet_args, spacing,
                     )  # fmt: skip
                 else:
                     cand_pts, t, sv, gone = compiled.remember_vetted(
                         stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
-                        s_now, travel, 0, _EMPTY, _EMPTY, _EMPTY, _EMPTY, consts[3], 0.0, 1.0, consts[6], *_NO_TEST,
+                        s_now, travel, self._fresh[i], _EMPTY, _EMPTY, _EMPTY, _EMPTY, consts[3], 0.0, 1.0, consts[6],
+                        *_NO_TEST,
+                        spacing,
                     )  # fmt: skip
                 if len(cand_pts) == len(pts):
                     cand_pts = pts
@@ -249,6 +283,7 @@ class PointMemory:
                 used.append(cand_pts)
                 self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
                 continue
+            n_fresh = self._fresh[i]
             if vet:
                 # the last scan's points that would be remembered now: vetted, the moving ones forgotten
                 test = (tol, spread, reach)
@@ -259,6 +294,7 @@ class PointMemory:
                     keep = np.ones(len(stored), dtype=bool)
                     keep[gone] = False
                     stored, t_st, s_st = stored[keep], t_st[keep], s_st[keep]
+                    n_fresh -= len(gone)
             if len(dropped) < i + 1:
                 dropped.append(np.empty((0, 2)))
             # the numpy reference
@@ -267,6 +303,11 @@ class PointMemory:
             r2 = rx * rx + ry * ry
             young = ((t_s - t_st) <= self.memory_s) | ((s_now - s_st) <= travel)
             unseen = (self._out_of_view(rx, ry, scan) & (r2 <= keep2) & young).nonzero()[0]
+            if spacing > 0 and len(unseen):
+                unseen, again = thin(rx, ry, unseen, n_fresh, spacing)
+                if len(again):  # those places were seen again by the last scan
+                    t_st, s_st = t_st.copy(), s_st.copy()
+                    t_st[again], s_st[again] = t_st[0], s_st[0]
             if len(unseen):
                 cand_pts = np.empty((len(pts) + len(unseen), 2))
                 cand_pts[: len(pts)] = pts

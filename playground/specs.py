@@ -138,7 +138,8 @@ class ControllerParams:
     tie_tolerance: float = 0.05  # near-ties of h(ψ), relative
     travel_tie_tolerance: float = 0.0  # near-ties of tμ_mix, relative (0: the exact argmax, docs/method.md §5.5)
     memory_s: float = 2.0  # keep what left the field of view this long (0: the paper's purely reactive FPM)
-    memory_travel_m: float = 0.0  # and (memory_s > 0) while the robot has travelled less than this since
+    memory_travel_m: float = 1.0  # and (memory_s > 0) while the robot has travelled less than this since
+    memory_spacing_m: float = 0.03  # one remembered point per this much (0: every point, docs/method.md §7.5)
     # moving points are not remembered (docs/method.md §7.5): compared with the scan this long ago (0: no test)
     motion_window_s: float = 0.25
     motion_tolerance_m: float = 0.05  # a place counts as seen free when the beams reached this far past it

@@ -5,13 +5,14 @@ A plain argmax of tμ_mix alternates every step between two near-equal ways roun
 next step. ``OFF`` switches the additions off, which is the controller as it was before them."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from playground import Simulator, fpm
 from playground.clutter import PAPER_ROBOT
-from playground.scene import SceneError, scene_from_mapping
+from playground.scene import SceneError, load_scene, scene_from_mapping
 from playground.sim import direction_reversals
 
 OFF = {"travel_hold": 0.0, "reverse_penalty": 0.0, "fov_margin_deg": 0.0, "stuck_window": 0.0}
@@ -175,3 +176,31 @@ def test_mirror_ties_go_to_the_goal_side():
     left = fpm.best_direction(score, phi, 0.0, goal_rad=math.radians(5))
     right = fpm.best_direction(score, phi, 0.0, goal_rad=math.radians(-5))
     assert phi[left] == pytest.approx(math.radians(40)) and phi[right] == pytest.approx(math.radians(-40))
+
+
+DATA = Path(__file__).parent / "data"
+
+
+def test_a_slow_robot_no_longer_slides_into_a_post_it_forgot():
+    """tests/data/posts_blind_slide.yaml (seed 4086 of the posts fields): remembering by time alone, the robot,
+    slowed for seconds among the posts, slides sideways into a post behind it, outside its ±120° view, last seen
+    seconds before; remembering by travel (the default, docs/method.md §7.5) it keeps the post and does not."""
+    path = DATA / "posts_blind_slide.yaml"
+    sim = Simulator(load_scene(path, overrides=["controller.memory_travel=0", "controller.memory_spacing=0"]))
+    recs = []
+    while not sim.done:
+        recs.append(sim.step())
+    assert sim.status == "collided" and recs[-1].nearest_obstacle == "post_4"
+    post = next(o for o in sim.scene.obstacles if o.name == "post_4")
+    x, y, yaw = recs[-1].next_pose
+    bearing = math.degrees(fpm.wrap(math.atan2(post.y_m - y, post.x_m - x) - yaw))
+    assert abs(bearing) > 120.0  # it hit what it could not see
+    seen = [
+        r.t_s
+        for r in recs
+        if abs(math.degrees(fpm.wrap(math.atan2(post.y_m - r.pose[1], post.x_m - r.pose[0]) - r.pose[2]))) <= 120
+    ]
+    assert recs[-1].t_s - max(seen) > 2.0  # longer ago than memory: 2 s
+    ep = Simulator(load_scene(path)).run()
+    assert ep.status != "collided"
+    assert ep.metrics()["min_clearance_m"] > 0.0

@@ -134,11 +134,16 @@ def test_the_compiled_motion_test_is_the_reference(seed):
         circles = moved if rng.random() < 0.7 else circles
         steps.append((synthetic_scan(tuple(pose), circles, walls), tuple(float(v) for v in pose), 0.05 * k))
     spread = float(rng.uniform(0.0, 0.8))
+    spacing = float(rng.choice([0.0, rng.uniform(0.005, 0.15)]))  # thinning (memory.thin) off or on
+    travel = float(rng.choice([0.0, rng.uniform(0.0, 1.0)]))
     out = {}
     for m in kernels.MODES:
         with kernels.using(m):
             for explain in (False, True):
-                mem = PointMemory(0.5, 3.0, motion_window_s=0.1, motion_spread_m=spread, explain=explain)
+                mem = PointMemory(
+                    0.5, 3.0, motion_window_s=0.1, motion_spread_m=spread, explain=explain, spacing_m=spacing,
+                    memory_travel_m=travel,
+                )  # fmt: skip
                 out[m, explain] = [
                     (mem.update([s], p, t)[0], mem.moving_h[0] if explain else None, mem.dropped_h[0])
                     for s, p, t in steps
@@ -208,3 +213,55 @@ def test_memory_travel_keeps_what_a_robot_that_stands_still_has_beside_it(mode):
     assert by_time == 0
     assert by_travel >= 3 and travelled < 1.0
     assert moved_on == 0 and far > 1.5
+
+
+def _drive_past_wall(spacing: float, mode: str):
+    """The robot drives along +x at 0.5 m/s (2.5 cm a step) for 4 s beside a wall at y = −1: what it remembers."""
+    wall = [(-3.0, -1.0, 5.0, -1.0)]
+    with kernels.using(mode):
+        mem = PointMemory(2.0, 3.0, motion_window_s=0.25, memory_travel_m=1.0, spacing_m=spacing)
+        for k in range(81):
+            pose = (0.025 * k, 0.0, 0.0)
+            old = remembered(mem, synthetic_scan(pose, walls=wall), pose, 0.05 * k)
+    return old + np.array(pose[:2])  # world frame (yaw 0)
+
+
+@pytest.mark.parametrize("mode", kernels.MODES)
+def test_a_thinned_memory_keeps_a_wall_passed_slowly_covered(mode):
+    """One remembered point per 3 cm, and no hole in the wall: the robot advances 2.5 cm a step, less than the
+    spacing, so a rule that let each new sighting replace the one before would slide the wall's remembered part
+    along with the robot and keep only its newest sliver (the first version did)."""
+    full = _drive_past_wall(0.0, mode)
+    thin = _drive_past_wall(0.03, mode)
+    for pts in (full, thin):
+        assert np.allclose(pts[:, 1], -1.0, atol=1e-9)  # on the wall
+    xs = np.sort(thin[:, 0])
+    span = xs[-1] - xs[0]
+    assert abs(span - (full[:, 0].max() - full[:, 0].min())) < 0.06  # the same stretch of wall
+    assert span > 1.0  # behind the view's edge to the memory's radius
+    assert np.diff(xs).max() < 2 * 0.03  # no hole
+    assert np.diff(xs).min() >= 0.03 - 1e-12  # one point per spacing
+    assert len(thin) < len(full) / 2
+
+
+@pytest.mark.parametrize("mode", kernels.MODES)
+def test_thinning_bounds_what_a_dithering_robot_remembers(mode):
+    """Paper situation C with the enclosing-circle model, remembering by travel: the robot dithers in front of
+    obstacle 1 until the time-out, and every small motion adds the sliver of wall that just left the view.
+    Unthinned that piled up to thousands of points; thinned, the memory holds one point per place."""
+    counts = {}
+    with kernels.using(mode):
+        for spacing in (0.0, 0.03):
+            scene = load_scene("paper_situation_c").with_params(
+                controller={"model": "circle", "memory_travel_m": 1.0, "memory_spacing_m": spacing}
+            )
+            sim = Simulator(scene)
+            n = []
+            while not sim.done:
+                r = sim.step()
+                n.append(sum(len(p) - len(s.points_m) for p, s in zip(r.control.points_h, r.scans)))
+            assert sim.status == "timeout"
+            counts[spacing] = n
+    assert max(counts[0.0]) > 3000
+    assert max(counts[0.03]) < 300
+    assert np.mean(counts[0.03]) > 20  # it still remembers

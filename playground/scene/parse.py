@@ -486,6 +486,7 @@ def scene_from_mapping(raw: Any, file: str | Path | None = None, base_dir: Path 
         tie_tolerance=c["tie_tolerance"],
         memory_s=c["memory"],
         memory_travel_m=c["memory_travel"],
+        memory_spacing_m=c["memory_spacing"],
         motion_window_s=c["motion_window"],
         motion_tolerance_m=c["motion_tolerance"],
         motion_spread_m=c["motion_spread"],
