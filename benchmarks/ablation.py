@@ -7,7 +7,8 @@ Runs seeded clutter at two densities, the turn-swing scene and the paper's situa
 controller and with each addition switched off, and prints one row per variant. ``--cylinder-fields``: the
 anti-chatter additions (docs/method.md §7.9) one at a time off, on the cylinder-field suite
 (playground/scenes/cylinder_fields/), split into the tuning (even) and held-out (odd) worlds, and on the two
-scenes of tests/test_chatter.py (a row of posts, a box in the blind sector).
+scenes of tests/test_chatter.py (a row of posts, a box in the blind sector, a post field where the robot slid
+into a post behind it), and the memory by time only (docs/method.md §7.5).
 """
 
 from __future__ import annotations
@@ -30,6 +31,10 @@ from playground.scene import scene_from_mapping  # noqa: E402
 VARIANTS = {
     "default": {},
     "memory = 0 (no memory of what left the view)": {"memory_s": 0.0},
+    "memory by time only, every point (memory_travel = 0, memory_spacing = 0)": {
+        "memory_travel_m": 0.0,
+        "memory_spacing_m": 0.0,
+    },
     "travel_tie_tolerance = 0.01 (travel hysteresis on)": {"travel_tie_tolerance": 0.01},
     "turn_clearance = 0.02 m (positive only)": {"turn_clearance_m": 0.02},
     "memory = 0 and turn_clearance = 0.02 m (closest to the paper)": {"memory_s": 0.0, "turn_clearance_m": 0.02},
@@ -38,6 +43,7 @@ NO_HYSTERESIS = {"travel_hold": 0.0, "reverse_penalty": 0.0}
 NO_TAPER = {"fov_margin_rad": 0.0}
 NO_RECOVERY = {"stuck_window_s": 0.0}
 NO_ACCEL = {"accel_max": 0.0, "alpha_max": 0.0}
+BY_TIME = {"memory_travel_m": 0.0, "memory_spacing_m": 0.0}  # the memory before it remembered by travel (§7.5)
 #: the anti-chatter additions (docs/method.md §7.9): (controller changes, robot.limits changes)
 CHATTER_VARIANTS = {
     "default": ({}, {}),
@@ -46,6 +52,7 @@ CHATTER_VARIANTS = {
     "no stuck recovery": (NO_RECOVERY, {}),
     "no acceleration limits": ({}, NO_ACCEL),
     "all four off (the controller before §7.9)": ({**NO_HYSTERESIS, **NO_TAPER, **NO_RECOVERY}, NO_ACCEL),
+    "memory by time only (§7.5)": (BY_TIME, {}),
 }
 DENSITIES = {"8 boxes, 6 m": dict(n_boxes=8, width_m=6.0), "12 boxes, 5 m": dict(n_boxes=12, width_m=5.0)}
 
@@ -92,22 +99,38 @@ def cylinder_fields(a) -> int:
     sys.path.insert(0, str(ROOT / "tests"))
     from test_chatter import blind_sector, posts_row
 
-    print("\n| variant | posts row, by_height | posts row, circle | blind sector, by_height |\n|---|---|---|---|")
+    print(
+        "\n| variant | posts row, by_height | posts row, circle | blind sector, by_height | posts blind slide "
+        "(tests/data, by_height) |\n|---|---|---|---|---|"
+    )
     for v, (ctrl, limits) in CHATTER_VARIANTS.items():
         cells = []
         for mapping in (posts_row(ctrl, "by_height"), posts_row(ctrl, "circle"), blind_sector(ctrl)):
             if limits:
                 mapping["robot"]["limits"] = {**mapping["robot"].get("limits", {}), **limits}
-            m = Simulator(scene_from_mapping(_file_keys(mapping), "ablation")).run().metrics()
-            hit = f" {m['collided_with']}" if m["collided_with"] else ""
-            cells.append(f"{m['status']}{hit} (chatter {m['chatter_max_s']:.2f} s)")
+            cells.append(_outcome(scene_from_mapping(_file_keys(mapping), "ablation")))
+        slide = load_scene(ROOT / "tests" / "data" / "posts_blind_slide.yaml").with_params(controller=ctrl)
+        if limits:
+            slide = replace(slide, robot=replace(slide.robot, limits=replace(slide.robot.limits, **limits)))
+        cells.append(_outcome(slide))
         print(f"| {v} | {' | '.join(cells)} |", flush=True)
     return 0
 
 
+def _outcome(scene) -> str:
+    m = Simulator(scene).run().metrics()
+    hit = f" {m['collided_with']}" if m["collided_with"] else ""
+    return f"{m['status']}{hit} (chatter {m['chatter_max_s']:.2f} s)"
+
+
 def _file_keys(mapping: dict) -> dict:
     """The controller keys of ``CHATTER_VARIANTS`` (dataclass names) as the scene file names them."""
-    names = {"fov_margin_rad": "fov_margin_deg", "stuck_window_s": "stuck_window"}
+    names = {
+        "fov_margin_rad": "fov_margin_deg",
+        "stuck_window_s": "stuck_window",
+        "memory_travel_m": "memory_travel",
+        "memory_spacing_m": "memory_spacing",
+    }
     ctrl = {}
     for k, v in mapping["controller"].items():
         key = names.get(k, k)
