@@ -357,6 +357,110 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 
 
 @njit(**_JIT)
+def _wrap1(a):
+    """angles.wrap of one angle."""
+    return (a + math.pi) % TWO_PI - math.pi
+
+
+@njit(**_JIT)
+def rotation_step(
+    groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
+    sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
+):  # fmt: skip
+    """The rotational decision of one control step (reference: the rotation part of Controller.step and
+    Controller._choose_orientation, docs/method.md §6, §7.2): L_a per group (``c``, ``s``: cos and sin of φ_g),
+    eq. (5), rμ_o per group (eq. 6, over the group's circles ``circ_blocks``), rμ_o, rμ_mix with ``rmu_g``, h
+    (eq. 7) and ψ_ori's index with its tie rules. ``target_yaw`` nan and ``turn_side`` 0 stand for None.
+    Returns (la, left, right) as rows, need, rμ_o per group, (rμ_o, rμ_mix, h) as rows, k, and the new
+    target_yaw and turn_side."""
+    n_g = groups.shape[0]
+    k_n = len(phi)
+    la, left, right = movable_widths(groups, c, s, lookahead, alpha)
+    g_out = np.empty((3, n_g))
+    need = np.empty(n_g, dtype=np.bool_)
+    rmu_o_g = np.ones((n_g, k_n))
+    pmf = np.empty((3, k_n))
+    any_need = False
+    for g in range(n_g):
+        g_out[0, g], g_out[1, g], g_out[2, g] = la[g], left[g], right[g]
+        need[g] = rot_multi[g] and la[g] < width_facing[g] + 2.0 * d_s + d_r
+        if need[g]:
+            any_need = True
+            b0, b1 = circ_blocks[g, 0], circ_blocks[g, 1]
+            rw = robot_width(circ_xy[b0:b1], circ_r[b0:b1], cos_phi, sin_phi, -s, c)
+            rmu_o_g[g] = mu_obstacle_rot(la[g], rw, d_s, d_r)
+    open_any = False
+    for i in range(k_n):
+        v = rmu_o_g[0, i]
+        for g in range(1, n_g):
+            if rmu_o_g[g, i] < v:
+                v = rmu_o_g[g, i]
+        pmf[0, i] = v
+        open_any = open_any or v != 0.0
+        m = rmu_g[i]
+        pmf[1, i] = m if m < v else v  # np.minimum(rμ_g, rμ_o)
+    pmf[2] = orientation_score(pmf[1], zeta_n, step)
+    h = pmf[2]
+    if any_need and not open_any:  # no orientation keeps d_s: hold the orientation (Controller.step)
+        k = 0
+        for i in range(1, k_n):
+            if abs(phi[i]) < abs(phi[k]):
+                k = i
+        return g_out, need, rmu_o_g, pmf, k, np.nan, turn_side
+    best = h[0]
+    for i in range(1, k_n):
+        if h[i] > best:
+            best = h[i]
+    if not any_need:  # the best, ties to the one closest to the goal
+        k = -1
+        dk = np.inf
+        for i in range(k_n):
+            if h[i] >= best - 1e-12:
+                d = abs(_wrap1(phi[i] - phi_g))
+                if d < dk:
+                    dk, k = d, i
+        return g_out, need, rmu_o_g, pmf, k, np.nan, 0.0
+    floor = best * (1.0 - tie_tolerance) - 1e-12
+    if turn_side == 0.0:  # fixed when the turn starts: the front turns toward the nearer side of the gap
+        i = -1
+        mg = np.inf
+        for g in range(n_g):
+            m = la[g] - width_facing[g] if need[g] else np.inf
+            if i < 0 or m < mg:
+                i, mg = g, m
+        turn_side = -1.0 if right[i] < left[i] else 1.0
+    on_side = False
+    for i in range(k_n):
+        if h[i] >= floor:
+            w = _wrap1(phi[i] - phi_g)
+            if (w > 0.0 and turn_side == 1.0) or (w < 0.0 and turn_side == -1.0):
+                on_side = True
+                break
+    k = -1
+    if target_yaw == target_yaw:  # closest to the previous step's choice
+        ref = _wrap1(target_yaw - yaw)
+        dk = np.inf
+        for i in range(k_n):
+            if h[i] >= floor:
+                w = _wrap1(phi[i] - phi_g)
+                if on_side and not ((w > 0.0 and turn_side == 1.0) or (w < 0.0 and turn_side == -1.0)):
+                    continue
+                d = abs(_wrap1(phi[i] - ref))
+                if d < dk:
+                    dk, k = d, i
+    else:
+        hk = -np.inf
+        for i in range(k_n):
+            if h[i] >= floor:
+                w = _wrap1(phi[i] - phi_g)
+                if on_side and not ((w > 0.0 and turn_side == 1.0) or (w < 0.0 and turn_side == -1.0)):
+                    continue
+                if k < 0 or h[i] > hk:
+                    hk, k = h[i], i
+    return g_out, need, rmu_o_g, pmf, k, _wrap1(yaw + phi[k]), turn_side
+
+
+@njit(**_JIT)
 def wrap(a):
     """angles.wrap: (a + π) mod 2π − π, the floored modulo of numpy and Python."""
     out = np.empty(len(a))
@@ -915,6 +1019,9 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
+    # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
+    # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
+    rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, t, s, pts, c, s, tx, ty, range2 | limited_fov | cos_half, keep2, t_s, memory_s, s_now, travel | n_fresh |
     # ranges_last, ranges_ref, cos, sin | range_m, first, res | full | 8 frame changes, tol, spread | min_ev |

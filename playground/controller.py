@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import fpm
+from . import fpm, kernels
 from .angles import TWO_PI
 from .memory import PointMemory
 from .robot import Circles, RobotModel
@@ -128,6 +128,15 @@ class Controller:
         ]
         # a single centred circle sweeps nothing when it turns: no turning limit to check there
         self._turn_matters = [c.is_multi for c in self._rot_circles]
+        # the rotation groups' circles end to end, for the compiled rotation step (_kernels_nb.rotation_step)
+        sizes = [len(c) for c in self._rot_circles]
+        ends = np.cumsum([0, *sizes])
+        self._rot_blocks = np.ascontiguousarray(np.column_stack((ends[:-1], ends[1:])), dtype=np.int64)
+        self._rot_xy = np.ascontiguousarray(
+            np.concatenate([c.xy for c in self._rot_circles]).reshape(-1, 2), dtype=float
+        )
+        self._rot_r = np.ascontiguousarray(np.concatenate([c.r for c in self._rot_circles]), dtype=float)
+        self._alpha_g: np.ndarray | None = None
         self._width_facing_arr = np.array(self._width_facing)
         self._rot_multi_arr = np.array(self._rot_multi, dtype=bool)
         self._cs_phi = (np.cos(self.phi), np.sin(self.phi))
@@ -178,6 +187,8 @@ class Controller:
             self._range_h = np.array([s.range_m for s in scans])
             taper = np.array([fpm.fov_taper(phi, s.fov_rad, p.fov_margin_rad) for s in scans])
             self._fov_taper = taper if (taper < 1.0).any() and p.fov_margin_rad > 0 else None
+            rng = [self._range_h.max(initial=0.0)] if p.model == "footprint" else self._range_h
+            self._alpha_g = np.ascontiguousarray(rng, dtype=float)  # the sensor range per rotation group
         stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
         mu_o_h = fpm.mu_obstacle_heights(
             fpm.near_points(stacked, p.influence + self._model_reach),
@@ -211,34 +222,22 @@ class Controller:
             alpha = self._range_h.max(initial=0.0)
         else:
             groups, alpha = stacked, self._range_h
-        la_g, left_g, right_g = fpm.movable_widths(groups, phi_g, p.lookahead, alpha)
-        lr_g = self._width_facing_arr
-        need_g = self._rot_multi_arr & (la_g < lr_g + 2.0 * p.d_s + p.d_r)  # eq. (5), fpm.needs_rotation
-        sides = (left_g, right_g)
-        n_g = len(la_g)
-        rmu_o_g = np.ones((n_g, len(phi)))
-        for i in need_g.nonzero()[0]:
-            circ = self._rot_circles[i]
-            rmu_o_g[i] = fpm.mu_obstacle_rot(
-                float(la_g[i]), fpm.robot_width(circ.xy, circ.r, phi, phi_g, self._cs_phi), p.d_s, p.d_r
+        peak = phi_out if p.rot_goal == "travel" else phi_g
+        rmu_g = mu_g if peak == phi_g else fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
+        if kernels.enabled() and int(round(p.zeta_rad / self.step_rad)) <= len(phi):  # as orientation_score's
+            la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k = self._rotation_compiled(
+                groups, alpha, phi_g, rmu_g, yaw_rad
             )
-        if n_g == n_h:
+        else:
+            la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k = self._rotation(
+                groups, alpha, phi_g, rmu_g, yaw_rad
+            )
+        lr_g = self._width_facing_arr
+        if len(la_g) == n_h:
             la_h, lr_h, need_h, rmu_o_h = la_g, lr_g, need_g, rmu_o_g
         else:  # footprint: every height reports the one evaluation of all scans together
             la_h, lr_h = np.repeat(la_g, n_h), np.repeat(lr_g, n_h)
             need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
-        rmu_o = rmu_o_g.min(axis=0)  # rμ_o, the same logical product (fpm.integrate)
-        peak = phi_out if p.rot_goal == "travel" else phi_g
-        rmu_g = mu_g if peak == phi_g else fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
-        rmu_mix = np.minimum(rmu_g, rmu_o)
-        h = fpm.orientation_score(rmu_mix, p.zeta_rad)
-        if need_g.any() and not rmu_o.any():
-            # no orientation keeps d_s (an obstacle right on the path): rotation cannot help, hold the
-            # orientation and let the translational PMF find the way round
-            self._target_yaw = None
-            k = int(np.abs(phi).argmin())
-        else:
-            k = self._choose_orientation(h, phi_g, need_g, la_g, lr_g, sides, yaw_rad)
         psi_ori = float(phi[k])
         omega0 = fpm.angular_speed(psi_ori, lim.omega_max, lim.omega_min, self.step_rad)
 
@@ -289,6 +288,49 @@ class Controller:
             moving_h=self._memory.moving_h if p.memory_s > 0 else (),
             forgotten_h=self._memory.dropped_h if p.memory_s > 0 else (),
         )
+
+    def _rotation(self, groups, alpha, phi_g: float, rmu_g: np.ndarray, yaw_rad: float):
+        """The rotational decision (docs/method.md §6): L_a per group, eq. (5), rμ_o per group (eq. 6) and their
+        logical product, rμ_mix, h (eq. 7) and ψ_ori's index (:meth:`_choose_orientation`). The reference of
+        _kernels_nb.rotation_step."""
+        p, phi = self.p, self.phi
+        la_g, left_g, right_g = fpm.movable_widths(groups, phi_g, p.lookahead, alpha)
+        lr_g = self._width_facing_arr
+        need_g = self._rot_multi_arr & (la_g < lr_g + 2.0 * p.d_s + p.d_r)  # eq. (5), fpm.needs_rotation
+        rmu_o_g = np.ones((len(la_g), len(phi)))
+        for i in need_g.nonzero()[0]:
+            circ = self._rot_circles[i]
+            rmu_o_g[i] = fpm.mu_obstacle_rot(
+                float(la_g[i]), fpm.robot_width(circ.xy, circ.r, phi, phi_g, self._cs_phi), p.d_s, p.d_r
+            )
+        rmu_o = rmu_o_g.min(axis=0)  # rμ_o, the same logical product (fpm.integrate)
+        rmu_mix = np.minimum(rmu_g, rmu_o)
+        h = fpm.orientation_score(rmu_mix, p.zeta_rad)
+        if need_g.any() and not rmu_o.any():
+            # no orientation keeps d_s (an obstacle right on the path): rotation cannot help, hold the
+            # orientation and let the translational PMF find the way round
+            self._target_yaw = None
+            k = int(np.abs(phi).argmin())
+        else:
+            k = self._choose_orientation(h, phi_g, need_g, la_g, lr_g, (left_g, right_g), yaw_rad)
+        return la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k
+
+    def _rotation_compiled(self, groups, alpha, phi_g: float, rmu_g: np.ndarray, yaw_rad: float):
+        """:meth:`_rotation` in one compiled call (_kernels_nb.rotation_step)."""
+        p = self.p
+        alpha = self._alpha_g if self._alpha_g is not None else np.ascontiguousarray(alpha, dtype=float)
+        g_out, need_g, rmu_o_g, pmf, k, target, side = kernels.get().rotation_step(
+            np.ascontiguousarray(groups, dtype=float), math.cos(phi_g), math.sin(phi_g), float(p.lookahead), alpha,
+            self._width_facing_arr, self._rot_multi_arr, float(p.d_s), float(p.d_r), self._rot_xy, self._rot_r,
+            self._rot_blocks, self._cs_phi[0], self._cs_phi[1], self.phi, float(phi_g), rmu_g,
+            int(round(p.zeta_rad / self.step_rad)),
+            self.step_rad, float(p.tie_tolerance),
+            np.nan if self._target_yaw is None else float(self._target_yaw),
+            0.0 if self._turn_side is None else float(self._turn_side), float(yaw_rad),
+        )  # fmt: skip
+        self._target_yaw = None if target != target else float(target)
+        self._turn_side = None if side == 0.0 else float(side)
+        return g_out[0], g_out[1], g_out[2], need_g, rmu_o_g, pmf[0], pmf[1], pmf[2], int(k)
 
     def _accelerate(
         self, v: float, phi_out: float, omega: float, turn_limited: bool, mu_o: np.ndarray, yaw: float, t_s: float

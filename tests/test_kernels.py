@@ -383,3 +383,46 @@ def test_a_missing_kernel_compiles_with_one_line_and_a_warm_cache_says_nothing(t
     assert list(cache.rglob("*mu_obstacle_rot*"))
     second = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert second.stderr.strip() == ""
+
+
+@SETTINGS
+@given(seeds, st.sampled_from(["circle", "footprint", "by_height"]))
+def test_the_rotation_step_is_the_reference(seed, model):
+    """_kernels_nb.rotation_step against Controller._rotation (L_a, eq. 5, eq. 6, h, ψ_ori's tie rules and the
+    turn's state), on random points, goal PMFs with ties and every state of the turn."""
+    rng = np.random.default_rng(seed)
+    scene = load_scene("paper_situation_c").with_params(
+        controller={"model": model, "tie_tolerance": float(rng.choice([0.0, 0.05, 0.3]))}
+    )
+    sim = Simulator(scene)
+    ctrl = sim.controller
+    sim.step()  # the per-scene caches
+    n_h = len(scene.sensors)
+    phi_g = float(rng.uniform(-math.pi, math.pi))
+    pts = []
+    for _ in range(n_h):  # a passage along φ_g, 0.9-2 m wide (turning needed, or not, or no way), and clutter
+        along = rng.uniform(-2.0, 2.0, 40)
+        side = rng.choice([-1.0, 1.0], 40) * rng.uniform(0.45, 1.0) + rng.normal(0.0, 0.02, 40)
+        p = np.column_stack(
+            (along * math.cos(phi_g) - side * math.sin(phi_g), along * math.sin(phi_g) + side * math.cos(phi_g))
+        )
+        pts.append(
+            np.concatenate((p, rng.uniform(-3.0, 3.0, (int(rng.integers(0, 20)), 2))))[: int(rng.integers(0, 61))]
+        )
+    stacked = fpm.stack_points(pts)
+    groups = stacked.reshape(1, -1, 2) if model == "footprint" else stacked
+    alpha = ctrl._range_h.max(initial=0.0) if model == "footprint" else ctrl._range_h
+    rmu_g = np.round(rng.uniform(0, 1, len(ctrl.phi)) * 4) / 4  # ties
+    yaw = float(rng.uniform(-math.pi, math.pi))
+    target = None if rng.random() < 0.4 else float(rng.uniform(-math.pi, math.pi))
+    side = None if rng.random() < 0.4 else float(rng.choice([-1.0, 1.0]))
+    out = {}
+    for m, f in (("numpy", ctrl._rotation), ("compiled", ctrl._rotation_compiled)):
+        ctrl._target_yaw, ctrl._turn_side = target, side
+        with kernels.using(m):
+            res = f(groups, alpha, phi_g, rmu_g, yaw)
+        out[m] = (*res, ctrl._target_yaw, ctrl._turn_side)
+    ref, new = out["numpy"], out["compiled"]
+    for r, n in zip(ref[:8], new[:8]):
+        np.testing.assert_array_equal(np.asarray(n), np.asarray(r))
+    assert ref[8:] == new[8:]
