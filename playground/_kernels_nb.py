@@ -357,6 +357,104 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 
 
 @njit(**_JIT)
+def translation_step(
+    beta, w, depth, row, n_rows, outside_fov, table, taper, phi, phi_g, g_a, g_b, weighted, prev_rel, hold,
+    hold_rad, penalty, back_rel, tie_tolerance, ref
+):  # fmt: skip
+    """The translational decision of one control step from the notches (β, w, depth, row) (reference: the
+    translation part of Controller.step, fpm.mu_obstacle_heights, fpm.travel_weight and
+    fpm.defuzzify_translation; docs/method.md §5, §7.9): tμ_o^{hi} painted, times the view-edge ``taper``
+    (an empty array: none), tμ_o (eq. 3), tμ_g (eqs. 1–2), tμ_mix, the travel weight (``weighted``: around
+    ``prev_rel``, halved within 90° of ``back_rel`` unless that is nan) and φ_out = argmax tμ_mix·weight with
+    fpm.best_direction's ties around ``ref``. Returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows and k, or
+    k = −1 where the ties need the reference's side sums (an exact tie on both sides of ``ref`` with the goal at
+    ``ref``: the caller asks fpm.best_direction)."""
+    k_n = len(phi)
+    mu_h = paint_notches(beta, w, depth, row, k_n, n_rows, outside_fov, table)
+    if taper.shape[0] > 0:
+        for r in range(n_rows):
+            for i in range(k_n):
+                mu_h[r, i] *= taper[r, i]
+    out = np.empty((4, k_n))
+    goal = mu_goal(phi, phi_g, g_a, g_b)
+    for i in range(k_n):
+        v = mu_h[0, i]
+        for r in range(1, n_rows):
+            if mu_h[r, i] < v:
+                v = mu_h[r, i]
+        out[0, i] = v
+        out[1, i] = goal[i]
+        m = goal[i]
+        out[2, i] = m if m < v else v  # np.minimum(tμ_g, tμ_o)
+    score = np.empty(k_n)
+    for i in range(k_n):
+        wt = 1.0
+        if weighted:
+            d = abs(phi[i] - prev_rel)
+            e = TWO_PI - d
+            d = d if d <= e else e  # fpm.angular_distance
+            x = 1.0 - d / hold_rad
+            wt = 0.0 if not x > 0.0 else x  # np.maximum(0, ·)
+            wt *= hold
+            wt += 1.0
+            if penalty > 0:
+                wt -= penalty if d > 0.5 * math.pi + 1e-9 else 0.0
+            if back_rel == back_rel:
+                d = abs(phi[i] - back_rel)
+                e = TWO_PI - d
+                d = d if d <= e else e
+                if d < 0.5 * math.pi - 1e-9:
+                    wt *= 0.5
+        out[3, i] = wt
+        score[i] = out[2, i] * wt if weighted else out[2, i]
+    return mu_h, out, _best_direction(score, phi, ref, tie_tolerance, phi_g)
+
+
+@njit(**_JIT)
+def _best_direction(score, phi, ref, tie_tolerance, goal):
+    """fpm.best_direction, or −1 where its last tie rule needs the side sums (numpy's pairwise sum)."""
+    k_n = len(score)
+    best = score[0]
+    for i in range(1, k_n):
+        if score[i] > best:
+            best = score[i]
+    floor = best * (1.0 - max(tie_tolerance, 1e-9)) - 1e-12
+    n_c = 0
+    first = -1
+    dmin = np.inf
+    for i in range(k_n):
+        if score[i] >= floor:
+            n_c += 1
+            if first < 0:
+                first = i
+            d = abs(_wrap1(phi[i] - ref))
+            if d < dmin:
+                dmin = d
+    if n_c == 1:
+        return first
+    n_near = 0
+    near0 = -1
+    for i in range(k_n):
+        if score[i] >= floor and abs(_wrap1(phi[i] - ref)) <= dmin + 1e-9:
+            n_near += 1
+            if near0 < 0:
+                near0 = i
+    if n_near == 1:
+        return near0
+    g = _wrap1(goal - ref)
+    if abs(g) < 1e-9:
+        return -1
+    want = 1.0 if g >= 0 else -1.0  # (|g| > 1e-12 here)
+    for i in range(k_n):
+        if score[i] >= floor and abs(_wrap1(phi[i] - ref)) <= dmin + 1e-9:
+            o = _wrap1(phi[i] - ref)
+            sg = 1.0 if o > 0 else (-1.0 if o < 0 else 0.0)
+            if sg == want:
+                return i
+    return near0
+
+
+@njit(**_JIT)
 def _wrap1(a):
     """angles.wrap of one angle."""
     return (a + math.pi) % TWO_PI - math.pi
@@ -1019,6 +1117,9 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
+    # beta, w, depth, row, n_rows, outside_fov, table, taper, phi, phi_g, g_a, g_b, weighted, prev_rel, hold,
+    # hold_rad, penalty, back_rel, tie_tolerance, ref
+    translation_step: (A1, A1, A1, I1, i8, B2, A1, A2, A1, f8, f8, f8, b1, *(f8,) * 7),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),

@@ -189,29 +189,35 @@ class Controller:
             self._fov_taper = taper if (taper < 1.0).any() and p.fov_margin_rad > 0 else None
             rng = [self._range_h.max(initial=0.0)] if p.model == "footprint" else self._range_h
             self._alpha_g = np.ascontiguousarray(rng, dtype=float)  # the sensor range per rotation group
+            self._outside_fov = np.ascontiguousarray(self._outside_fov, dtype=np.bool_)
+            if self._fov_taper is not None:
+                self._fov_taper = np.ascontiguousarray(self._fov_taper, dtype=float)
+            self._no_taper = np.empty((0, len(phi)))
         stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
-        mu_o_h = fpm.mu_obstacle_heights(
-            fpm.near_points(stacked, p.influence + self._model_reach),
-            self._circle_rows,
-            phi,
-            self._outside_fov,
-            p.d_s,
-            p.influence,
-        )
-        if self._fov_taper is not None:
-            mu_o_h *= self._fov_taper  # travel along the FOV edge sweeps the model through the unseen
-        mu_o = mu_o_h.min(axis=0)  # eq. (3), fpm.integrate
-        mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
-        mu_mix = np.minimum(mu_g, mu_o)
-        stuck, recovery, started, weight = self._travel_hysteresis(mu_mix, phi_g, pose, t_s, dist)
+        near = fpm.near_points(stacked, p.influence + self._model_reach)
+        stuck = self._stuck(pose, t_s, dist)
         prev = (
             None
             if (self._travel_yaw is None or p.travel_tie_tolerance <= 0)
             else float(fpm.wrap(self._travel_yaw - yaw_rad))
         )
-        phi_out, v, _ = fpm.defuzzify_translation(
-            mu_mix, phi, phi_g, lim.v_max, lim.v_min, p.travel_tie_tolerance, prev, weight
-        )
+        if kernels.enabled() and not (stuck and t_s >= self._recovery_until and self._hold_yaw is not None):
+            # one compiled call from the notches to φ_out (no recovery can start at this step)
+            mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v = self._translation_compiled(
+                near, phi_g, dist, yaw_rad, t_s, prev
+            )
+            recovery, started = ("switch" if t_s < self._recovery_until else ""), False
+        else:
+            mu_o_h = fpm.mu_obstacle_heights(near, self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
+            if self._fov_taper is not None:
+                mu_o_h *= self._fov_taper  # travel along the FOV edge sweeps the model through the unseen
+            mu_o = mu_o_h.min(axis=0)  # eq. (3), fpm.integrate
+            mu_g = fpm.mu_goal(phi, phi_g, dist, p.epsilon, p.eta)
+            mu_mix = np.minimum(mu_g, mu_o)
+            recovery, started, weight = self._travel_hysteresis(mu_mix, stuck, phi_g, yaw_rad, t_s)
+            phi_out, v, _ = fpm.defuzzify_translation(
+                mu_mix, phi, phi_g, lim.v_max, lim.v_min, p.travel_tie_tolerance, prev, weight
+            )
         self._travel_yaw = yaw_rad + phi_out if v > 0 else None
         if v > 0:
             self._hold_yaw = yaw_rad + phi_out
@@ -373,32 +379,36 @@ class Controller:
         self._omega = w
         return speed, phi_cmd, w
 
+    def _stuck(self, pose: tuple[float, float, float], t_s: float, dist: float) -> bool:
+        """Stuck: less than ``stuck_progress_m`` net motion over the last ``stuck_window_s`` (and not at the
+        goal), from the trail of odometry poses (docs/method.md §7.9)."""
+        p = self.p
+        if p.stuck_window_s <= 0:
+            return False
+        trail = self._trail
+        trail.append((t_s, pose[0], pose[1]))
+        while len(trail) > 1 and trail[1][0] <= t_s - p.stuck_window_s + 1e-9:
+            trail.popleft()
+        t0, x0, y0 = trail[0]
+        return (
+            t_s - t0 >= p.stuck_window_s - 1e-9
+            and dist > 0.05
+            and math.hypot(pose[0] - x0, pose[1] - y0) < p.stuck_progress_m
+        )
+
     def _travel_hysteresis(
-        self, mu_mix: np.ndarray, phi_g: float, pose: tuple[float, float, float], t_s: float, dist: float
-    ) -> tuple[bool, str, bool, np.ndarray | None]:
-        """The travel hysteresis and the stuck recovery (docs/method.md §7.9). Returns (stuck, recovery,
-        recovery started, the weight for φ_out or None).
+        self, mu_mix: np.ndarray, stuck: bool, phi_g: float, yaw: float, t_s: float
+    ) -> tuple[str, bool, np.ndarray | None]:
+        """The travel hysteresis and the stuck recovery (docs/method.md §7.9). Returns (recovery, recovery
+        started, the weight for φ_out or None).
 
         Moving along φ_out lowers tμ_mix there (sideways motion turns the goal bearing away from it, nearing
         the obstacles on that side deepens their notches), so a plain argmax between two near-equal ways
         alternates every step. The weight favours the previous travel direction and penalises reversing.
-        Stuck (less than ``stuck_progress_m`` net motion over ``stuck_window_s``): for ``recovery_s`` the
-        robot deliberately takes the best way more than 90° from the one it got stuck on ("switch"). The 90°
-        boundaries carry a 1e-9 rad margin: a direction exactly 90° off must count the same in a mirrored scene."""
+        Stuck (:meth:`_stuck`): for ``recovery_s`` the robot deliberately takes the best way more than 90° from
+        the one it got stuck on ("switch"). The 90° boundaries carry a 1e-9 rad margin: a direction exactly 90°
+        off must count the same in a mirrored scene."""
         p = self.p
-        yaw = pose[2]
-        stuck = False
-        if p.stuck_window_s > 0:
-            trail = self._trail
-            trail.append((t_s, pose[0], pose[1]))
-            while len(trail) > 1 and trail[1][0] <= t_s - p.stuck_window_s + 1e-9:
-                trail.popleft()
-            t0, x0, y0 = trail[0]
-            stuck = (
-                t_s - t0 >= p.stuck_window_s - 1e-9
-                and dist > 0.05
-                and math.hypot(pose[0] - x0, pose[1] - y0) < p.stuck_progress_m
-            )
         recovery, started = "", False
         if stuck and t_s >= self._recovery_until and self._hold_yaw is not None:
             away = fpm.angular_distance(self.phi, float(fpm.wrap(self._hold_yaw - yaw))) > 0.5 * math.pi + 1e-9
@@ -412,14 +422,54 @@ class Controller:
                 started = True
         if t_s < self._recovery_until:
             recovery = "switch"
-        if self._hold_yaw is None or (p.travel_hold <= 0 and p.reverse_penalty <= 0):
-            return stuck, recovery, started, None
-        prev = float(fpm.wrap(self._hold_yaw - yaw))
+        args = self._weight_args(yaw, recovery)
+        if args is None:
+            return recovery, started, None
+        prev, back = args
         weight = fpm.travel_weight(self.phi, prev, p.travel_hold, p.travel_hold_rad, p.reverse_penalty)
-        if recovery and self._stuck_yaw is not None:  # keep away from the way it got stuck on
-            back = fpm.angular_distance(self.phi, float(fpm.wrap(self._stuck_yaw - yaw))) < 0.5 * math.pi - 1e-9
-            weight[back] *= 0.5
-        return stuck, recovery, started, weight
+        if back is not None:  # keep away from the way it got stuck on
+            weight[fpm.angular_distance(self.phi, back) < 0.5 * math.pi - 1e-9] *= 0.5
+        return recovery, started, weight
+
+    def _weight_args(self, yaw: float, recovery: str) -> tuple[float, float | None] | None:
+        """The travel weight's previous direction and, in a recovery, the direction it got stuck on (robot
+        frame); None: no weight."""
+        p = self.p
+        if self._hold_yaw is None or (p.travel_hold <= 0 and p.reverse_penalty <= 0):
+            return None
+        back = float(fpm.wrap(self._stuck_yaw - yaw)) if recovery and self._stuck_yaw is not None else None
+        return float(fpm.wrap(self._hold_yaw - yaw)), back
+
+    def _translation_compiled(self, near, phi_g: float, dist: float, yaw: float, t_s: float, prev):
+        """The translation part of :meth:`step` from the notches to φ_out and v in one compiled call
+        (_kernels_nb.translation_step), for a step at which no recovery starts."""
+        p, lim, phi = self.p, self.limits, self.phi
+        beta, w, depth, row = fpm.notches_compiled(near, self._circle_rows, p.d_s, p.influence)
+        g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
+        args = self._weight_args(yaw, "switch" if t_s < self._recovery_until else "")
+        prev_rel, back = args if args is not None else (0.0, None)
+        n_rows = self._circle_rows.n_heights
+        mu_o_h, out, k = kernels.get().translation_step(
+            beta, w, depth, row, n_rows, self._outside_fov, fpm.paint_workspace(n_rows, len(phi)),
+            self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
+            float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
+            float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),
+            float(phi_g if prev is None else prev),
+        )  # fmt: skip
+        mu_mix = out[2]
+        weight = out[3] if args is not None else None
+        if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
+            k = fpm.best_direction(mu_mix if weight is None else mu_mix * weight, phi, phi_g if prev is None else prev,
+                                   p.travel_tie_tolerance, phi_g)  # fmt: skip
+        return (
+            mu_o_h,
+            out[0],
+            out[1],
+            mu_mix,
+            weight,
+            float(phi[k]),
+            float(mu_mix[k] * (lim.v_max - lim.v_min) + lim.v_min),
+        )
 
     def _choose_orientation(
         self,

@@ -271,7 +271,7 @@ def mu_obstacle_heights(
     return mu
 
 
-def _paint_workspace(n_rows: int, k: int) -> np.ndarray:
+def paint_workspace(n_rows: int, k: int) -> np.ndarray:
     """The compiled painter's sparse table, kept per thread (as :func:`_zeroed_table`): every level a notch of
     up to k/2 + 1 bins can need, rows of k + k/2 + 4 bins."""
     need = (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * (k + k // 2 + 4)
@@ -281,9 +281,11 @@ def _paint_workspace(n_rows: int, k: int) -> np.ndarray:
     return buf
 
 
-def _mu_obstacle_heights_compiled(points_m, circles, k, outside_fov, d_s, influence_m):
-    kn = kernels.get()
-    dx, dy, ratio, depth, row = kn.notch_pairs(
+def notches_compiled(points_m, circles, d_s, influence_m):
+    """The notches (β, w, depth, height row) of the (point, circle) pairs of depth > 0, compiled
+    (_kernels_nb.notch_pairs; the reference: :func:`notch_intervals`), with β and w from numpy's arctan2 and
+    arcsin, the very functions of the reference."""
+    dx, dy, ratio, depth, row = kernels.get().notch_pairs(
         np.ascontiguousarray(points_m, dtype=float),
         circles.xy,
         circles.r,
@@ -291,10 +293,12 @@ def _mu_obstacle_heights_compiled(points_m, circles, k, outside_fov, d_s, influe
         float(d_s),
         float(influence_m),
     )
-    # β and w from numpy's arctan2 and arcsin, the very functions of the reference (notch_intervals)
-    beta = np.arctan2(dy, dx)
-    w = np.arcsin(ratio)
-    return kn.paint_notches(
+    return np.arctan2(dy, dx), np.arcsin(ratio), depth, row
+
+
+def _mu_obstacle_heights_compiled(points_m, circles, k, outside_fov, d_s, influence_m):
+    beta, w, depth, row = notches_compiled(points_m, circles, d_s, influence_m)
+    return kernels.get().paint_notches(
         beta,
         w,
         depth,
@@ -302,7 +306,7 @@ def _mu_obstacle_heights_compiled(points_m, circles, k, outside_fov, d_s, influe
         k,
         circles.n_heights,
         np.ascontiguousarray(outside_fov, dtype=np.bool_),
-        _paint_workspace(circles.n_heights, k),
+        paint_workspace(circles.n_heights, k),
     )
 
 

@@ -426,3 +426,54 @@ def test_the_rotation_step_is_the_reference(seed, model):
     for r, n in zip(ref[:8], new[:8]):
         np.testing.assert_array_equal(np.asarray(n), np.asarray(r))
     assert ref[8:] == new[8:]
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seeds, st.sampled_from(["circle", "footprint", "by_height"]))
+def test_a_whole_control_step_is_the_reference(seed, model):
+    """Controller.step compiled (memory, _kernels_nb.translation_step, rotation_step) against the numpy
+    reference, from one random state of the hysteresis, the recovery and the turn, at a random pose in the
+    paper's corridor: every field of the record and the state after it."""
+    import copy
+
+    rng = np.random.default_rng(seed)
+    scene = load_scene("paper_situation_c").with_params(
+        controller={"model": model, "travel_tie_tolerance": float(rng.choice([0.0, 0.01]))}
+    )
+    sim = Simulator(scene)
+    for _ in range(int(rng.integers(1, 4))):
+        sim.step()
+    ctrl = sim.controller
+    t = sim.t_s
+    pose = (float(rng.uniform(0.5, 9.0)), float(rng.uniform(-0.6, 0.6)), float(rng.uniform(-math.pi, math.pi)))
+    pick = lambda p, v: v if rng.random() < p else None  # noqa: E731
+    ctrl._hold_yaw = pick(0.8, float(rng.uniform(-math.pi, math.pi)))
+    ctrl._travel_yaw = pick(0.7, float(rng.uniform(-math.pi, math.pi)))
+    ctrl._stuck_yaw = pick(0.5, float(rng.uniform(-math.pi, math.pi)))
+    ctrl._target_yaw = pick(0.5, float(rng.uniform(-math.pi, math.pi)))
+    ctrl._turn_side = pick(0.5, float(rng.choice([-1.0, 1.0])))
+    ctrl._recovery_until = t + 1.0 if rng.random() < 0.3 else -math.inf
+    if rng.random() < 0.4:  # stuck: no progress over the whole window
+        ctrl._trail.clear()
+        ctrl._trail.append((t - 10.0, pose[0], pose[1]))
+    scans = list(sim.lrf_array.scan(pose, np.random.default_rng(0), None))
+    goal = sim.goal_in_robot_frame(pose)
+    out = {}
+    for m in kernels.MODES:
+        c = copy.deepcopy(ctrl)
+        with kernels.using(m):
+            rec = c.step(scans, goal, pose, t + 0.05)
+        state = (c._hold_yaw, c._travel_yaw, c._stuck_yaw, c._target_yaw, c._turn_side, c._recovery_until, c._vel)
+        out[m] = (rec, state)
+    (ref, s_ref), (new, s_new) = out["numpy"], out["compiled"]
+    assert s_new == s_ref
+    for f in ref.__dataclass_fields__:
+        a, b = getattr(ref, f), getattr(new, f)
+        if isinstance(a, tuple) and a and isinstance(a[0], np.ndarray):
+            assert len(a) == len(b)
+            for x, y in zip(a, b):
+                np.testing.assert_array_equal(y, x)
+        elif isinstance(a, np.ndarray) or a is None or isinstance(b, np.ndarray):
+            np.testing.assert_array_equal(np.asarray(b), np.asarray(a), err_msg=f)
+        else:
+            assert a == b, f
