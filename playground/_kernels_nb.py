@@ -811,8 +811,23 @@ def _thin(rx, ry, keep, t, sv, n_fresh, spacing):
     than ``spacing`` to one taken before it is dropped."""
     sp2 = spacing * spacing
     n_new = 0
+    x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
     for i in range(n_fresh):
-        n_new += keep[i]
+        if keep[i]:
+            n_new += 1
+            x0, y0 = min(x0, rx[i]), min(y0, ry[i])
+            x1, y1 = max(x1, rx[i]), max(y1, ry[i])
+    if n_new == 0:
+        return
+    # the older points that can be that close to a new one: inside the new ones' box grown by twice the spacing
+    grow = 2.0 * spacing
+    x0, y0, x1, y1 = x0 - grow, y0 - grow, x1 + grow, y1 + grow
+    olds = np.empty(len(rx) - n_fresh, dtype=np.int64)
+    n_old = 0
+    for j in range(n_fresh, len(rx)):
+        if keep[j] and x0 <= rx[j] <= x1 and y0 <= ry[j] <= y1:
+            olds[n_old] = j
+            n_old += 1
     new = np.empty(n_new, dtype=np.int64)
     r2 = np.empty(n_new)
     n_new = 0
@@ -821,13 +836,13 @@ def _thin(rx, ry, keep, t, sv, n_fresh, spacing):
             continue
         x, y = rx[i], ry[i]
         seen = False
-        for j in range(n_fresh, len(rx)):
-            if keep[j]:
-                dx = rx[j] - x
-                dy = ry[j] - y
-                if dx * dx + dy * dy < sp2:
-                    t[j], sv[j] = t[i], sv[i]
-                    seen = True
+        for o in range(n_old):
+            j = olds[o]
+            dx = rx[j] - x
+            dy = ry[j] - y
+            if dx * dx + dy * dy < sp2:
+                t[j], sv[j] = t[i], sv[i]
+                seen = True
         if seen:
             keep[i] = False
         else:
