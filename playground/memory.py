@@ -136,7 +136,9 @@ class PointMemory:
     moved (that scan against the one ``motion_window_s`` before it, :func:`moving_points`) it is not kept, so a
     person who walked out of view is not remembered where it was; one who stands still is, like a wall. Only
     those few points are vetted, not every scan: what matters is what would be remembered (``explain`` also
-    judges every scan whole, for the record). Odometry is exact in the simulator."""
+    judges every scan whole, for the record). What is remembered is thinned to one point per ``spacing_m``
+    (:func:`thin`), so a robot that dithers does not pile up copies of the same wall. Odometry is exact in the
+    simulator."""
 
     def __init__(
         self,
