@@ -461,6 +461,13 @@ def _wrap1(a):
 
 
 @njit(**_JIT)
+def _on_side(phi_i, phi_g, side):
+    """Whether the front turned to ``phi_i`` lies on ``side`` (±1) of the goal direction (np.sign(wrap(·)) == side)."""
+    w = _wrap1(phi_i - phi_g)
+    return (w > 0.0 and side == 1.0) or (w < 0.0 and side == -1.0)
+
+
+@njit(**_JIT)
 def rotation_step(
     groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
@@ -527,32 +534,24 @@ def rotation_step(
             if i < 0 or m < mg:
                 i, mg = g, m
         turn_side = -1.0 if right[i] < left[i] else 1.0
-    on_side = False
+    on_side = False  # the pool: the near-best on the turn's side, if there are any, else all the near-best
     for i in range(k_n):
-        if h[i] >= floor:
-            w = _wrap1(phi[i] - phi_g)
-            if (w > 0.0 and turn_side == 1.0) or (w < 0.0 and turn_side == -1.0):
-                on_side = True
-                break
+        if h[i] >= floor and _on_side(phi[i], phi_g, turn_side):
+            on_side = True
+            break
     k = -1
     if target_yaw == target_yaw:  # closest to the previous step's choice
         ref = _wrap1(target_yaw - yaw)
         dk = np.inf
         for i in range(k_n):
-            if h[i] >= floor:
-                w = _wrap1(phi[i] - phi_g)
-                if on_side and not ((w > 0.0 and turn_side == 1.0) or (w < 0.0 and turn_side == -1.0)):
-                    continue
+            if h[i] >= floor and (not on_side or _on_side(phi[i], phi_g, turn_side)):
                 d = abs(_wrap1(phi[i] - ref))
                 if d < dk:
                     dk, k = d, i
     else:
         hk = -np.inf
         for i in range(k_n):
-            if h[i] >= floor:
-                w = _wrap1(phi[i] - phi_g)
-                if on_side and not ((w > 0.0 and turn_side == 1.0) or (w < 0.0 and turn_side == -1.0)):
-                    continue
+            if h[i] >= floor and (not on_side or _on_side(phi[i], phi_g, turn_side)):
                 if k < 0 or h[i] > hk:
                     hk, k = h[i], i
     return g_out, need, rmu_o_g, pmf, k, _wrap1(yaw + phi[k]), turn_side
