@@ -376,16 +376,8 @@ def translation_step(
             for i in range(k_n):
                 mu_h[r, i] *= taper[r, i]
     out = np.empty((4, k_n))
-    goal = mu_goal(phi, phi_g, g_a, g_b)
-    for i in range(k_n):
-        v = mu_h[0, i]
-        for r in range(1, n_rows):
-            if mu_h[r, i] < v:
-                v = mu_h[r, i]
-        out[0, i] = v
-        out[1, i] = goal[i]
-        m = goal[i]
-        out[2, i] = m if m < v else v  # np.minimum(tμ_g, tμ_o)
+    out[1] = mu_goal(phi, phi_g, g_a, g_b)
+    _integrate_mix(mu_h, out[1], out[0], out[2])
     score = np.empty(k_n)
     for i in range(k_n):
         wt = 1.0
@@ -408,6 +400,23 @@ def translation_step(
         out[3, i] = wt
         score[i] = out[2, i] * wt if weighted else out[2, i]
     return mu_h, out, _best_direction(score, phi, ref, tie_tolerance, phi_g)
+
+
+@njit(**_JIT)
+def _integrate_mix(rows, goal, integrated, mixed):
+    """Eq. (3), the logical product of the rows (fpm.integrate), into ``integrated``, and its logical product
+    with the goal PMF (np.minimum(goal, integrated)) into ``mixed``; whether any direction is open (> 0)."""
+    open_any = False
+    for i in range(rows.shape[1]):
+        v = rows[0, i]
+        for r in range(1, rows.shape[0]):
+            if rows[r, i] < v:
+                v = rows[r, i]
+        integrated[i] = v
+        open_any = open_any or v != 0.0
+        m = goal[i]
+        mixed[i] = m if m < v else v
+    return open_any
 
 
 @njit(**_JIT)
@@ -494,16 +503,7 @@ def rotation_step(
             b0, b1 = circ_blocks[g, 0], circ_blocks[g, 1]
             rw = robot_width(circ_xy[b0:b1], circ_r[b0:b1], cos_phi, sin_phi, -s, c)
             rmu_o_g[g] = mu_obstacle_rot(la[g], rw, d_s, d_r)
-    open_any = False
-    for i in range(k_n):
-        v = rmu_o_g[0, i]
-        for g in range(1, n_g):
-            if rmu_o_g[g, i] < v:
-                v = rmu_o_g[g, i]
-        pmf[0, i] = v
-        open_any = open_any or v != 0.0
-        m = rmu_g[i]
-        pmf[1, i] = m if m < v else v  # np.minimum(rμ_g, rμ_o)
+    open_any = _integrate_mix(rmu_o_g, rmu_g, pmf[0], pmf[1])
     pmf[2] = orientation_score(pmf[1], zeta_n, step)
     h = pmf[2]
     if any_need and not open_any:  # no orientation keeps d_s: hold the orientation (Controller.step)
