@@ -562,7 +562,7 @@ def wrap(a):
     """angles.wrap: (a + π) mod 2π − π, the floored modulo of numpy and Python."""
     out = np.empty(len(a))
     for i in range(len(a)):
-        out[i] = (a[i] + math.pi) % TWO_PI - math.pi
+        out[i] = _wrap1(a[i])
     return out
 
 

@@ -136,7 +136,6 @@ class Controller:
             np.concatenate([c.xy for c in self._rot_circles]).reshape(-1, 2), dtype=float
         )
         self._rot_r = np.ascontiguousarray(np.concatenate([c.r for c in self._rot_circles]), dtype=float)
-        self._alpha_g: np.ndarray | None = None
         self._width_facing_arr = np.array(self._width_facing)
         self._rot_multi_arr = np.array(self._rot_multi, dtype=bool)
         self._cs_phi = (np.cos(self.phi), np.sin(self.phi))
@@ -203,10 +202,10 @@ class Controller:
         )
         if kernels.enabled() and not (stuck and t_s >= self._recovery_until and self._hold_yaw is not None):
             # one compiled call from the notches to φ_out (no recovery can start at this step)
-            mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v = self._translation_compiled(
-                near, phi_g, dist, yaw_rad, t_s, prev
-            )
             recovery, started = ("switch" if t_s < self._recovery_until else ""), False
+            mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v = self._translation_compiled(
+                near, phi_g, dist, yaw_rad, recovery, prev
+            )
         else:
             mu_o_h = fpm.mu_obstacle_heights(near, self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
             if self._fov_taper is not None:
@@ -223,11 +222,8 @@ class Controller:
             self._hold_yaw = yaw_rad + phi_out
 
         # --- rotation: L_a, L_r, eq. (5), eq. (6) per height (footprint: one group for all scans)
-        if p.model == "footprint":
-            groups = stacked.reshape(1, -1, 2)
-            alpha = self._range_h.max(initial=0.0)
-        else:
-            groups, alpha = stacked, self._range_h
+        groups = stacked.reshape(1, -1, 2) if p.model == "footprint" else stacked
+        alpha = self._alpha_g  # each group's sensor range (footprint: the longest)
         peak = phi_out if p.rot_goal == "travel" else phi_g
         rmu_g = mu_g if peak == phi_g else fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
         if kernels.enabled() and int(round(p.zeta_rad / self.step_rad)) <= len(phi):  # as orientation_score's
@@ -324,9 +320,9 @@ class Controller:
     def _rotation_compiled(self, groups, alpha, phi_g: float, rmu_g: np.ndarray, yaw_rad: float):
         """:meth:`_rotation` in one compiled call (_kernels_nb.rotation_step)."""
         p = self.p
-        alpha = self._alpha_g if self._alpha_g is not None else np.ascontiguousarray(alpha, dtype=float)
         g_out, need_g, rmu_o_g, pmf, k, target, side = kernels.get().rotation_step(
-            np.ascontiguousarray(groups, dtype=float), math.cos(phi_g), math.sin(phi_g), float(p.lookahead), alpha,
+            np.ascontiguousarray(groups, dtype=float), math.cos(phi_g), math.sin(phi_g), float(p.lookahead),
+            alpha,
             self._width_facing_arr, self._rot_multi_arr, float(p.d_s), float(p.d_r), self._rot_xy, self._rot_r,
             self._rot_blocks, self._cs_phi[0], self._cs_phi[1], self.phi, float(phi_g), rmu_g,
             int(round(p.zeta_rad / self.step_rad)),
@@ -440,13 +436,13 @@ class Controller:
         back = float(fpm.wrap(self._stuck_yaw - yaw)) if recovery and self._stuck_yaw is not None else None
         return float(fpm.wrap(self._hold_yaw - yaw)), back
 
-    def _translation_compiled(self, near, phi_g: float, dist: float, yaw: float, t_s: float, prev):
+    def _translation_compiled(self, near, phi_g: float, dist: float, yaw: float, recovery: str, prev):
         """The translation part of :meth:`step` from the notches to φ_out and v in one compiled call
         (_kernels_nb.translation_step), for a step at which no recovery starts."""
         p, lim, phi = self.p, self.limits, self.phi
         beta, w, depth, row = fpm.notches_compiled(near, self._circle_rows, p.d_s, p.influence)
         g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
-        args = self._weight_args(yaw, "switch" if t_s < self._recovery_until else "")
+        args = self._weight_args(yaw, recovery)
         prev_rel, back = args if args is not None else (0.0, None)
         n_rows = self._circle_rows.n_heights
         mu_o_h, out, k = kernels.get().translation_step(

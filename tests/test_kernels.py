@@ -411,7 +411,7 @@ def test_the_rotation_step_is_the_reference(seed, model):
         )
     stacked = fpm.stack_points(pts)
     groups = stacked.reshape(1, -1, 2) if model == "footprint" else stacked
-    alpha = ctrl._range_h.max(initial=0.0) if model == "footprint" else ctrl._range_h
+    alpha = ctrl._alpha_g  # each group's sensor range, as the step passes it
     rmu_g = np.round(rng.uniform(0, 1, len(ctrl.phi)) * 4) / 4  # ties
     yaw = float(rng.uniform(-math.pi, math.pi))
     target = None if rng.random() < 0.4 else float(rng.uniform(-math.pi, math.pi))

@@ -211,16 +211,7 @@ def _obstacles(raw: Any, ctx: Ctx, root: Any, base_dir: Path | None) -> tuple[Ob
                 ctx.fail(p + ".height", "required field is missing (expected a number: the prism's height)", item)
             shape.update(_polygon(item, p, ctx), height_m=o["height"])
         else:
-            mesh = resolve_asset(o["mesh"], base_dir)
-            if mesh is None:
-                looked = ", ".join(str(c) for c in asset_candidates(o["mesh"], base_dir))
-                ctx.fail(
-                    p + ".mesh",
-                    f"expected an existing mesh file, {o['mesh']!r} not found (looked at: {looked})",
-                    item,
-                    "mesh",
-                )
-            shape["mesh"] = mesh
+            shape["mesh"] = _existing_file(item, o, "mesh", "mesh file", p, ctx, base_dir)
         out.append(
             ObstacleSpec(
                 name=o["name"],
@@ -307,6 +298,16 @@ def _ring(raw: Any, path: str, ctx: Ctx, parent: Any, key: Any) -> tuple[tuple[f
     return pts
 
 
+def _existing_file(item: Any, o: dict, key: str, what: str, p: str, ctx: Ctx, base_dir: Path | None) -> Path:
+    """The file an obstacle's ``key`` names (beside the scene, or a bundled asset), or the one-line error that
+    says where it was looked for."""
+    path = resolve_asset(o[key], base_dir)
+    if path is None:
+        looked = ", ".join(str(c) for c in asset_candidates(o[key], base_dir))
+        ctx.fail(f"{p}.{key}", f"expected an existing {what}, {o[key]!r} not found (looked at: {looked})", item, key)
+    return path
+
+
 def _polygons_file(item: Any, o: dict, p: str, ctx: Ctx, base_dir: Path | None, names: set[str]) -> list[ObstacleSpec]:
     """An entry ``polygons: FILE``: one polygon obstacle per polygon of the GeoJSON file (playground/polyfile.py),
     named ``NAME_0``, ``NAME_1``, ..., each checked like a ``polygon:`` entry; ``source`` names the file."""
@@ -317,15 +318,7 @@ def _polygons_file(item: Any, o: dict, p: str, ctx: Ctx, base_dir: Path | None, 
 
     if o["height"] is None:
         ctx.fail(p + ".height", "required field is missing (expected a number: the prisms' height)", item)
-    path = resolve_asset(o["polygons"], base_dir)
-    if path is None:
-        looked = ", ".join(str(c) for c in asset_candidates(o["polygons"], base_dir))
-        ctx.fail(
-            p + ".polygons",
-            f"expected an existing GeoJSON file, {o['polygons']!r} not found (looked at: {looked})",
-            item,
-            "polygons",
-        )
+    path = _existing_file(item, o, "polygons", "GeoJSON file", p, ctx, base_dir)
     try:
         rings = read_polygons(path)
     except (PolygonFileError, OSError) as e:

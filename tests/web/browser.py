@@ -26,3 +26,15 @@ def wait_for(cond, timeout=15.0, what="condition"):
             return
         time.sleep(0.05)
     raise AssertionError(f"timed out after {timeout:g} s waiting for {what}")
+
+
+def open_page(playwright, url: str, server, viewport=(1280, 800)):
+    """Debian's Chromium on ``url``, once the page's websocket has connected to the viser ``server``: (browser,
+    page, the page's uncaught errors as they come)."""
+    browser = playwright.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+    page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]})
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(url)
+    wait_for(lambda: len(server.get_clients()) >= 1, 20.0, "the websocket to connect")
+    return browser, page, errors

@@ -15,7 +15,7 @@ from playground.resources import bundled_scenes_dir
 from playground.scene import load_scene
 from playground.web.app import App, free_port
 
-from .browser import ARGS, CHROMIUM, wait_for
+from .browser import open_page, wait_for
 from .test_editor_browser import mouse_drag, screen_point
 
 pytestmark = pytest.mark.browser
@@ -28,10 +28,7 @@ def test_drag_an_obstacle_in_the_playground_then_save(tmp_path):
     app = App(path, port=free_port(), start=False)
     try:
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-            page = browser.new_page(viewport={"width": 1280, "height": 800})
-            page.goto(app.url)
-            wait_for(lambda: len(app.server.get_clients()) >= 1, 20.0, "the websocket to connect")
+            browser, page, _ = open_page(p, app.url, app.server)
             page.get_by_role("button", name="Save", exact=True).wait_for(state="attached", timeout=20000)
             client = next(iter(app.server.get_clients().values()))
             client.camera.position = (6.5, -0.5, 7.0)  # above obstacle 2, looking down

@@ -16,7 +16,7 @@ from playground.scene import load_scene
 from playground.web.app import free_port
 from playground.web.editor import Editor
 
-from .browser import ARGS, CHROMIUM, wait_for
+from .browser import open_page, wait_for
 
 pytestmark = pytest.mark.browser
 
@@ -48,10 +48,7 @@ def editor(tmp_path_factory):
 @pytest.fixture(scope="module")
 def page(editor):
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        pg = browser.new_page(viewport={"width": 1100, "height": 700})
-        pg.goto(f"http://127.0.0.1:{editor.server.get_port()}")
-        wait_for(lambda: len(editor.server.get_clients()) >= 1, 20.0, "the websocket to connect")
+        browser, pg, _ = open_page(p, f"http://127.0.0.1:{editor.server.get_port()}", editor.server, (1100, 700))
         pg.get_by_role("button", name="Save", exact=True).wait_for(state="visible", timeout=20000)
         yield pg
         browser.close()

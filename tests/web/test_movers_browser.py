@@ -15,7 +15,7 @@ from playwright.sync_api import sync_playwright
 from playground.resources import bundled_scenes_dir
 from playground.web.app import App, free_port
 
-from .browser import ARGS, CHROMIUM, wait_for
+from .browser import open_page, wait_for
 
 pytestmark = pytest.mark.browser
 
@@ -35,12 +35,7 @@ def test_a_mover_moves_in_the_page_between_two_times(tmp_path):
     app = App(path, port=free_port())
     try:
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-            page = browser.new_page(viewport={"width": 1280, "height": 720})
-            errors: list[str] = []
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.goto(app.url)
-            wait_for(lambda: len(app.server.get_clients()) >= 1, 20.0, "the websocket to connect")
+            browser, page, errors = open_page(p, app.url, app.server, (1280, 720))
             page.get_by_text("Play", exact=True).first.wait_for(state="visible", timeout=20000)
 
             def node(name):

@@ -11,7 +11,7 @@ from playwright.sync_api import sync_playwright
 
 from playground.web.app import App, free_port
 
-from .browser import ARGS, CHROMIUM, wait_for
+from .browser import open_page, wait_for
 from .test_editor_browser import mouse_drag, screen_point
 
 pytestmark = pytest.mark.browser
@@ -46,12 +46,7 @@ def test_cylinder_and_polygon_in_the_page_drag_click_and_add_cylinder(tmp_path):
     app = App(path, port=free_port())  # its thread pushes every change to the page (paused)
     try:
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-            page = browser.new_page(viewport={"width": 1280, "height": 800})
-            errors: list[str] = []
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.goto(app.url)
-            wait_for(lambda: len(app.server.get_clients()) >= 1, 20.0, "the websocket to connect")
+            browser, page, errors = open_page(p, app.url, app.server)
             page.get_by_role("button", name="Add cylinder", exact=True).wait_for(state="attached", timeout=20000)
             (node,) = app.scene3d.prism_groups  # the yard's merged prism node
             assert app.scene3d.prism_groups[node] == ("yard",)

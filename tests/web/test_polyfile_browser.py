@@ -13,7 +13,7 @@ from test_mapscene import write_room
 from playground.mapscene import import_map
 from playground.web.app import App, free_port
 
-from .browser import ARGS, CHROMIUM, wait_for
+from .browser import open_page, wait_for
 from .test_editor_browser import mouse_drag, screen_point
 from .test_obstacle_kinds_browser import TREE_JS
 
@@ -30,12 +30,7 @@ def test_a_polygon_file_scene_opens_and_its_polygons_refuse_a_drag(tmp_path):
     app = App(out, port=free_port())
     try:
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-            page = browser.new_page(viewport={"width": 1280, "height": 800})
-            errors: list[str] = []
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.goto(app.url)
-            wait_for(lambda: len(app.server.get_clients()) >= 1, 20.0, "the websocket to connect")
+            browser, page, errors = open_page(p, app.url, app.server)
             names = {o.name for o in app.document.scene.obstacles}
             assert names == {"map_0", "map_1", "map_2"}
             nodes = list(app.scene3d.prism_groups)
