@@ -136,65 +136,7 @@ def near_points(stacked, within_m):
 
 
 # ---------------------------------------------------------------------------------------------
-# Obstacle PMF (reference: fpm.notch_intervals, fpm.paint_max, fpm.mu_obstacle_heights)
-
-
-@njit(**_JIT)
-def notch_pairs(points, cxy, cr, blocks, d_s, influence):
-    """The (point, circle) pairs of depth > 0, each height's points with its own circles (``blocks``: the
-    (start, end) circle rows of each height, end = start where a height has none): per pair dx, dy (point −
-    centre), min(1, (r + d_s)/ρ), the depth a(p) and the height. β = atan2(dy, dx) and w = asin(ratio) are left
-    to numpy (fpm.notch_intervals)."""
-    n_h, n_p = points.shape[0], points.shape[1]
-    cap = 0
-    most = 0
-    for h in range(n_h):
-        cap += (blocks[h, 1] - blocks[h, 0]) * n_p
-        most = max(most, blocks[h, 1] - blocks[h, 0])
-    dxs = np.empty(cap)
-    dys = np.empty(cap)
-    ratio = np.empty(cap)
-    depth = np.empty(cap)
-    row = np.empty(cap, dtype=np.int64)
-    px = np.empty(n_p)
-    py = np.empty(n_p)
-    clear = np.empty(n_p)
-    rhos = np.empty((most, n_p))
-    scale = influence - d_s
-    m = 0
-    for h in range(n_h):
-        s, e = blocks[h, 0], blocks[h, 1]
-        if e == s:
-            continue
-        for p in range(n_p):
-            px[p] = points[h, p, 0]
-            py[p] = points[h, p, 1]
-            clear[p] = np.inf
-        for c in range(s, e):  # circle by circle over all points: vectorised
-            cx, cy, r = cxy[c, 0], cxy[c, 1], cr[c]
-            rc = rhos[c - s]
-            for p in range(n_p):
-                dx = px[p] - cx
-                dy = py[p] - cy
-                rho = math.sqrt(dx * dx + dy * dy)
-                rc[p] = rho
-                gap = rho - r
-                clear[p] = gap if gap < clear[p] else clear[p]
-        for p in range(n_p):
-            a = (influence - clear[p]) / scale
-            if a > 1.0:
-                a = 1.0
-            if not a > 0.0:  # depth 0 (or nan): paints nothing
-                continue
-            for c in range(s, e):
-                q = (cr[c] + d_s) / rhos[c - s, p]
-                dxs[m] = px[p] - cxy[c, 0]
-                dys[m] = py[p] - cxy[c, 1]
-                ratio[m] = q if q < 1.0 else 1.0
-                depth[m] = a
-                row[m] = h
-                m += 1
-    return dxs[:m], dys[:m], ratio[:m], depth[:m], row[:m]
+# Obstacle PMF (reference: fpm.notch_bins, fpm.paint_max, fpm.mu_obstacle_heights)
 
 
 _LOG2 = np.array([0] + [int(math.floor(math.log2(n))) for n in range(1, 4097)], dtype=np.int64)
@@ -208,62 +150,175 @@ def _floor_log2(n):
     return lev
 
 
+#: how far (rad) a guessed end of a notch must lie from a bin for the guess to be sure: fifty times the guess's
+#: error, and far more than the test's tolerance
+GUESS_MARGIN_RAD = 1e-4
+
+
 @njit(**_JIT)
-def paint_notches(beta, w, depth, row, k, n_rows, outside_fov, table):
-    """1 − (per row, the max depth of the notches [β − w, β + w] covering each direction bin), 0 outside the
-    field of view: the same bins as fpm.mu_obstacle_heights, and the sparse table of fpm.paint_max with each
-    interval's start taken modulo k (w <= π/2: an interval is at most k/2 + 1 bins, so a row of k + k/2 + 4 bins
-    holds it, and its end past k folds back onto the start at the end). ``table``: a flat workspace of at least
-    (floor(log2 k) + 2) · n_rows · (k + k/2 + 4) (its contents are overwritten; a level is zeroed when first
-    used)."""
+def _atan_guess(t):
+    """atan(t) for t in [0, 1] to 2e-6 rad (an odd polynomial): only to guess where a notch's run of bins ends."""
+    s = t * t
+    p = -0.011719112171159727
+    p = p * s + 0.05264729432265447
+    p = p * s - 0.1164264329271902
+    p = p * s + 0.19354035850398013
+    p = p * s - 0.3326228255612458
+    p = p * s + 0.999977219021901
+    return p * t
+
+
+@njit(**_JIT)
+def _atan2_guess(y, x):
+    """atan2(y, x) to 2e-6 rad, without branches (so that a loop over pairs vectorises)."""
+    ax, ay = abs(x), abs(y)
+    steep = ay > ax
+    big = ay if steep else ax
+    small = ax if steep else ay
+    r = _atan_guess(small / (big if big > 0.0 else 1.0))
+    r = 0.5 * math.pi - r if steep else r
+    r = math.pi - r if x < 0.0 else r
+    return -r if y < 0.0 else r
+
+
+@njit(**_JIT)
+def _blocks(ux, uy, j, k, qx, qy, limit):
+    """Whether bin j (unwrapped, in [−K, 2K)) is blocked: u_j·q >= limit (fpm.notch_bins)."""
+    jj = j + k * ((j < 0) - (j >= k))  # (no integer division, no branch)
+    return ux[jj] * qx + uy[jj] * qy >= limit
+
+
+@njit(**_JIT)
+def obstacle_pmf(points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table):
+    """tμ_o^{hi} of every height (reference: fpm.mu_obstacle_heights on fpm.notch_bins and fpm.paint_max): each
+    height's points with its own circles (``blocks``: the (start, end) circle rows of each height, end = start
+    where a height has none), the depth a(p) from the clearance to the height's circles, the blocked run of
+    bins of each (point, circle) pair of depth > 0 (its ends guessed with :func:`_atan2_guess`, then corrected
+    bin by bin with fpm.notch_bins' test, so the very bins of the reference), marked straight into the sparse
+    table of fpm.paint_max (each run's start taken modulo K: a run is at most K/2 + 1 bins, so a row of
+    K + K/2 + 4 bins holds it, and its end past K folds back onto the start at the end), 1 − the max depth per
+    bin, 0 outside the field of view. ``table``: a flat workspace of at least (floor(log2 K) + 2) · H ·
+    (K + K/2 + 4) (overwritten; a level is zeroed when first used)."""
+    n_h, n_p = points.shape[0], points.shape[1]
+    k = len(ux)
     inv_step = k / TWO_PI
-    n = len(beta)
-    lo_f = np.empty(n)
-    hi_f = np.empty(n)
-    for i in range(n):  # no branches: this loop is vectorised
-        centre = (beta[i] + math.pi) * inv_step
-        half = w[i] * inv_step
-        lo_f[i] = math.ceil(centre - half - 1e-9)
-        hi_f[i] = math.floor(centre + half + 1e-9)
     width = k + k // 2 + 4
-    size = n_rows * width
+    size = n_h * width
     n_lev = 1
     table[:size] = 0.0
-    for i in range(n):
-        if hi_f[i] < lo_f[i]:  # a notch narrower than a bin that falls between two bins: it paints nothing
+    scale = influence - d_s
+    clear = np.empty(n_p)
+    xs = np.empty(n_p)
+    ys = np.empty(n_p)
+    dep = np.empty(n_p)
+    qxs = np.empty(n_p)
+    qys = np.empty(n_p)
+    lims = np.empty(n_p)
+    los = np.empty(n_p)
+    his = np.empty(n_p)
+    sure = np.empty(n_p, dtype=np.bool_)
+    margin = GUESS_MARGIN_RAD * inv_step
+    run1, run2, run_a = -1, -1, 0.0  # a run of bins not yet written to the table, and its depth
+    for h in range(n_h):
+        s, e = blocks[h, 0], blocks[h, 1]
+        if e == s:
             continue
-        lo = int(lo_f[i])
-        ln = int(hi_f[i]) - lo + 1
-        if lo < 0:
-            lo += k
-        elif lo >= k:
-            lo -= k
-        lev = _LOG2[ln] if ln < len(_LOG2) else _floor_log2(ln)
-        while n_lev <= lev:  # first use of a level: zero it
-            table[n_lev * size : (n_lev + 1) * size] = 0.0
-            n_lev += 1
-        a = depth[i]
-        j = lev * size + row[i] * width + lo
-        if a > table[j]:
-            table[j] = a
-        j += ln - (1 << lev)
-        if a > table[j]:
-            table[j] = a
+        pts = points[h]
+        clear[:] = np.inf
+        for c in range(s, e):  # the clearance of the height's model to each point: vectorised over points
+            cx, cy, r = cxy[c, 0], cxy[c, 1], cr[c]
+            for p in range(n_p):
+                dx = pts[p, 0] - cx
+                dy = pts[p, 1] - cy
+                gap = math.sqrt(dx * dx + dy * dy) - r
+                clear[p] = gap if gap < clear[p] else clear[p]
+        n = 0
+        for p in range(n_p):  # the points of depth > 0
+            a = (influence - clear[p]) / scale
+            if a > 1.0:
+                a = 1.0
+            if a > 0.0:  # (depth 0 or nan paints nothing)
+                xs[n] = pts[p, 0]
+                ys[n] = pts[p, 1]
+                dep[n] = a
+                n += 1
+        for c in range(s, e):
+            cx, cy, reach = cxy[c, 0], cxy[c, 1], cr[c] + d_s
+            for i in range(n):  # each pair's q, test limit and guessed run: no branches, vectorised
+                qx = xs[i] - cx
+                qy = ys[i] - cy
+                q2 = qx * qx + qy * qy
+                q = math.sqrt(q2)
+                v = q2 - reach * reach
+                cc = math.sqrt(v if v > 0.0 else 0.0)
+                lims[i] = cc - tolerance * q
+                qx = 1.0 if q2 == 0.0 else qx  # β = 0
+                qxs[i] = qx
+                qys[i] = qy
+                mid = (_atan2_guess(qy, qx) + math.pi) * inv_step
+                half = _atan2_guess(reach, cc) * inv_step
+                lo_f = mid - half
+                hi_f = mid + half
+                los[i] = math.ceil(lo_f)
+                his[i] = math.floor(hi_f)
+                # sure: both ends more than GUESS_MARGIN_RAD from a bin, so no guess error moves them
+                f_lo = lo_f - math.floor(lo_f)
+                f_hi = hi_f - his[i]
+                sure[i] = (f_lo > margin) & (f_lo < 1.0 - margin) & (f_hi > margin) & (f_hi < 1.0 - margin)
+            for i in range(n):  # the exact ends where the guess was not sure, and the run into the table
+                lo, hi = int(los[i]), int(his[i])
+                if not sure[i]:
+                    qx, qy, limit = qxs[i], qys[i], lims[i]
+                    if _blocks(ux, uy, lo - 1, k, qx, qy, limit):  # the run starts earlier: walk down to its start
+                        lo -= 1
+                        while _blocks(ux, uy, lo - 1, k, qx, qy, limit):
+                            lo -= 1
+                    else:  # walk up to the first blocked bin, at most one past the guessed end
+                        while lo <= hi + 1 and not _blocks(ux, uy, lo, k, qx, qy, limit):
+                            lo += 1
+                    if _blocks(ux, uy, hi + 1, k, qx, qy, limit):  # the run ends later: walk up to its end
+                        hi += 1
+                        while _blocks(ux, uy, hi + 1, k, qx, qy, limit):
+                            hi += 1
+                    else:
+                        while hi >= lo and not _blocks(ux, uy, hi, k, qx, qy, limit):
+                            hi -= 1
+                if hi < lo:  # narrower than a bin, between two bins: blocks none
+                    continue
+                ln = hi - lo + 1
+                lo = lo + k if lo < 0 else (lo - k if lo >= k else lo)
+                lev = _LOG2[ln] if ln < len(_LOG2) else _floor_log2(ln)
+                j1 = lev * size + h * width + lo
+                j2 = j1 + ln - (1 << lev)
+                a = dep[i]
+                if j1 == run1 and j2 == run2:  # the same run as the pair before (the next beam, mostly)
+                    run_a = a if a > run_a else run_a
+                    continue
+                if run1 >= 0:
+                    table[run1] = max(table[run1], run_a)
+                    table[run2] = max(table[run2], run_a)
+                while n_lev <= lev:  # first use of a level: zero it
+                    table[n_lev * size : (n_lev + 1) * size] = 0.0
+                    n_lev += 1
+                run1, run2, run_a = j1, j2, a
+    if run1 >= 0:
+        table[run1] = max(table[run1], run_a)
+        table[run2] = max(table[run2], run_a)
     for lev in range(n_lev - 1, 0, -1):
-        half = 1 << (lev - 1)
+        half_b = 1 << (lev - 1)
         below = table[(lev - 1) * size : lev * size]
         this = table[lev * size : (lev + 1) * size]
         for j in range(size):
             v = this[j]
             b = below[j]
             below[j] = v if v > b else b
-        for j in range(size - half):
+        for j in range(size - half_b):
             v = this[j]
-            b = below[j + half]
-            below[j + half] = v if v > b else b
-    mu = np.empty((n_rows, k))
+            b = below[j + half_b]
+            below[j + half_b] = v if v > b else b
+    mu = np.empty((n_h, k))
     tail = width - k
-    for r in range(n_rows):
+    for r in range(n_h):
         o = r * width
         for j in range(k):
             v = table[o + j]
@@ -358,11 +413,11 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 
 @njit(**_JIT)
 def translation_step(
-    beta, w, depth, row, n_rows, outside_fov, table, taper, phi, phi_g, g_a, g_b, weighted, prev_rel, hold,
-    hold_rad, penalty, back_rel, tie_tolerance, ref
+    points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a, g_b,
+    weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
 ):  # fmt: skip
-    """The translational decision of one control step from the notches (β, w, depth, row) (reference: the
-    translation part of Controller.step, fpm.mu_obstacle_heights, fpm.travel_weight and
+    """The translational decision of one control step from the points (reference: the translation part of
+    Controller.step, fpm.mu_obstacle_heights (:func:`obstacle_pmf`), fpm.travel_weight and
     fpm.defuzzify_translation; docs/method.md §5, §7.9): tμ_o^{hi} painted, times the view-edge ``taper``
     (an empty array: none), tμ_o (eq. 3), tμ_g (eqs. 1–2), tμ_mix, the travel weight (``weighted``: around
     ``prev_rel``, halved within 90° of ``back_rel`` unless that is nan) and φ_out = argmax tμ_mix·weight with
@@ -370,7 +425,8 @@ def translation_step(
     k = −1 where the ties need the reference's side sums (an exact tie on both sides of ``ref`` with the goal at
     ``ref``: the caller asks fpm.best_direction)."""
     k_n = len(phi)
-    mu_h = paint_notches(beta, w, depth, row, k_n, n_rows, outside_fov, table)
+    n_rows = points.shape[0]
+    mu_h = obstacle_pmf(points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table)
     if taper.shape[0] > 0:
         for r in range(n_rows):
             for i in range(k_n):
@@ -1121,8 +1177,8 @@ B2 = types.Array(b1, 2, "C")
 SIGNATURES = {
     lrf_cast: (f8, f8, f8, I1, A2, A1, A1, A1, A2, A2, A1, A1, A1),
     lrf_finish: (A1, A1, A1, A1, I1),
-    notch_pairs: (A3, A2, A1, I2, f8, f8),
-    paint_notches: (A1, A1, A1, I1, i8, i8, B2, A1),
+    # points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table
+    obstacle_pmf: (A3, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1),
     movable_widths: (A3, f8, f8, f8, A1),
     turn_limit: (A2, A1, A2, A1, A1, f8),
     near_points: (A3, f8),
@@ -1131,9 +1187,9 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
-    # beta, w, depth, row, n_rows, outside_fov, table, taper, phi, phi_g, g_a, g_b, weighted, prev_rel, hold,
-    # hold_rad, penalty, back_rel, tie_tolerance, ref
-    translation_step: (A1, A1, A1, I1, i8, B2, A1, A2, A1, f8, f8, f8, b1, *(f8,) * 7),
+    # points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a, g_b,
+    # weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
+    translation_step: (A3, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, b1, *(f8,) * 7),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),

@@ -440,13 +440,15 @@ class Controller:
         """The translation part of :meth:`step` from the notches to φ_out and v in one compiled call
         (_kernels_nb.translation_step), for a step at which no recovery starts."""
         p, lim, phi = self.p, self.limits, self.phi
-        beta, w, depth, row = fpm.notches_compiled(near, self._circle_rows, p.d_s, p.influence)
         g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
         args = self._weight_args(yaw, recovery)
         prev_rel, back = args if args is not None else (0.0, None)
-        n_rows = self._circle_rows.n_heights
+        rows = self._circle_rows
+        ux, uy = fpm.direction_vectors(len(phi))
         mu_o_h, out, k = kernels.get().translation_step(
-            beta, w, depth, row, n_rows, self._outside_fov, fpm.paint_workspace(n_rows, len(phi)),
+            np.ascontiguousarray(near, dtype=float), rows.xy, rows.r, rows.block_rows, float(p.d_s),
+            float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
+            fpm.paint_workspace(rows.n_heights, len(phi)),
             self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
             float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
             float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),

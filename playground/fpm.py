@@ -97,48 +97,6 @@ class CircleRows:
         return len(self.r)
 
 
-def notch_intervals(
-    points_m: np.ndarray, circles: CircleRows, d_s: float, influence_m: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """For the (point, circle) pairs of a batch of heights (at least every pair that matters, of depth > 0):
-    the blocked directions' centre β and half-width w, the point's depth a(p), and the height index. A circle
-    moving along φ comes within d_s of p iff |wrap(φ − β)| ≤ w, w = asin(min(1, (r_c + d_s)/ρ)) (docs/method.md §5.3).
-
-    ``points_m`` (H, P, 2): each height's points, padded far away (padding gets depth 0); ``circles`` each
-    height's circles (:class:`CircleRows`): a point is paired only with the circles of its own height."""
-    n_p = points_m.shape[1]
-    if len(circles) == 0:
-        empty = np.empty(0)
-        return empty, empty, empty, np.empty(0, dtype=np.int64)
-    pts = points_m[circles.height]  # (R, P, 2): each circle row with its height's points
-    dx = pts[..., 0] - circles.xy[:, 0:1]
-    dy = pts[..., 1] - circles.xy[:, 1:2]
-    rho = np.sqrt(dx * dx + dy * dy)
-    # e(p): the clearance of the height's model to p, the min over that height's circles, (G, P)
-    gap = rho - circles.r[:, None]
-    if len(circles.blocks) == len(circles):  # one circle per height
-        clearance = gap
-    else:
-        clearance = np.empty((len(circles.blocks), n_p))
-        for g, (s, e) in enumerate(circles.blocks):
-            np.minimum.reduce(gap[s:e], axis=0, out=clearance[g])
-    depth = obstacle_depth(clearance, d_s, influence_m)
-    if len(circles.blocks) != len(circles):
-        depth = depth.take(circles.group, axis=0)  # (R, P)
-    reach = circles.r[:, None] + d_s
-    if np.count_nonzero(depth) > 0.6 * depth.size:
-        # most pairs matter (the usual case: near_points has left out what is beyond reach): every pair, with
-        # no gathering; a pair of depth 0 paints nothing
-        with np.errstate(divide="ignore"):
-            w = np.arcsin(np.minimum(1.0, reach / rho))
-        return (np.arctan2(dy, dx).reshape(-1), w.reshape(-1), depth.reshape(-1), circles.height.repeat(n_p))
-    pair = (depth > 0).ravel().nonzero()[0]  # flat (row, point) indices of the pairs that matter
-    r_row = pair // n_p
-    beta = np.arctan2(dy.take(pair), dx.take(pair))
-    w = np.arcsin(np.minimum(1.0, reach.take(r_row) / rho.take(pair)))
-    return beta, w, depth.take(pair), circles.height.take(r_row)
-
-
 def _floor_log2_table(k: int) -> np.ndarray:
     t = np.zeros(k + 1, dtype=np.int64)
     t[1:] = np.frexp(np.arange(1, k + 1))[1] - 1
@@ -237,6 +195,107 @@ def pad_points(points: list[np.ndarray], within_m: float = math.inf) -> np.ndarr
     return near_points(stacked, within_m) if math.isfinite(within_m) else stacked
 
 
+#: a bin counts as blocked up to this fraction of ρ past a notch's edge (an angle of about 1e-11 rad / sin w):
+#: a direction exactly on the edge is blocked, in a mirrored scene as in the original
+NOTCH_TOLERANCE = 1e-11
+
+_DIRECTIONS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def direction_vectors(k: int) -> tuple[np.ndarray, np.ndarray]:
+    """(cos φ_j, sin φ_j) of the K grid directions (docs/method.md §5.3), exactly mirror-symmetric: the bins
+    φ_j and φ_{K−j} = −φ_j get the same cosine and opposite sines, bit for bit (cached per K: not to be written to)."""
+    got = _DIRECTIONS.get(k)
+    if got is None:
+        ux, uy = np.empty(k), np.empty(k)
+        for j in range(k):
+            m = (k - j) % k
+            if j > m:
+                continue
+            a = -math.pi + j * (TWO_PI / k)
+            ux[j] = ux[m] = math.cos(a)
+            uy[j], uy[m] = (math.sin(a), -math.sin(a)) if j != m else (0.0, 0.0)
+        got = _DIRECTIONS[k] = (ux, uy)
+    return got
+
+
+def notch_bins(
+    points_m: np.ndarray, circles: CircleRows, d_s: float, influence_m: float, k: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The notches on the grid of K directions (docs/method.md §5.3): for each (point, circle) pair of depth > 0
+    that blocks a bin, its first and last blocked bins ``lo`` <= ``hi`` (unwrapped: bin j is φ_{j mod K}), the
+    point's depth a(p) and the height index.
+
+    Bin j is blocked by the pair iff u_j·q >= sqrt(max(0, ρ² − R²)) − NOTCH_TOLERANCE·ρ, with q = p − o_c,
+    ρ = |q|, R = r_c + d_s and u_j the unit vector of φ_j (:func:`direction_vectors`): the same as
+    |wrap(φ_j − β)| <= w with β = atan2(q), w = asin(min(1, R/ρ)) (a circle moving along φ comes within d_s of
+    p), decided by products, a square root and comparisons only, which every machine rounds alike. The blocked bins are one run around β; arctan2 and arcsin only guess its
+    ends, which the test then corrects bin by bin (the compiled kernel guesses them more coarsely and lands on
+    the same bins). A point on a circle's centre (q = 0) blocks the half-plane ahead, as β = atan2(0, 0) = 0."""
+    empty = np.empty(0, dtype=np.int64)
+    if len(circles) == 0:
+        return empty, empty, np.empty(0), empty
+    n_p = points_m.shape[1]
+    pts = points_m[circles.height]  # (R, P, 2): each circle row with its height's points
+    dx = pts[..., 0] - circles.xy[:, 0:1]
+    dy = pts[..., 1] - circles.xy[:, 1:2]
+    rho2 = dx * dx + dy * dy
+    rho = np.sqrt(rho2)
+    gap = rho - circles.r[:, None]
+    if len(circles.blocks) == len(circles):  # one circle per height
+        clearance = gap
+    else:
+        clearance = np.empty((len(circles.blocks), n_p))
+        for g, (s, e) in enumerate(circles.blocks):
+            np.minimum.reduce(gap[s:e], axis=0, out=clearance[g])
+    depth = obstacle_depth(clearance, d_s, influence_m)
+    if len(circles.blocks) != len(circles):
+        depth = depth.take(circles.group, axis=0)  # (R, P)
+    pair = (depth > 0).ravel().nonzero()[0]  # flat (row, point) indices of the pairs that matter
+    r_row = pair // n_p
+    qx, qy, q2, q = dx.take(pair), dy.take(pair), rho2.take(pair), rho.take(pair)
+    reach = circles.r.take(r_row) + d_s
+    c = np.sqrt(np.maximum(0.0, q2 - reach * reach))
+    limit = c - NOTCH_TOLERANCE * q
+    centre = q2 == 0.0
+    qx[centre] = 1.0  # β = 0
+    ux, uy = direction_vectors(k)
+
+    def blocked(j, sel):
+        jj = j % k
+        return ux[jj] * qx[sel] + uy[jj] * qy[sel] >= limit[sel]
+
+    inv_step = k / TWO_PI
+    mid = (np.arctan2(qy, qx) + math.pi) * inv_step
+    half = np.arctan2(reach, c) * inv_step  # w = asin(min(1, R/ρ))
+    lo = np.ceil(mid - half).astype(np.int64)
+    hi = np.floor(mid + half).astype(np.int64)
+    guess_hi = hi.copy()
+    every = np.arange(len(lo))
+    down = every[blocked(lo - 1, every)]  # the run starts earlier: walk down to its start
+    while len(down):
+        lo[down] -= 1
+        down = down[blocked(lo[down] - 1, down)]
+    up = every[~blocked(lo, every)]  # else walk up to the first blocked bin, at most one past the guessed end
+    while len(up):
+        up = up[lo[up] <= guess_hi[up] + 1]
+        lo[up] += 1
+        up = up[~blocked(lo[up], up)]
+    later = blocked(hi + 1, every)
+    up = every[later]  # the run ends later: walk up to its end
+    while len(up):
+        hi[up] += 1
+        up = up[blocked(hi[up] + 1, up)]
+    down = every[~later]  # else walk down to the last blocked bin, not past the start
+    down = down[hi[down] >= lo[down]]
+    while len(down):
+        down = down[~blocked(hi[down], down)]
+        hi[down] -= 1
+        down = down[hi[down] >= lo[down]]
+    some = hi >= lo  # a notch narrower than a bin may fall between two bins: it blocks none
+    return lo[some], hi[some], depth.take(pair)[some], circles.height.take(r_row)[some]
+
+
 def mu_obstacle_heights(
     points_m: np.ndarray,
     circles: CircleRows,
@@ -246,27 +305,18 @@ def mu_obstacle_heights(
     influence_m: float,
 ) -> np.ndarray:
     """Obstacle PMFs tμ_o^{hi} of a batch of heights (H, K): min over points of 1 − a(p)·Blocked(p, φ)
-    (docs/method.md §5.3); 0 where ``outside_fov`` (H, K) (what the robot cannot see is not free)."""
-    if kernels.enabled():
-        return _mu_obstacle_heights_compiled(points_m, circles, len(phi_rad), outside_fov, d_s, influence_m)
+    (docs/method.md §5.3) on the bins of :func:`notch_bins`; 0 where ``outside_fov`` (H, K) (what the robot
+    cannot see is not free)."""
     k = len(phi_rad)
-    inv_step = k / TWO_PI
-    beta, w, a, row = notch_intervals(points_m, circles, d_s, influence_m)
-    centre = beta + math.pi
-    centre *= inv_step
-    half = w * inv_step  # w <= π/2: an interval is at most k/2 + 1 bins, as paint_max needs
-    lo = centre - half
-    lo -= 1e-9
-    hi = np.add(centre, half, out=centre)
-    hi += 1e-9
-    np.ceil(lo, out=lo)
-    np.floor(hi, out=hi)
-    # a notch narrower than a bin may fall between two bins (hi < lo): it blocks no direction, paint 0
-    empty = hi < lo
-    if empty.any():
-        a = np.where(empty, 0.0, a)
-        hi = np.maximum(hi, lo)
-    mu = 1.0 - paint_max(lo.astype(np.int64), hi.astype(np.int64), a, k, row, circles.n_heights)
+    if kernels.enabled():
+        ux, uy = direction_vectors(k)
+        return kernels.get().obstacle_pmf(
+            np.ascontiguousarray(points_m, dtype=float), circles.xy, circles.r, circles.block_rows, float(d_s),
+            float(influence_m), ux, uy, NOTCH_TOLERANCE, np.ascontiguousarray(outside_fov, dtype=np.bool_),
+            paint_workspace(circles.n_heights, k),
+        )  # fmt: skip
+    lo, hi, a, row = notch_bins(points_m, circles, d_s, influence_m, k)
+    mu = 1.0 - paint_max(lo, hi, a, k, row, circles.n_heights)
     mu[outside_fov] = 0.0
     return mu
 
@@ -279,35 +329,6 @@ def paint_workspace(n_rows: int, k: int) -> np.ndarray:
     if buf is None or len(buf) < need:
         buf = _WORKSPACE.paint = np.empty(need)
     return buf
-
-
-def notches_compiled(points_m, circles, d_s, influence_m):
-    """The notches (β, w, depth, height row) of the (point, circle) pairs of depth > 0, compiled
-    (_kernels_nb.notch_pairs; the reference: :func:`notch_intervals`), with β and w from numpy's arctan2 and
-    arcsin, the very functions of the reference."""
-    dx, dy, ratio, depth, row = kernels.get().notch_pairs(
-        np.ascontiguousarray(points_m, dtype=float),
-        circles.xy,
-        circles.r,
-        circles.block_rows,
-        float(d_s),
-        float(influence_m),
-    )
-    return np.arctan2(dy, dx), np.arcsin(ratio), depth, row
-
-
-def _mu_obstacle_heights_compiled(points_m, circles, k, outside_fov, d_s, influence_m):
-    beta, w, depth, row = notches_compiled(points_m, circles, d_s, influence_m)
-    return kernels.get().paint_notches(
-        beta,
-        w,
-        depth,
-        row,
-        k,
-        circles.n_heights,
-        np.ascontiguousarray(outside_fov, dtype=np.bool_),
-        paint_workspace(circles.n_heights, k),
-    )
 
 
 def fov_mask(phi_rad: np.ndarray, fov_rad: float) -> np.ndarray:

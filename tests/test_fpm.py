@@ -1,11 +1,12 @@
 """Each equation of the paper against values computed by hand (docs/method.md §5–§7)."""
 
+import itertools
 import math
 
 import numpy as np
 import pytest
 
-from playground import fpm
+from playground import fpm, kernels
 
 PHI = fpm.direction_grid(math.radians(1.0))
 DEG = np.degrees(PHI)
@@ -91,6 +92,70 @@ def test_multi_circle_notch_is_the_union_of_the_circles_notches():
     blocked = (np.abs(fpm.wrap(PHI[None, None, :] - beta[..., None])) <= w[..., None] + 1e-9).any(axis=1)
     brute = (1 - depth[:, None] * blocked).min(axis=0)
     assert np.allclose(both, brute)
+
+
+def brute_force_bins(pts, xy, r, d_s, d_inf, k):
+    """tμ_o of one height straight from the definition of the grid's bins (docs/method.md §5.3): bin j is blocked
+    by (p, c) iff u_j·q >= sqrt(max(0, ρ² − R²)) − NOTCH_TOLERANCE·ρ, and a point on a centre blocks the front."""
+    ux, uy = fpm.direction_vectors(k)
+    q = pts[:, None, :] - xy[None]
+    rho2 = q[..., 0] * q[..., 0] + q[..., 1] * q[..., 1]
+    rho = np.sqrt(rho2)
+    depth = np.clip((d_inf - (rho - r).min(axis=1)) / (d_inf - d_s), 0, 1)
+    reach = r + d_s
+    limit = np.sqrt(np.maximum(0.0, rho2 - reach * reach)) - fpm.NOTCH_TOLERANCE * rho
+    qx = np.where(rho2 == 0.0, 1.0, q[..., 0])
+    dots = ux[None, None, :] * qx[..., None] + uy[None, None, :] * q[..., 1][..., None]
+    blocked = (dots >= limit[..., None]).any(axis=1)  # (P, K)
+    return (1 - depth[:, None] * blocked).min(axis=0, initial=1.0)
+
+
+@pytest.mark.parametrize("k", [90, 360, 720])
+def test_notch_bins_are_their_definition(k):
+    rng = np.random.default_rng(k)
+    phi = fpm.direction_grid(2 * math.pi / k)
+    for _ in range(20):
+        n_c = int(rng.integers(1, 7))
+        xy, r = rng.uniform(-0.5, 0.5, (n_c, 2)), rng.uniform(0.01, 0.35, n_c)
+        pts = rng.uniform(-3, 3, (int(rng.integers(1, 80)), 2))
+        pts[0] = xy[0]  # one point right on a centre
+        d_s = float(rng.uniform(0.01, 0.4))
+        got = fpm.mu_obstacle(pts, xy, r, phi, 2 * math.pi, d_s, 2.5)
+        assert np.array_equal(got, brute_force_bins(pts, xy, r, d_s, 2.5, k))
+
+
+def test_a_notch_edge_on_a_grid_direction_is_blocked():
+    # R = 0.5 at ρ = 1: w = 30 deg exactly, so both edges fall on grid directions; they count as blocked
+    for mode, bearing in itertools.product(("numpy", "compiled"), (0.0, 17.0, -90.0, 180.0)):
+        b = math.radians(bearing)
+        p = np.array([[math.cos(b), math.sin(b)]])
+        with kernels.using(mode):
+            mu = fpm.mu_obstacle(p, np.zeros((1, 2)), np.array([0.3]), PHI, 2 * math.pi, 0.2, 2.0)
+        off = np.abs(fpm.wrap(PHI - b))
+        assert (mu < 1).sum() == 61, bearing
+        assert np.all(mu[off <= math.radians(30) + 1e-9] < 1) and np.all(mu[off > math.radians(30) + 1e-9] == 1)
+
+
+def test_direction_vectors_are_exactly_mirror_symmetric():
+    for k in (90, 359, 360, 720):
+        ux, uy = fpm.direction_vectors(k)
+        m = (k - np.arange(k)) % k
+        assert np.array_equal(ux, ux[m]) and np.array_equal(uy, -uy[m])
+        assert np.allclose(ux, np.cos(fpm.direction_grid(2 * math.pi / k)), atol=1e-15)
+        assert np.allclose(uy, np.sin(fpm.direction_grid(2 * math.pi / k)), atol=1e-15)
+
+
+def test_a_mirrored_scene_paints_the_mirrored_pmf_bit_for_bit():
+    rng = np.random.default_rng(5)
+    xy = np.array([[0.0, 0.0], [0.3, 0.35], [0.3, -0.35]])
+    r = np.array([0.3, 0.15, 0.15])
+    pts = rng.uniform(-3, 3, (300, 2))
+    mirror = (360 - np.arange(360)) % 360
+    for mode in ("numpy", "compiled"):
+        with kernels.using(mode):
+            mu = fpm.mu_obstacle(pts, xy, r, PHI, 2 * math.pi, 0.2, 2.0)
+            mu_m = fpm.mu_obstacle(pts * [1, -1], xy * [1, -1], r, PHI, 2 * math.pi, 0.2, 2.0)
+        assert np.array_equal(mu_m, mu[mirror]), mode
 
 
 def test_paint_max_equals_brute_force():
