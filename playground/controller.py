@@ -28,7 +28,7 @@ class Command:
     omega: float  # rad/s
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)  # read-only by convention: frozen dataclasses cost 3x as much to build, every step
 class ControlRecord:
     """Every stage of one control step. Arrays over ``phi_rad`` (the direction grid); ``*_h`` are per height
     (one row per sensor, in the scene's order)."""

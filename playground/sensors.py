@@ -25,7 +25,7 @@ _SWAP = np.array([1, 0, 3, 2])  # (ax, ay, bx, by) -> (ay, ax, by, bx)
 _SIGN = np.array([1.0, -1.0, 1.0, -1.0])
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)  # read-only by convention: frozen dataclasses cost 3x as much to build, every step
 class Scan:
     """One LRF reading, robot frame. ``points_m`` are the hits only (N, 2)."""
 

@@ -23,7 +23,7 @@ from .specs import Scene
 from .world import World
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)  # read-only by convention: frozen dataclasses cost 3x as much to build, every step
 class StepRecord:
     step: int
     t_s: float  # time at which the robot sensed
