@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import fpm, kernels
-from .angles import TWO_PI
+from .angles import TWO_PI, wrap_angle  # wrap_angle: one float, the same numbers as fpm.wrap
 from .memory import PointMemory
 from .robot import Circles, RobotModel
 from .sensors import Scan
@@ -139,6 +139,7 @@ class Controller:
         self._width_facing_arr = np.array(self._width_facing)
         self._rot_multi_arr = np.array(self._rot_multi, dtype=bool)
         self._cs_phi = (np.cos(self.phi), np.sin(self.phi))
+        self._unit_phi = fpm.direction_vectors(len(self.phi))  # the obstacle PMF's exact unit vectors (§5.3)
 
     def reset(self) -> None:
         self._memory = PointMemory(
@@ -198,7 +199,7 @@ class Controller:
         prev = (
             None
             if (self._travel_yaw is None or p.travel_tie_tolerance <= 0)
-            else float(fpm.wrap(self._travel_yaw - yaw_rad))
+            else wrap_angle(self._travel_yaw - yaw_rad)
         )
         if kernels.enabled() and not (stuck and t_s >= self._recovery_until and self._hold_yaw is not None):
             # one compiled call from the notches to φ_out (no recovery can start at this step)
@@ -356,7 +357,7 @@ class Controller:
                 ax, ay = px + dx * room / step, py + dy * room / step
         speed = math.hypot(ax, ay)
         if speed > 1e-9:
-            phi_cmd = float(fpm.wrap(math.atan2(ay, ax) - yaw))
+            phi_cmd = wrap_angle(math.atan2(ay, ax) - yaw)
             k = int(round((phi_cmd - float(self.phi[0])) / self.step_rad)) % len(self.phi)
             grade = float(mu_o[k])
             cap = grade * (lim.v_max - lim.v_min) + lim.v_min if grade > 0 else 0.0
@@ -407,7 +408,7 @@ class Controller:
         p = self.p
         recovery, started = "", False
         if stuck and t_s >= self._recovery_until and self._hold_yaw is not None:
-            away = fpm.angular_distance(self.phi, float(fpm.wrap(self._hold_yaw - yaw))) > 0.5 * math.pi + 1e-9
+            away = fpm.angular_distance(self.phi, wrap_angle(self._hold_yaw - yaw)) > 0.5 * math.pi + 1e-9
             cand = np.where(away, mu_mix, 0.0)
             k = fpm.best_direction(cand, self.phi, phi_g)
             if cand[k] > 0:  # a way out on the other side: take it
@@ -433,8 +434,8 @@ class Controller:
         p = self.p
         if self._hold_yaw is None or (p.travel_hold <= 0 and p.reverse_penalty <= 0):
             return None
-        back = float(fpm.wrap(self._stuck_yaw - yaw)) if recovery and self._stuck_yaw is not None else None
-        return float(fpm.wrap(self._hold_yaw - yaw)), back
+        back = wrap_angle(self._stuck_yaw - yaw) if recovery and self._stuck_yaw is not None else None
+        return wrap_angle(self._hold_yaw - yaw), back
 
     def _translation_compiled(self, near, phi_g: float, dist: float, yaw: float, recovery: str, prev):
         """The translation part of :meth:`step` from the notches to φ_out and v in one compiled call
@@ -444,7 +445,7 @@ class Controller:
         args = self._weight_args(yaw, recovery)
         prev_rel, back = args if args is not None else (0.0, None)
         rows = self._circle_rows
-        ux, uy = fpm.direction_vectors(len(phi))
+        ux, uy = self._unit_phi
         mu_o_h, out, k = kernels.get().translation_step(
             np.ascontiguousarray(near, dtype=float), rows.xy, rows.r, rows.block_rows, float(p.d_s),
             float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
@@ -499,9 +500,9 @@ class Controller:
         on_side = cand[np.sign(fpm.wrap(phi[cand] - phi_g)) == self._turn_side]
         pool = on_side if len(on_side) else cand
         if self._target_yaw is not None:
-            ref = float(fpm.wrap(self._target_yaw - yaw_rad))
+            ref = wrap_angle(self._target_yaw - yaw_rad)
             k = int(pool[np.abs(fpm.wrap(phi[pool] - ref)).argmin()])
         else:
             k = int(pool[h[pool].argmax()])
-        self._target_yaw = float(fpm.wrap(yaw_rad + phi[k]))
+        self._target_yaw = float(wrap_angle(yaw_rad + phi[k]))
         return k
