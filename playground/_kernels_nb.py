@@ -105,6 +105,16 @@ def lrf_finish(ranges, beam_range, cos, sin, offsets):
 
 
 @njit(**_JIT)
+def lrf_scan(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, beam_range, offsets):
+    """:func:`lrf_cast` into fresh ranges (inf) and :func:`lrf_finish` in one call: the scan of a scene with no
+    movers and no noise (nothing to add between the two)."""
+    ranges = np.full(len(cos), np.inf)
+    if len(cand) > 0:
+        lrf_cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, ranges)
+    return lrf_finish(ranges, beam_range, cos, sin, offsets)
+
+
+@njit(**_JIT)
 def near_points(stacked, within_m):
     """fpm.near_points: each height's points nearer than ``within_m`` first (in order), padded with far
     points, when that leaves out more than a quarter of the points; else ``stacked`` itself."""
@@ -189,7 +199,7 @@ def _blocks(ux, uy, j, k, qx, qy, limit):
 
 
 @njit(**_JIT)
-def obstacle_pmf(points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table):
+def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table):
     """tμ_o^{hi} of every height (reference: fpm.mu_obstacle_heights on fpm.notch_bins and fpm.paint_max): each
     height's points with its own circles (``blocks``: the (start, end) circle rows of each height, end = start
     where a height has none), the depth a(p) from the clearance to the height's circles, the blocked run of
@@ -197,7 +207,8 @@ def obstacle_pmf(points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, out
     bin by bin with fpm.notch_bins' test, so the very bins of the reference), marked straight into the sparse
     table of fpm.paint_max (each run's start taken modulo K: a run is at most K/2 + 1 bins, so a row of
     K + K/2 + 4 bins holds it, and its end past K folds back onto the start at the end), 1 − the max depth per
-    bin, 0 outside the field of view. ``table``: a flat workspace of at least (floor(log2 K) + 2) · H ·
+    bin, 0 outside the field of view. Points at ``within`` or farther from the robot's centre are left out first
+    (pass d_inf + the model's reach, or inf: such a point has depth 0 and paints nothing). ``table``: a flat workspace of at least (floor(log2 K) + 2) · H ·
     (K + K/2 + 4) (overwritten; a level is zeroed when first used)."""
     n_h, n_p = points.shape[0], points.shape[1]
     k = len(ux)
@@ -208,6 +219,9 @@ def obstacle_pmf(points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, out
     table[:size] = 0.0
     scale = influence - d_s
     clear = np.empty(n_p)
+    w2 = within * within
+    near_x = np.empty(n_p)
+    near_y = np.empty(n_p)
     xs = np.empty(n_p)
     ys = np.empty(n_p)
     dep = np.empty(n_p)
@@ -223,23 +237,29 @@ def obstacle_pmf(points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, out
         s, e = blocks[h, 0], blocks[h, 1]
         if e == s:
             continue
-        pts = points[h]
-        clear[:] = np.inf
+        n_near = 0
+        for p in range(n_p):  # the points nearer than ``within``: the others have depth 0 (fpm.near_points)
+            x, y = points[h, p, 0], points[h, p, 1]
+            if x * x + y * y < w2:
+                near_x[n_near] = x
+                near_y[n_near] = y
+                n_near += 1
+        clear[:n_near] = np.inf
         for c in range(s, e):  # the clearance of the height's model to each point: vectorised over points
             cx, cy, r = cxy[c, 0], cxy[c, 1], cr[c]
-            for p in range(n_p):
-                dx = pts[p, 0] - cx
-                dy = pts[p, 1] - cy
+            for p in range(n_near):
+                dx = near_x[p] - cx
+                dy = near_y[p] - cy
                 gap = math.sqrt(dx * dx + dy * dy) - r
                 clear[p] = gap if gap < clear[p] else clear[p]
         n = 0
-        for p in range(n_p):  # the points of depth > 0
+        for p in range(n_near):  # the points of depth > 0
             a = (influence - clear[p]) / scale
             if a > 1.0:
                 a = 1.0
             if a > 0.0:  # (depth 0 or nan paints nothing)
-                xs[n] = pts[p, 0]
-                ys[n] = pts[p, 1]
+                xs[n] = near_x[p]
+                ys[n] = near_y[p]
                 dep[n] = a
                 n += 1
         for c in range(s, e):
@@ -413,8 +433,8 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 
 @njit(**_JIT)
 def translation_step(
-    points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a, g_b,
-    weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
+    points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
+    g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
 ):  # fmt: skip
     """The translational decision of one control step from the points (reference: the translation part of
     Controller.step, fpm.mu_obstacle_heights (:func:`obstacle_pmf`), fpm.travel_weight and
@@ -426,7 +446,7 @@ def translation_step(
     ``ref``: the caller asks fpm.best_direction)."""
     k_n = len(phi)
     n_rows = points.shape[0]
-    mu_h = obstacle_pmf(points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table)
+    mu_h = obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table)
     if taper.shape[0] > 0:
         for r in range(n_rows):
             for i in range(k_n):
@@ -1177,8 +1197,9 @@ B2 = types.Array(b1, 2, "C")
 SIGNATURES = {
     lrf_cast: (f8, f8, f8, I1, A2, A1, A1, A1, A2, A2, A1, A1, A1),
     lrf_finish: (A1, A1, A1, A1, I1),
-    # points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table
-    obstacle_pmf: (A3, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1),
+    lrf_scan: (f8, f8, f8, I1, A2, A1, A1, A1, A2, A2, A1, A1, A1, I1),
+    # points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table
+    obstacle_pmf: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1),
     movable_widths: (A3, f8, f8, f8, A1),
     turn_limit: (A2, A1, A2, A1, A1, f8),
     near_points: (A3, f8),
@@ -1187,9 +1208,9 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
-    # points, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a, g_b,
-    # weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
-    translation_step: (A3, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, b1, *(f8,) * 7),
+    # points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
+    # g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
+    translation_step: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, b1, *(f8,) * 7),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),

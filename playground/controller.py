@@ -194,7 +194,6 @@ class Controller:
                 self._fov_taper = np.ascontiguousarray(self._fov_taper, dtype=float)
             self._no_taper = np.empty((0, len(phi)))
         stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
-        near = fpm.near_points(stacked, p.influence + self._model_reach)
         stuck = self._stuck(pose, t_s, dist)
         prev = (
             None
@@ -205,9 +204,10 @@ class Controller:
             # one compiled call from the notches to φ_out (no recovery can start at this step)
             recovery, started = ("switch" if t_s < self._recovery_until else ""), False
             mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v = self._translation_compiled(
-                near, phi_g, dist, yaw_rad, recovery, prev
+                stacked, phi_g, dist, yaw_rad, recovery, prev
             )
         else:
+            near = fpm.near_points(stacked, p.influence + self._model_reach)
             mu_o_h = fpm.mu_obstacle_heights(near, self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
             if self._fov_taper is not None:
                 mu_o_h *= self._fov_taper  # travel along the FOV edge sweeps the model through the unseen
@@ -437,9 +437,10 @@ class Controller:
         back = wrap_angle(self._stuck_yaw - yaw) if recovery and self._stuck_yaw is not None else None
         return wrap_angle(self._hold_yaw - yaw), back
 
-    def _translation_compiled(self, near, phi_g: float, dist: float, yaw: float, recovery: str, prev):
-        """The translation part of :meth:`step` from the notches to φ_out and v in one compiled call
-        (_kernels_nb.translation_step), for a step at which no recovery starts."""
+    def _translation_compiled(self, stacked, phi_g: float, dist: float, yaw: float, recovery: str, prev):
+        """The translation part of :meth:`step` from the points to φ_out and v in one compiled call
+        (_kernels_nb.translation_step, which leaves out the points beyond reach as fpm.near_points does), for a
+        step at which no recovery starts."""
         p, lim, phi = self.p, self.limits, self.phi
         g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
         args = self._weight_args(yaw, recovery)
@@ -447,7 +448,7 @@ class Controller:
         rows = self._circle_rows
         ux, uy = self._unit_phi
         mu_o_h, out, k = kernels.get().translation_step(
-            np.ascontiguousarray(near, dtype=float), rows.xy, rows.r, rows.block_rows, float(p.d_s),
+            stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
             float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
             fpm.paint_workspace(rows.n_heights, len(phi)),
             self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),

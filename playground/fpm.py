@@ -311,7 +311,7 @@ def mu_obstacle_heights(
     if kernels.enabled():
         ux, uy = direction_vectors(k)
         return kernels.get().obstacle_pmf(
-            np.ascontiguousarray(points_m, dtype=float), circles.xy, circles.r, circles.block_rows, float(d_s),
+            np.ascontiguousarray(points_m, dtype=float), math.inf, circles.xy, circles.r, circles.block_rows, float(d_s),
             float(influence_m), ux, uy, NOTCH_TOLERANCE, np.ascontiguousarray(outside_fov, dtype=np.bool_),
             paint_workspace(circles.n_heights, k),
         )  # fmt: skip

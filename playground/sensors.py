@@ -23,6 +23,7 @@ if TYPE_CHECKING:  # the sensors read a world's sections; only the type is neede
 
 _SWAP = np.array([1, 0, 3, 2])  # (ax, ay, bx, by) -> (ay, ax, by, bx)
 _SIGN = np.array([1.0, -1.0, 1.0, -1.0])
+_NO_SEGMENTS = np.empty(0, dtype=np.int64)
 
 
 @dataclass(slots=True)  # read-only by convention: frozen dataclasses cost 3x as much to build, every step
@@ -218,30 +219,25 @@ class LrfArray:
         rng: np.random.Generator | None,
         movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
     ) -> tuple[Scan, ...]:
-        """:meth:`scan` through the compiled kernels: one call casts, one makes the hits (the same numbers)."""
+        """:meth:`scan` through the compiled kernels (the same numbers): one call casts and makes the hits
+        (_kernels_nb.lrf_scan), or, with people walking or noise to add to the ranges in between, one call casts
+        and one makes the hits."""
         x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
         kn = kernels.get()
-        ranges = np.full(self.n_total, np.inf)
         if self.cell_index is not None:
             cand = self.cell_index.get(int(_cell_key(math.floor(x / self.cell_m), math.floor(y / self.cell_m))))
         else:
             cand = self._all_segments
-        if cand is not None and len(cand):
-            kn.lrf_cast(
-                x,
-                y,
-                yaw,
-                cand,
-                self.segments,
-                self.seg_ex,
-                self.seg_ey,
-                self.seg_side,
-                self._reach,
-                self.seg_params,
-                self.cos,
-                self.sin,
-                ranges,
-            )
+        if cand is None:
+            cand = _NO_SEGMENTS
+        args = (self.segments, self.seg_ex, self.seg_ey, self.seg_side, self._reach, self.seg_params)
+        args += (self.cos, self.sin)
+        if not self.noisy and (movers is None or not len(movers[1])):  # nothing to add between cast and hits
+            ranges, hit, pts, cut = kn.lrf_scan(x, y, yaw, cand, *args, self.beam_range, self._beam_offsets)
+            return self._scans(ranges, hit, pts, cut)
+        ranges = np.full(self.n_total, np.inf)
+        if len(cand):
+            kn.lrf_cast(x, y, yaw, cand, *args, ranges)
         self._movers(ranges, x, y, yaw, movers)
         self._noise(ranges, rng)
         ranges, hit, pts, cut = kn.lrf_finish(ranges, self.beam_range, self.cos, self.sin, self._beam_offsets)
