@@ -728,6 +728,41 @@ def _seen_free(px, py, c, s, tx, ty, ranges, first, res, full, tol):
 
 
 @njit(**_JIT)
+def _seen_free_many(x, y, m, ranges, first, res, full, tol, free):
+    """:func:`_seen_free` of the first ``m`` points (x, y), already in the scan's frame, into ``free``. The
+    bearings come from :func:`_atan2_guess` in one pass without branches (vectorised); where a guess lies within
+    GUESS_MARGIN_RAD of a beam or of an end of the field of view, which no error of the guess could then cross,
+    the arctangent itself decides, as in :func:`_seen_free`: the same beams, so the same answer."""
+    n = ranges.shape[0]
+    inv_res = 1.0 / res
+    margin = GUESS_MARGIN_RAD * inv_res
+    fs = np.empty(m)
+    sure = np.empty(m, dtype=np.bool_)
+    for i in range(m):
+        f = (_atan2_guess(y[i], x[i]) - first) * inv_res
+        d = f - math.floor(f)
+        ok = (d >= margin) & (d <= 1.0 - margin)
+        if not full:
+            ok = ok & (abs(f) >= margin) & (abs(f - (n - 1)) >= margin)
+        fs[i] = f
+        sure[i] = ok
+    for i in range(m):
+        xi, yi = x[i], y[i]
+        f = fs[i] if sure[i] else (math.atan2(yi, xi) - first) / res
+        k = math.floor(f)
+        if full:
+            j = int(k) % n
+            j1 = (j + 1) % n
+        else:
+            if not (f >= 0.0 and f <= n - 1.0):
+                free[i] = False
+                continue
+            j = int(min(max(k, 0.0), n - 2.0))
+            j1 = j + 1
+        free[i] = min(ranges[j], ranges[j1]) > math.sqrt(xi * xi + yi * yi) + tol
+
+
+@njit(**_JIT)
 def moving_points(
     pts, cand, ranges_now, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol,
     spread, min_evidence, reach, every
@@ -761,17 +796,30 @@ def moving_points(
             y0, y1 = min(y0, pts[cand[k], 1]), max(y1, pts[cand[k], 1])
         boxes[r, 0], boxes[r, 1], boxes[r, 2], boxes[r, 3] = x0 - spread, y0 - spread, x1 + spread, y1 + spread
     ev = np.empty((n_p + n_r, 2))
-    n_e = 0
+    # the places that can be evidence (near a candidate), then whether the other scan saw each free, in batches
+    sel = np.empty(max(n_p, n_r), dtype=np.int64)
+    bx = np.empty(max(n_p, n_r))
+    by = np.empty(max(n_p, n_r))
+    free = np.empty(max(n_p, n_r), dtype=np.bool_)
+    m = 0
     for i in range(n_p):
         px, py = pts[i, 0], pts[i, 1]
         if not px * px + py * py <= r2:
             continue
         if not every and not _near_runs(px, py, pts, cand, starts, boxes, n_runs, sp2):
             continue
-        if _seen_free(px, py, c1, s1, tx1, ty1, ranges_ref, first, res, full, tol):
-            ev[n_e, 0] = px
-            ev[n_e, 1] = py
+        sel[m] = i
+        bx[m] = c1 * px - s1 * py + tx1  # in the reference scan's frame
+        by[m] = s1 * px + c1 * py + ty1
+        m += 1
+    _seen_free_many(bx, by, m, ranges_ref, first, res, full, tol, free)
+    n_e = 0
+    for q in range(m):
+        if free[q]:
+            ev[n_e, 0] = pts[sel[q], 0]
+            ev[n_e, 1] = pts[sel[q], 1]
             n_e += 1
+    m = 0
     for i in range(n_r):
         if not ranges_ref[i] < range_m:
             continue
@@ -782,9 +830,15 @@ def moving_points(
             continue
         if not every and not _near_runs(x, y, pts, cand, starts, boxes, n_runs, sp2):
             continue
-        if _seen_free(qx, qy, c2, s2, tx2, ty2, ranges_now, first, res, full, tol):
-            ev[n_e, 0] = x
-            ev[n_e, 1] = y
+        sel[m] = i
+        bx[m] = x  # in the present scan's frame
+        by[m] = y
+        m += 1
+    _seen_free_many(bx, by, m, ranges_now, first, res, full, tol, free)
+    for q in range(m):
+        if free[q]:
+            ev[n_e, 0] = bx[q]
+            ev[n_e, 1] = by[q]
             n_e += 1
     if n_e < min_evidence:
         return moving
