@@ -208,8 +208,9 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
     table of fpm.paint_max (each run's start taken modulo K: a run is at most K/2 + 1 bins, so a row of
     K + K/2 + 4 bins holds it, and its end past K folds back onto the start at the end), 1 − the max depth per
     bin, 0 outside the field of view. Points at ``within`` or farther from the robot's centre are left out first
-    (pass d_inf + the model's reach, or inf: such a point has depth 0 and paints nothing). ``table``: a flat workspace of at least (floor(log2 K) + 2) · H ·
-    (K + K/2 + 4) (overwritten; a level is zeroed when first used)."""
+    (pass d_inf + the model's reach, or inf: such a point has depth 0 and paints nothing). ``table``: a flat
+    workspace of at least (floor(log2 K) + 2) · H · (K + K/2 + 4) (overwritten; a level is zeroed when first
+    used)."""
     n_h, n_p = points.shape[0], points.shape[1]
     k = len(ux)
     inv_step = k / TWO_PI

@@ -229,9 +229,10 @@ def notch_bins(
     Bin j is blocked by the pair iff u_j·q >= sqrt(max(0, ρ² − R²)) − NOTCH_TOLERANCE·ρ, with q = p − o_c,
     ρ = |q|, R = r_c + d_s and u_j the unit vector of φ_j (:func:`direction_vectors`): the same as
     |wrap(φ_j − β)| <= w with β = atan2(q), w = asin(min(1, R/ρ)) (a circle moving along φ comes within d_s of
-    p), decided by products, a square root and comparisons only, which every machine rounds alike. The blocked bins are one run around β; arctan2 and arcsin only guess its
-    ends, which the test then corrects bin by bin (the compiled kernel guesses them more coarsely and lands on
-    the same bins). A point on a circle's centre (q = 0) blocks the half-plane ahead, as β = atan2(0, 0) = 0."""
+    p), decided by products, a square root and comparisons only, which every machine rounds alike. The blocked
+    bins are one run around β; arctan2 and arcsin only guess its ends, which the test then corrects bin by bin
+    (the compiled kernel guesses them more coarsely and lands on the same bins). A point on a circle's centre
+    (q = 0) blocks the half-plane ahead, as β = atan2(0, 0) = 0."""
     empty = np.empty(0, dtype=np.int64)
     if len(circles) == 0:
         return empty, empty, np.empty(0), empty
@@ -311,8 +312,8 @@ def mu_obstacle_heights(
     if kernels.enabled():
         ux, uy = direction_vectors(k)
         return kernels.get().obstacle_pmf(
-            np.ascontiguousarray(points_m, dtype=float), math.inf, circles.xy, circles.r, circles.block_rows, float(d_s),
-            float(influence_m), ux, uy, NOTCH_TOLERANCE, np.ascontiguousarray(outside_fov, dtype=np.bool_),
+            np.ascontiguousarray(points_m, dtype=float), math.inf, circles.xy, circles.r, circles.block_rows,
+            float(d_s), float(influence_m), ux, uy, NOTCH_TOLERANCE, np.ascontiguousarray(outside_fov, dtype=np.bool_),
             paint_workspace(circles.n_heights, k),
         )  # fmt: skip
     lo, hi, a, row = notch_bins(points_m, circles, d_s, influence_m, k)
