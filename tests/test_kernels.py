@@ -10,6 +10,7 @@ import math
 import os
 import subprocess
 import sys
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -238,13 +239,16 @@ def test_lrf_scans_are_the_reference(seed):
     rng = np.random.default_rng(seed)
     sc = random_world(rng)
     world = World.from_scene(sc)
-    lrfs = [Lrf(s) for s in sc.sensors]
-    arr = LrfArray(lrfs, [world.section(s.height_m) for s in sc.sensors])
-    for _ in range(10):
-        pose = (float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5)), float(rng.uniform(-4, 4)))
-        s_ref, s_new = both(lambda p=pose: arr.scan(p, np.random.default_rng(seed)))
-        for a, b in zip(s_ref, s_new):
-            assert_same((a.ranges_m, a.hit, a.points_m), (b.ranges_m, b.hit, b.points_m))
+    sections = [world.section(s.height_m) for s in sc.sensors]
+    noisy = LrfArray([Lrf(s) for s in sc.sensors], sections)  # cast, noise, hits: two compiled calls
+    quiet = LrfArray([Lrf(replace(s, noise_std_m=0.0)) for s in sc.sensors], sections)  # one call (lrf_scan)
+    assert noisy.noisy and not quiet.noisy
+    for arr in (noisy, quiet):
+        for _ in range(10):
+            pose = (float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5)), float(rng.uniform(-4, 4)))
+            s_ref, s_new = both(lambda p=pose, a=arr: a.scan(p, np.random.default_rng(seed)))
+            for a, b in zip(s_ref, s_new):
+                assert_same((a.ranges_m, a.hit, a.points_m), (b.ranges_m, b.hit, b.points_m))
 
 
 def test_lrf_scans_with_the_grid_index_are_the_reference():
