@@ -709,31 +709,12 @@ def mu_obstacle_rot(la, widths, d_s, d_r):
 
 
 @njit(**_JIT)
-def _seen_free(px, py, c, s, tx, ty, ranges, first, res, full, tol):
-    """One point of memory.seen_free."""
-    n = ranges.shape[0]
-    x = c * px - s * py + tx
-    y = s * px + c * py + ty
-    rho = math.sqrt(x * x + y * y)
-    f = (math.atan2(y, x) - first) / res
-    k = math.floor(f)
-    if full:
-        j = int(k) % n
-        j1 = (j + 1) % n
-    else:
-        if not (f >= 0.0 and f <= n - 1.0):
-            return False
-        j = int(min(max(k, 0.0), n - 2.0))
-        j1 = j + 1
-    return min(ranges[j], ranges[j1]) > rho + tol
-
-
-@njit(**_JIT)
 def _seen_free_many(x, y, m, ranges, first, res, full, tol, free):
-    """:func:`_seen_free` of the first ``m`` points (x, y), already in the scan's frame, into ``free``. The
-    bearings come from :func:`_atan2_guess` in one pass without branches (vectorised); where a guess lies within
-    GUESS_MARGIN_RAD of a beam or of an end of the field of view, which no error of the guess could then cross,
-    the arctangent itself decides, as in :func:`_seen_free`: the same beams, so the same answer."""
+    """memory.seen_free of the first ``m`` points (x, y), already moved into the scan's frame, into ``free``: the
+    beams either side of each bearing both reach past the point by more than ``tol``. The bearings come from
+    :func:`_atan2_guess` in one pass without branches (vectorised); where a guess lies within GUESS_MARGIN_RAD of
+    a beam or of an end of the field of view, which no error of the guess could then cross, libm's arctangent
+    decides (docs/method.md §13 on where it and numpy's may differ)."""
     n = ranges.shape[0]
     inv_res = 1.0 / res
     margin = GUESS_MARGIN_RAD * inv_res
