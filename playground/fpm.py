@@ -230,7 +230,7 @@ def notch_bins(
     ρ = |q|, R = r_c + d_s and u_j the unit vector of φ_j (:func:`direction_vectors`): the same as
     |wrap(φ_j − β)| <= w with β = atan2(q), w = asin(min(1, R/ρ)) (a circle moving along φ comes within d_s of
     p), decided by products, a square root and comparisons only, which every machine rounds alike. The blocked
-    bins are one run around β; arctan2 and arcsin only guess its ends, which the test then corrects bin by bin
+    bins are one run around β; β and w (by arctan2) only guess its ends, which the test then corrects bin by bin
     (the compiled kernel guesses them more coarsely and lands on the same bins). A point on a circle's centre
     (q = 0) blocks the half-plane ahead, as β = atan2(0, 0) = 0."""
     empty = np.empty(0, dtype=np.int64)
