@@ -192,9 +192,15 @@ def _atan2_guess(y, x):
 
 
 @njit(**_JIT)
+def _bin(j, k):
+    """Bin j (unwrapped, in [−K, 2K)) as an index in [0, K), with no integer division and no branch."""
+    return j + k * ((j < 0) - (j >= k))
+
+
+@njit(**_JIT)
 def _blocks(ux, uy, j, k, qx, qy, limit):
     """Whether bin j (unwrapped, in [−K, 2K)) is blocked: u_j·q >= limit (fpm.notch_bins)."""
-    jj = j + k * ((j < 0) - (j >= k))  # (no integer division, no branch)
+    jj = _bin(j, k)
     return ux[jj] * qx + uy[jj] * qy >= limit
 
 
@@ -307,7 +313,7 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
                 if hi < lo:  # narrower than a bin, between two bins: blocks none
                     continue
                 ln = hi - lo + 1
-                lo = lo + k if lo < 0 else (lo - k if lo >= k else lo)
+                lo = _bin(lo, k)
                 lev = _LOG2[ln] if ln < len(_LOG2) else _floor_log2(ln)
                 j1 = lev * size + h * width + lo
                 j2 = j1 + ln - (1 << lev)

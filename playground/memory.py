@@ -266,19 +266,15 @@ class PointMemory:
             if compiled is not None:  # vetting and remembering in one compiled call (_kernels_nb.remember_vetted)
                 consts = self._consts[i] if i < len(self._consts) else self._beam_consts(scans)[i]
                 if vet:
-                    cos, sin = self._cos_sin[i]
-                    cand_pts, t, sv, gone = compiled.remember_vetted(
-                        stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
-                        s_now, travel, self._fresh[i], last[2][i], ref[2][i], cos, sin, consts[3], consts[4],
-                        consts[5], consts[6], *vet_args, spacing,
-                    )  # fmt: skip
-                else:
-                    cand_pts, t, sv, gone = compiled.remember_vetted(
-                        stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
-                        s_now, travel, self._fresh[i], _EMPTY, _EMPTY, _EMPTY, _EMPTY, consts[3], 0.0, 1.0, consts[6],
-                        *_NO_TEST,
-                        spacing,
-                    )  # fmt: skip
+                    (cos, sin), r_last, r_ref, test_args = self._cos_sin[i], last[2][i], ref[2][i], vet_args
+                else:  # nothing to vet: the beams and the test's numbers go unused
+                    cos = sin = r_last = r_ref = _EMPTY
+                    test_args = _NO_TEST
+                cand_pts, t, sv, gone = compiled.remember_vetted(
+                    stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
+                    s_now, travel, self._fresh[i], r_last, r_ref, cos, sin, consts[3], consts[4], consts[5],
+                    consts[6], *test_args, spacing,
+                )  # fmt: skip
                 if len(cand_pts) == len(pts):
                     cand_pts = pts
                 dropped.append(gone)

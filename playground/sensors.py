@@ -230,8 +230,9 @@ class LrfArray:
             cand = self._all_segments
         if cand is None:
             cand = _NO_SEGMENTS
-        args = (self.segments, self.seg_ex, self.seg_ey, self.seg_side, self._reach, self.seg_params)
-        args += (self.cos, self.sin)
+        args = (
+            self.segments, self.seg_ex, self.seg_ey, self.seg_side, self._reach, self.seg_params, self.cos, self.sin,
+        )  # fmt: skip
         if not self.noisy and (movers is None or not len(movers[1])):  # nothing to add between cast and hits
             ranges, hit, pts, cut = kn.lrf_scan(x, y, yaw, cand, *args, self.beam_range, self._beam_offsets)
             return self._scans(ranges, hit, pts, cut)
