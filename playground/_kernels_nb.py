@@ -205,6 +205,22 @@ def _blocks(ux, uy, j, k, qx, qy, limit):
 
 
 @njit(**_JIT)
+def _run_guess(x, y, cx, cy, reach, inv_step):
+    """A (point, circle) pair's q = p − c, |q|², sqrt(max(0, |q|² − R²)) and its run of blocked bins guessed in
+    bins, unrounded (fpm.notch_bins: β ± w, w = atan2(R, sqrt(|q|² − R²)), measured from −π), by
+    :func:`_atan2_guess`; qx is 1 where q = 0 (β = 0)."""
+    qx = x - cx
+    qy = y - cy
+    q2 = qx * qx + qy * qy
+    v = q2 - reach * reach
+    cc = math.sqrt(v if v > 0.0 else 0.0)
+    qx = 1.0 if q2 == 0.0 else qx
+    mid = (_atan2_guess(qy, qx) + math.pi) * inv_step
+    half = _atan2_guess(reach, cc) * inv_step
+    return qx, qy, q2, cc, mid - half, mid + half
+
+
+@njit(**_JIT)
 def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table):
     """tμ_o^{hi} of every height (reference: fpm.mu_obstacle_heights on fpm.notch_bins and fpm.paint_max): each
     height's points with its own circles (``blocks``: the (start, end) circle rows of each height, end = start
@@ -215,13 +231,19 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
     K + K/2 + 4 bins holds it, and its end past K folds back onto the start at the end), 1 − the max depth per
     bin, 0 outside the field of view. Points at ``within`` or farther from the robot's centre are left out first
     (pass d_inf + the model's reach, or inf: such a point has depth 0 and paints nothing). ``table``: a flat
-    workspace of at least (floor(log2 K) + 2) · H · (K + K/2 + 4) (overwritten; a level is zeroed when first
-    used)."""
+    workspace of at least (floor(log2 K) + 2) · H · (K + K/2 + 4) + 1 (overwritten; a level is zeroed when
+    first used; the last cell takes the writes of the pairs that block no bin, so that the loop over pairs has no
+    branch). Every pair writes its two cells, with no merging of repeated runs: the max of the depths is the same
+    in any order."""
     n_h, n_p = points.shape[0], points.shape[1]
     k = len(ux)
     inv_step = k / TWO_PI
     width = k + k // 2 + 4
     size = n_h * width
+    dummy = (_floor_log2(k) + 2) * size  # the cell after every level: a pair that blocks no bin writes there
+    if len(table) <= dummy:
+        raise ValueError("obstacle_pmf: the table is smaller than fpm.paint_workspace makes it")
+    n_log = len(_LOG2)
     n_lev = 1
     table[:size] = 0.0
     scale = influence - d_s
@@ -232,14 +254,10 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
     xs = np.empty(n_p)
     ys = np.empty(n_p)
     dep = np.empty(n_p)
-    qxs = np.empty(n_p)
-    qys = np.empty(n_p)
-    lims = np.empty(n_p)
-    los = np.empty(n_p)
-    his = np.empty(n_p)
+    j1s = np.empty(n_p, dtype=np.int64)
+    j2s = np.empty(n_p, dtype=np.int64)
     sure = np.empty(n_p, dtype=np.bool_)
     margin = GUESS_MARGIN_RAD * inv_step
-    run1, run2, run_a = -1, -1, 0.0  # a run of bins not yet written to the table, and its depth
     for h in range(n_h):
         s, e = blocks[h, 0], blocks[h, 1]
         if e == s:
@@ -269,68 +287,66 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
                 ys[n] = near_y[p]
                 dep[n] = a
                 n += 1
+        row = h * width
         for c in range(s, e):
             cx, cy, reach = cxy[c, 0], cxy[c, 1], cr[c] + d_s
-            for i in range(n):  # each pair's q, test limit and guessed run: no branches, vectorised
-                qx = xs[i] - cx
-                qy = ys[i] - cy
-                q2 = qx * qx + qy * qy
-                q = math.sqrt(q2)
-                v = q2 - reach * reach
-                cc = math.sqrt(v if v > 0.0 else 0.0)
-                lims[i] = cc - tolerance * q
-                qx = 1.0 if q2 == 0.0 else qx  # β = 0
-                qxs[i] = qx
-                qys[i] = qy
-                mid = (_atan2_guess(qy, qx) + math.pi) * inv_step
-                half = _atan2_guess(reach, cc) * inv_step
-                lo_f = mid - half
-                hi_f = mid + half
-                los[i] = math.ceil(lo_f)
-                his[i] = math.floor(hi_f)
+            top = 0  # the highest level of the sparse table these pairs use
+            for i in range(n):  # each pair's guessed run and its two cells of the table: no branches, vectorised
+                qx, qy, q2, cc, lo_f, hi_f = _run_guess(xs[i], ys[i], cx, cy, reach, inv_step)
+                fl = math.floor(lo_f)
+                hi = math.floor(hi_f)
+                f_lo = lo_f - fl
+                f_hi = hi_f - hi
+                lo = fl + 1.0 if f_lo > 0.0 else fl  # ceil
+                ln = int(hi - lo) + 1
                 # sure: both ends more than GUESS_MARGIN_RAD from a bin, so no guess error moves them
-                f_lo = lo_f - math.floor(lo_f)
-                f_hi = hi_f - his[i]
-                sure[i] = (f_lo > margin) & (f_lo < 1.0 - margin) & (f_hi > margin) & (f_hi < 1.0 - margin)
-            for i in range(n):  # the exact ends where the guess was not sure, and the run into the table
-                lo, hi = int(los[i]), int(his[i])
-                if not sure[i]:
-                    qx, qy, limit = qxs[i], qys[i], lims[i]
-                    if _blocks(ux, uy, lo - 1, k, qx, qy, limit):  # the run starts earlier: walk down to its start
+                ok = (f_lo > margin) & (f_lo < 1.0 - margin) & (f_hi > margin) & (f_hi < 1.0 - margin)
+                sure[i] = ok & (ln < n_log)
+                paints = ln > 0
+                ln = ln if paints & (ln < n_log) else 1
+                lev = _LOG2[ln]
+                top = lev if lev > top else top
+                j1 = lev * size + row + _bin(int(lo), k)
+                j1s[i] = j1 if paints else dummy
+                j2s[i] = j1 + ln - (1 << lev) if paints else dummy
+            for i in range(n):  # the exact ends where the guess was not sure (about 2 pairs in 100), bin by bin
+                if sure[i]:
+                    continue
+                qx, qy, q2, cc, lo_f, hi_f = _run_guess(xs[i], ys[i], cx, cy, reach, inv_step)
+                limit = cc - tolerance * math.sqrt(q2)
+                lo, hi = int(math.ceil(lo_f)), int(math.floor(hi_f))
+                if _blocks(ux, uy, lo - 1, k, qx, qy, limit):  # the run starts earlier: walk down to its start
+                    lo -= 1
+                    while _blocks(ux, uy, lo - 1, k, qx, qy, limit):
                         lo -= 1
-                        while _blocks(ux, uy, lo - 1, k, qx, qy, limit):
-                            lo -= 1
-                    else:  # walk up to the first blocked bin, at most one past the guessed end
-                        while lo <= hi + 1 and not _blocks(ux, uy, lo, k, qx, qy, limit):
-                            lo += 1
-                    if _blocks(ux, uy, hi + 1, k, qx, qy, limit):  # the run ends later: walk up to its end
+                else:  # walk up to the first blocked bin, at most one past the guessed end
+                    while lo <= hi + 1 and not _blocks(ux, uy, lo, k, qx, qy, limit):
+                        lo += 1
+                if _blocks(ux, uy, hi + 1, k, qx, qy, limit):  # the run ends later: walk up to its end
+                    hi += 1
+                    while _blocks(ux, uy, hi + 1, k, qx, qy, limit):
                         hi += 1
-                        while _blocks(ux, uy, hi + 1, k, qx, qy, limit):
-                            hi += 1
-                    else:
-                        while hi >= lo and not _blocks(ux, uy, hi, k, qx, qy, limit):
-                            hi -= 1
+                else:
+                    while hi >= lo and not _blocks(ux, uy, hi, k, qx, qy, limit):
+                        hi -= 1
                 if hi < lo:  # narrower than a bin, between two bins: blocks none
+                    j1s[i] = j2s[i] = dummy
                     continue
                 ln = hi - lo + 1
-                lo = _bin(lo, k)
-                lev = _LOG2[ln] if ln < len(_LOG2) else _floor_log2(ln)
-                j1 = lev * size + h * width + lo
-                j2 = j1 + ln - (1 << lev)
+                lev = _LOG2[ln] if ln < n_log else _floor_log2(ln)
+                top = lev if lev > top else top
+                j1 = lev * size + row + _bin(lo, k)
+                j1s[i] = j1
+                j2s[i] = j1 + ln - (1 << lev)
+            while n_lev <= top:  # first use of a level: zero it
+                table[n_lev * size : (n_lev + 1) * size] = 0.0
+                n_lev += 1
+            for i in range(n):  # the runs into the table: the max of the depths on each run's two cells
                 a = dep[i]
-                if j1 == run1 and j2 == run2:  # the same run as the pair before (the next beam, mostly)
-                    run_a = a if a > run_a else run_a
-                    continue
-                if run1 >= 0:
-                    table[run1] = max(table[run1], run_a)
-                    table[run2] = max(table[run2], run_a)
-                while n_lev <= lev:  # first use of a level: zero it
-                    table[n_lev * size : (n_lev + 1) * size] = 0.0
-                    n_lev += 1
-                run1, run2, run_a = j1, j2, a
-    if run1 >= 0:
-        table[run1] = max(table[run1], run_a)
-        table[run2] = max(table[run2], run_a)
+                j = j1s[i]
+                table[j] = a if a > table[j] else table[j]
+                j = j2s[i]
+                table[j] = a if a > table[j] else table[j]
     for lev in range(n_lev - 1, 0, -1):
         half_b = 1 << (lev - 1)
         below = table[(lev - 1) * size : lev * size]
@@ -353,7 +369,6 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
                 v = max(v, table[o + k + j])
             mu[r, j] = 0.0 if outside_fov[r, j] else 1.0 - v
     return mu
-
 
 # ---------------------------------------------------------------------------------------------
 # L_a (reference: fpm.movable_widths) and the turning limit (fpm.turn_clearance, fpm.turn_limit_factor)

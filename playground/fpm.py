@@ -324,8 +324,9 @@ def mu_obstacle_heights(
 
 def paint_workspace(n_rows: int, k: int) -> np.ndarray:
     """The compiled painter's sparse table, kept per thread (as :func:`_zeroed_table`): every level a notch of
-    up to k/2 + 1 bins can need, rows of k + k/2 + 4 bins."""
-    need = (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * (k + k // 2 + 4)
+    up to k/2 + 1 bins can need, rows of k + k/2 + 4 bins, and one cell more (where the pairs that block no bin
+    write)."""
+    need = (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * (k + k // 2 + 4) + 1
     buf = getattr(_WORKSPACE, "paint", None)
     if buf is None or len(buf) < need:
         buf = _WORKSPACE.paint = np.empty(need)
