@@ -386,7 +386,7 @@ def movable_widths(points, c, s, lookahead, range_m):
         for p in range(n_p):
             x, y = points[g, p, 0], points[g, p, 1]
             along = x * c + y * s
-            if along > 0 and along <= lookahead:
+            if along > 0 and along <= lookahead and x < FAR_M:  # (a padding point is never ahead)
                 lat = y * c - x * s
                 if lat > 0:
                     if lat < lf:
@@ -861,14 +861,16 @@ def moving_points(
 def remember_vetted(
     stored, t_stored, s_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s, s_now,
     memory_travel, n_fresh, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2,
-    tx2, ty2, tol, spread, min_evidence, reach, spacing
+    tx2, ty2, tol, spread, min_evidence, reach, spacing, dest, row
 ):  # fmt: skip
     """One height of PointMemory.update (and its references PointMemory._forget and the numpy update): the
     stored points moved into the present frame; of the first ``n_fresh`` (the last scan's) those that leave the
     view now within the memory's radius are vetted by moving_points against the reference scan, and the moving
     ones forgotten; then the scan's points, and the stored points that are out of view, near enough and young
     enough (in time or in travel), with the time and the odometry path length each was last seen; and the
-    points forgotten for moving (present frame). ``spacing`` > 0 thins what is remembered (_thin)."""
+    points forgotten for moving (present frame). ``spacing`` > 0 thins what is remembered (_thin). The points go
+    into ``dest[row]`` (at least as long as the scan and ``stored`` together), the rest of the row is left as it
+    is; returns how many there are, their times, their path lengths and the forgotten points."""
     n_s = stored.shape[0]
     n_p = pts.shape[0]
     rx = np.empty(n_s)
@@ -916,23 +918,22 @@ def remember_vetted(
     n_u = 0
     for i in range(n_s):
         n_u += keep[i]
-    out_pts = np.empty((n_p + n_u, 2))
     t = np.empty(n_p + n_u)
     sv = np.empty(n_p + n_u)
     for i in range(n_p):
-        out_pts[i, 0] = pts[i, 0]
-        out_pts[i, 1] = pts[i, 1]
+        dest[row, i, 0] = pts[i, 0]
+        dest[row, i, 1] = pts[i, 1]
         t[i] = t_s
         sv[i] = s_now
     j = n_p
     for i in range(n_s):
         if keep[i]:
-            out_pts[j, 0] = rx[i]
-            out_pts[j, 1] = ry[i]
+            dest[row, j, 0] = rx[i]
+            dest[row, j, 1] = ry[i]
             t[j] = t_stored[i]
             sv[j] = s_stored[i]
             j += 1
-    return out_pts, t, sv, dropped
+    return n_p + n_u, t, sv, dropped
 
 
 @njit(**_JIT)
@@ -1274,9 +1275,9 @@ SIGNATURES = {
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, t, s, pts, c, s, tx, ty, range2 | limited_fov | cos_half, keep2, t_s, memory_s, s_now, travel | n_fresh |
     # ranges_last, ranges_ref, cos, sin | range_m, first, res | full | 8 frame changes, tol, spread | min_ev |
-    # reach, spacing
+    # reach, spacing, dest, row
     remember_vetted: (A2, A1, A1, A2, *(f8,) * 5, b1, *(f8,) * 6, i8, *(A1,) * 4, *(f8,) * 3, b1, *(f8,) * 10)
-    + (i8, f8, f8),
+    + (i8, f8, f8, A3, i8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 

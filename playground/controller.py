@@ -193,7 +193,9 @@ class Controller:
             if self._fov_taper is not None:
                 self._fov_taper = np.ascontiguousarray(self._fov_taper, dtype=float)
             self._no_taper = np.empty((0, len(phi)))
-        stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
+        stacked = self._memory.stacked if p.memory_s > 0 else None  # the compiled memory stacks them itself
+        if stacked is None:
+            stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
         stuck = self._stuck(pose, t_s, dist)
         prev = (
             None

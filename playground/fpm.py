@@ -162,7 +162,8 @@ FAR_M = 1e9
 
 def stack_points(points: list[np.ndarray] | tuple[np.ndarray, ...]) -> np.ndarray:
     """Stack per-height point sets into (H, P_max, 2), padding with points at :data:`FAR_M` (depth 0 in
-    every PMF, never ahead for L_a, never near for the turning limit)."""
+    every PMF, never ahead for L_a, never near for the turning limit: so how many pads a height has changes
+    nothing)."""
     n = max(1, max(len(p) for p in points))
     out = np.full((len(points), n, 2), FAR_M)
     for i, p in enumerate(points):
@@ -453,7 +454,8 @@ def movable_widths(
     x, y = points_m[..., 0], points_m[..., 1]
     along = x * c + y * s
     lateral = y * c - x * s
-    lat = np.where((along > 0) & (along <= lookahead_m), lateral, np.nan)  # nan: not ahead
+    # nan: not ahead; a padding point never is (at FAR_M it could lie within the look-ahead of one goal bearing)
+    lat = np.where((along > 0) & (along <= lookahead_m) & (x < FAR_M), lateral, np.nan)
     left = np.minimum.reduce(np.where(lat > 0, lat, np.inf), axis=-1, initial=np.inf)  # nan compares False
     right = np.minimum.reduce(np.where(lat < 0, -lat, np.inf), axis=-1, initial=np.inf)
     left = np.where(left == np.inf, range_m, left)

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import kernels
 from .angles import TWO_PI
+from .fpm import FAR_M
 from .sensors import Scan
 
 _EMPTY = np.empty(0)
@@ -173,6 +174,8 @@ class PointMemory:
         self.dropped_h: tuple[np.ndarray, ...] = ()
         #: ``explain``: per height, which points of this update's scan move (a mask over its points); else ()
         self.moving_h: tuple[np.ndarray, ...] = ()
+        #: compiled path: the last update's points of every height as fpm.stack_points stacks them (None: not made)
+        self.stacked: np.ndarray | None = None
 
     def _reference(self, t_s: float):
         """The newest past (t, pose, ranges per height) at least ``motion_window_s`` older than ``t_s``, or None."""
@@ -259,6 +262,10 @@ class PointMemory:
         keep2 = self.keep_radius_m**2
         used, dropped = [], []
         compiled = kernels.get() if kernels.enabled() else None
+        self.stacked = None
+        if compiled is not None:  # the points of every height go straight into one stacked array (fpm.stack_points)
+            n_max = max(len(scan.points_m) + len(self._pts[i]) for i, scan in enumerate(scans))
+            stacked = np.empty((len(scans), max(1, n_max), 2))
         for i, scan in enumerate(scans):
             pts = scan.points_m
             stored, t_st, s_st = self._pts[i], self._t[i], self._s[i]
@@ -270,13 +277,12 @@ class PointMemory:
                 else:  # nothing to vet: the beams and the test's numbers go unused
                     cos = sin = r_last = r_ref = _EMPTY
                     test_args = _NO_TEST
-                cand_pts, t, sv, gone = compiled.remember_vetted(
+                n_used, t, sv, gone = compiled.remember_vetted(
                     stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
                     s_now, travel, self._fresh[i], r_last, r_ref, cos, sin, consts[3], consts[4], consts[5],
-                    consts[6], *test_args, spacing,
+                    consts[6], *test_args, spacing, stacked, i,
                 )  # fmt: skip
-                if len(cand_pts) == len(pts):
-                    cand_pts = pts
+                cand_pts = stacked[i, :n_used]
                 dropped.append(gone)
                 used.append(cand_pts)
                 self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
@@ -324,6 +330,10 @@ class PointMemory:
             used.append(cand_pts)
             self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
         self.dropped_h = tuple(dropped)
+        if compiled is not None:  # padded far away, as fpm.stack_points pads (the number of pads changes nothing)
+            for i, u in enumerate(used):
+                stacked[i, len(u) :] = FAR_M
+            self.stacked = stacked
         if self.motion_window_s > 0:
             self._past.append((t_s, pose, tuple(s.ranges_m for s in scans)))
             while len(self._past) > 1 and self._past[1][0] <= t_s - self.motion_window_s + 1e-9:
