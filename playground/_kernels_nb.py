@@ -656,6 +656,52 @@ def rotation_step(
 
 
 @njit(**_JIT)
+def control_step(
+    points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
+    g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, travel_tie, ref, footprint, c, s, lookahead, alpha,
+    width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step,
+    tie_tolerance, target_yaw, turn_side, yaw, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
+):  # fmt: skip
+    """The whole decision of one control step from the stacked points (reference: Controller.step from the points
+    on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
+    ``footprint``) with rμ_g peaked at φ_g, or at φ_out when ``rot_travel``, then ω of eq. (8) from ``omega_k``
+    and, when ``turn_on`` and ω ≠ 0, the turning limit of every group whose ``turn_matters`` (docs/method.md §7.4:
+    fpm.turn_limit_factor over the sweep's angles ``turn_cos``/``turn_sin`` [turn_off[k], turn_off[k + 1]),
+    clearance ``keep``). Returns translation_step's three results, rμ_g, rotation_step's seven, ω and the
+    turning limit's factor; with k = −1 from the translation (a tie for the reference to break) and
+    ``rot_travel``, the rotation is not run (its k is −1: the caller runs it once φ_out is known)."""
+    mu_h, out, k_t = translation_step(
+        points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g,
+        g_a, g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, travel_tie, ref,
+    )  # fmt: skip
+    n_h, n_p = points.shape[0], points.shape[1]
+    groups = points.reshape((1, n_h * n_p, 2)) if footprint else points
+    n_g = groups.shape[0]
+    if rot_travel and k_t < 0:
+        return (mu_h, out, k_t, out[1], np.empty((3, n_g)), np.zeros(n_g, dtype=np.bool_), np.ones((n_g, len(phi))),
+                np.empty((3, len(phi))), -1, target_yaw, turn_side, 0.0, 1.0)  # fmt: skip
+    peak = phi[k_t] if rot_travel else phi_g
+    rmu_g = out[1] if peak == phi_g else mu_goal(phi, peak, g_a, g_b)
+    g_out, need, rmu_o_g, pmf, k, target, side = rotation_step(
+        groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
+        sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw,
+    )  # fmt: skip
+    omega = omega_k[k]
+    factor = 1.0
+    if omega != 0.0 and turn_on:
+        a0, a1 = turn_off[k], turn_off[k + 1]
+        for g in range(n_g):
+            if factor == 0.0:
+                break
+            b0, b1 = circ_blocks[g, 0], circ_blocks[g, 1]
+            if not turn_matters[g] or b1 == b0:
+                continue
+            f = turn_limit(circ_xy[b0:b1], circ_r[b0:b1], groups[g], turn_cos[a0:a1], turn_sin[a0:a1], keep)
+            factor = f if f < factor else factor
+    return mu_h, out, k_t, rmu_g, g_out, need, rmu_o_g, pmf, k, target, side, omega, factor
+
+
+@njit(**_JIT)
 def wrap(a):
     """angles.wrap: (a + π) mod 2π − π, the floored modulo of numpy and Python."""
     out = np.empty(len(a))
@@ -1272,6 +1318,11 @@ SIGNATURES = {
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
+    # translation_step's, then footprint, c, s, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r,
+    # circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw, omega_k,
+    # turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
+    control_step: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, b1, *(f8,) * 7)
+    + (b1, f8, f8, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, f8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, t, s, pts, c, s, tx, ty, range2 | limited_fov | cos_half, keep2, t_s, memory_s, s_now, travel | n_fresh |
     # ranges_last, ranges_ref, cos, sin | range_m, first, res | full | 8 frame changes, tol, spread | min_ev |

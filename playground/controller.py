@@ -101,6 +101,7 @@ class Controller:
         self.heights_m = tuple(heights_m)
         self.phi = fpm.direction_grid(params.grid_rad)
         self.step_rad = TWO_PI / len(self.phi)
+        self._derived_of: tuple | None = None  # the (params, limits) that _derived() was made for
         self.set_model(robot)
         self.reset()
 
@@ -128,6 +129,7 @@ class Controller:
         ]
         # a single centred circle sweeps nothing when it turns: no turning limit to check there
         self._turn_matters = [c.is_multi for c in self._rot_circles]
+        self._turn_matters_arr = np.array(self._turn_matters, dtype=bool)
         # the rotation groups' circles end to end, for the compiled rotation step (_kernels_nb.rotation_step)
         sizes = [len(c) for c in self._rot_circles]
         ends = np.cumsum([0, *sizes])
@@ -202,12 +204,19 @@ class Controller:
             if (self._travel_yaw is None or p.travel_tie_tolerance <= 0)
             else wrap_angle(self._travel_yaw - yaw_rad)
         )
+        rotated = None  # the compiled control step's rotation, ω and turning-limit factor
         if kernels.enabled() and not (stuck and t_s >= self._recovery_until and self._hold_yaw is not None):
-            # one compiled call from the notches to φ_out (no recovery can start at this step)
+            # one compiled call from the notches to φ_out (no recovery can start at this step), and on from there
+            # to ω and the turning limit where the rotation can be compiled too (_kernels_nb.control_step)
             recovery, started = ("switch" if t_s < self._recovery_until else ""), False
-            mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v = self._translation_compiled(
-                stacked, phi_g, dist, yaw_rad, recovery, prev
-            )
+            if self._derived()[0]:
+                mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v, rotated = self._control_compiled(
+                    stacked, phi_g, dist, yaw_rad, recovery, prev
+                )
+            else:
+                mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v = self._translation_compiled(
+                    stacked, phi_g, dist, yaw_rad, recovery, prev
+                )
         else:
             near = fpm.near_points(stacked, p.influence + self._model_reach)
             mu_o_h = fpm.mu_obstacle_heights(near, self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
@@ -225,18 +234,33 @@ class Controller:
             self._hold_yaw = yaw_rad + phi_out
 
         # --- rotation: L_a, L_r, eq. (5), eq. (6) per height (footprint: one group for all scans)
-        groups = stacked.reshape(1, -1, 2) if p.model == "footprint" else stacked
-        alpha = self._alpha_g  # each group's sensor range (footprint: the longest)
-        peak = phi_out if p.rot_goal == "travel" else phi_g
-        rmu_g = mu_g if peak == phi_g else fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
-        if kernels.enabled() and int(round(p.zeta_rad / self.step_rad)) <= len(phi):  # as orientation_score's
-            la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k = self._rotation_compiled(
-                groups, alpha, phi_g, rmu_g, yaw_rad
-            )
+        if rotated is not None:
+            rmu_g, (la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k), omega0, factor = rotated
         else:
-            la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k = self._rotation(
-                groups, alpha, phi_g, rmu_g, yaw_rad
-            )
+            groups = stacked.reshape(1, -1, 2) if p.model == "footprint" else stacked
+            alpha = self._alpha_g  # each group's sensor range (footprint: the longest)
+            peak = phi_out if p.rot_goal == "travel" else phi_g
+            rmu_g = mu_g if peak == phi_g else fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
+            compiles, keep, _ = self._derived()
+            if kernels.enabled() and compiles:
+                la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k = self._rotation_compiled(
+                    groups, alpha, phi_g, rmu_g, yaw_rad
+                )
+            else:
+                la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k = self._rotation(
+                    groups, alpha, phi_g, rmu_g, yaw_rad
+                )
+            omega0 = fpm.angular_speed(float(phi[k]), lim.omega_max, lim.omega_min, self.step_rad)
+            # --- the turning limit (docs/method.md §7.4): the swept model must keep clearance at every height
+            factor = 1.0
+            if omega0 != 0.0 and p.turn_horizon_s > 0:
+                sweep = omega0 * p.turn_horizon_s
+                for pts, circ, matters in zip(groups, self._rot_circles, self._turn_matters):
+                    if factor == 0.0:
+                        break
+                    if not matters:
+                        continue
+                    factor = min(factor, fpm.turn_limit_factor(circ.xy, circ.r, pts, sweep, keep))
         lr_g = self._width_facing_arr
         if len(la_g) == n_h:
             la_h, lr_h, need_h, rmu_o_h = la_g, lr_g, need_g, rmu_o_g
@@ -244,19 +268,6 @@ class Controller:
             la_h, lr_h = np.repeat(la_g, n_h), np.repeat(lr_g, n_h)
             need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
         psi_ori = float(phi[k])
-        omega0 = fpm.angular_speed(psi_ori, lim.omega_max, lim.omega_min, self.step_rad)
-
-        # --- the turning limit (docs/method.md §7.4): the swept model must keep clearance at every height
-        factor = 1.0
-        if omega0 != 0.0 and p.turn_horizon_s > 0:
-            sweep = omega0 * p.turn_horizon_s
-            keep = p.d_s if p.turn_clearance_m is None else p.turn_clearance_m
-            for pts, circ, matters in zip(groups, self._rot_circles, self._turn_matters):
-                if factor == 0.0:
-                    break
-                if not matters:
-                    continue
-                factor = min(factor, fpm.turn_limit_factor(circ.xy, circ.r, pts, sweep, keep))
         omega = omega0 * factor
         v_cmd, phi_cmd, omega = self._accelerate(v, phi_out, omega, factor < 1.0, mu_o, yaw_rad, t_s)
         return ControlRecord(
@@ -472,6 +483,75 @@ class Controller:
             float(phi[k]),
             float(mu_mix[k] * (lim.v_max - lim.v_min) + lim.v_min),
         )
+
+    def _derived(self) -> tuple[bool, float, tuple | None]:
+        """What follows from the parameters and the limits alone (the simulator may replace either between two
+        steps): whether the rotation step compiles (not where ζ spans more than the grid, orientation_score's
+        reference case), the turning limit's clearance, and fpm.turn_table (compiled path)."""
+        p, lim = self.p, self.limits
+        if self._derived_of is None or self._derived_of[0] is not p or self._derived_of[1] is not lim:
+            compiles = int(round(p.zeta_rad / self.step_rad)) <= len(self.phi)
+            keep = p.d_s if p.turn_clearance_m is None else p.turn_clearance_m
+            table = (
+                fpm.turn_table(self.phi, lim.omega_max, lim.omega_min, self.step_rad, p.turn_horizon_s)
+                if kernels.enabled()
+                else None
+            )
+            self._derived_of = (p, lim, (compiles, keep, table))
+        return self._derived_of[2]
+
+    def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, recovery: str, prev):
+        """:meth:`_translation_compiled`, the rotation (:meth:`_rotation_compiled`), ω and the turning limit in one
+        compiled call (_kernels_nb.control_step). Returns the translation's results and (rμ_g, the rotation's
+        results, ω, the turning limit's factor), or None for the second where the translation left a tie to the
+        reference and the rotation needs its φ_out (``rot_goal: travel``)."""
+        p, lim, phi = self.p, self.limits, self.phi
+        g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
+        args = self._weight_args(yaw, recovery)
+        prev_rel, back = args if args is not None else (0.0, None)
+        rows = self._circle_rows
+        ux, uy = self._unit_phi
+        _, keep, table = self._derived()
+        if table is None:  # the kernels were switched on since the last change of parameters
+            self._derived_of = None
+            _, keep, table = self._derived()
+        omega_k, turn_cos, turn_sin, turn_off = table
+        (mu_o_h, out, k, rmu_g, g_out, need_g, rmu_o_g, pmf, k_rot, target, side, omega0,
+         factor) = kernels.get().control_step(
+            stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
+            float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
+            fpm.paint_workspace(rows.n_heights, len(phi)),
+            self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
+            float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
+            float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),
+            float(phi_g if prev is None else prev),
+            p.model == "footprint", math.cos(phi_g), math.sin(phi_g), float(p.lookahead), self._alpha_g,
+            self._width_facing_arr, self._rot_multi_arr, float(p.d_r), self._rot_xy, self._rot_r, self._rot_blocks,
+            self._cs_phi[0], self._cs_phi[1], p.rot_goal == "travel", int(round(p.zeta_rad / self.step_rad)),
+            self.step_rad, float(p.tie_tolerance), np.nan if self._target_yaw is None else float(self._target_yaw),
+            0.0 if self._turn_side is None else float(self._turn_side), float(yaw), omega_k, turn_cos, turn_sin,
+            turn_off, self._turn_matters_arr, p.turn_horizon_s > 0, float(keep),
+        )  # fmt: skip
+        mu_mix = out[2]
+        weight = out[3] if args is not None else None
+        if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
+            k = fpm.best_direction(mu_mix if weight is None else mu_mix * weight, phi, phi_g if prev is None else prev,
+                                   p.travel_tie_tolerance, phi_g)  # fmt: skip
+        translation = (
+            mu_o_h,
+            out[0],
+            out[1],
+            mu_mix,
+            weight,
+            float(phi[k]),
+            float(mu_mix[k] * (lim.v_max - lim.v_min) + lim.v_min),
+        )
+        if k_rot < 0:
+            return (*translation, None)
+        self._target_yaw = None if target != target else float(target)
+        self._turn_side = None if side == 0.0 else float(side)
+        rotation = (g_out[0], g_out[1], g_out[2], need_g, rmu_o_g, pmf[0], pmf[1], pmf[2], int(k_rot))
+        return (*translation, (rmu_g, rotation, float(omega0), float(factor)))
 
     def _choose_orientation(
         self,

@@ -555,6 +555,46 @@ def turn_clearance(
 
 
 _TURN_ANGLES: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}  # (sweep, step) -> cos, sin
+_TURN_TABLES: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
+
+
+def turn_angles(sweep_rad: float, step_rad: float = math.radians(1.0)) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of the n + 1 angles the turning limit checks a sweep at (:func:`turn_limit_factor`), cached:
+    the sweep is ω·horizon, ω one of the grid's few values, so the angles repeat."""
+    key = (float(sweep_rad), float(step_rad))
+    cs = _TURN_ANGLES.get(key)
+    if cs is None:
+        n = max(1, int(math.ceil(abs(sweep_rad) / step_rad)))
+        angles = sweep_rad * np.arange(n + 1) / n
+        if len(_TURN_ANGLES) > 4096:
+            _TURN_ANGLES.clear()
+        cs = _TURN_ANGLES[key] = (np.cos(angles), np.sin(angles))
+    return cs
+
+
+def turn_table(
+    phi_rad: np.ndarray, omega_max: float, omega_min: float, grid_rad: float, horizon_s: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """For every orientation ψ_ori = φ_k of the grid: ω (eq. 8, :func:`angular_speed`) and the angles of its
+    sweep ω·horizon that the turning limit checks (:func:`turn_angles`), end to end. Returns (ω per k, cos,
+    sin, offsets: k's angles are [offsets[k], offsets[k + 1])), cached per grid and limits (the compiled
+    control step's table, the same numbers as the reference computes step by step)."""
+    key = (len(phi_rad), float(phi_rad[0]), float(omega_max), float(omega_min), float(grid_rad), float(horizon_s))
+    table = _TURN_TABLES.get(key)
+    if table is None:
+        omega = np.array([angular_speed(float(a), omega_max, omega_min, grid_rad) for a in phi_rad])
+        parts = [turn_angles(w * horizon_s) if w != 0.0 else (_NO_ANGLES, _NO_ANGLES) for w in omega.tolist()]
+        offsets = np.zeros(len(parts) + 1, dtype=np.int64)
+        offsets[1:] = np.cumsum([len(c) for c, _ in parts])
+        cos = np.concatenate([c for c, _ in parts])
+        sin = np.concatenate([s for _, s in parts])
+        if len(_TURN_TABLES) > 64:
+            _TURN_TABLES.clear()
+        table = _TURN_TABLES[key] = (omega, cos, sin, offsets)
+    return table
+
+
+_NO_ANGLES = np.empty(0)
 
 
 def turn_limit_factor(
@@ -570,14 +610,7 @@ def turn_limit_factor(
     if sweep_rad == 0 or len(points_m) == 0 or len(radii_m) == 0:
         return 1.0
     if kernels.enabled():
-        key = (float(sweep_rad), float(step_rad))
-        cs = _TURN_ANGLES.get(key)
-        if cs is None:  # the sweep is ω·horizon, ω one of the grid's few values: the angles repeat
-            n = max(1, int(math.ceil(abs(sweep_rad) / step_rad)))
-            angles = sweep_rad * np.arange(n + 1) / n
-            if len(_TURN_ANGLES) > 4096:
-                _TURN_ANGLES.clear()
-            cs = _TURN_ANGLES[key] = (np.cos(angles), np.sin(angles))
+        cs = turn_angles(sweep_rad, step_rad)
         return kernels.get().turn_limit(
             np.ascontiguousarray(centres_m, dtype=float),
             np.ascontiguousarray(radii_m, dtype=float),
