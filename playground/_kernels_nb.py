@@ -844,6 +844,14 @@ def moving_points(
             x0, x1 = min(x0, pts[cand[k], 0]), max(x1, pts[cand[k], 0])
             y0, y1 = min(y0, pts[cand[k], 1]), max(y1, pts[cand[k], 1])
         boxes[r, 0], boxes[r, 1], boxes[r, 2], boxes[r, 3] = x0 - spread, y0 - spread, x1 + spread, y1 + spread
+    # a disc round all the boxes, in the reference scan's frame: a beam's point outside it is near no candidate
+    # (1e-6 m more than the boxes need, far beyond the rounding of the two frame changes)
+    bx0, by0 = boxes[:n_runs, 0].min(), boxes[:n_runs, 1].min()
+    bx1, by1 = boxes[:n_runs, 2].max(), boxes[:n_runs, 3].max()
+    mx, my = 0.5 * (bx0 + bx1), 0.5 * (by0 + by1)
+    disc_x, disc_y = c1 * mx - s1 * my + tx1, s1 * mx + c1 * my + ty1
+    disc_r = 0.5 * math.sqrt((bx1 - bx0) ** 2 + (by1 - by0) ** 2) + 1e-6
+    disc_r2 = disc_r * disc_r
     ev = np.empty((n_p + n_r, 2))
     # the places that can be evidence (near a candidate), then whether the other scan saw each free, in batches
     sel = np.empty(max(n_p, n_r), dtype=np.int64)
@@ -873,6 +881,8 @@ def moving_points(
         if not ranges_ref[i] < range_m:
             continue
         qx, qy = ranges_ref[i] * cos[i], ranges_ref[i] * sin[i]
+        if not every and (qx - disc_x) ** 2 + (qy - disc_y) ** 2 > disc_r2:
+            continue
         x = c2 * qx - s2 * qy + tx2
         y = s2 * qx + c2 * qy + ty2
         if not x * x + y * y <= r2:
@@ -915,8 +925,8 @@ def remember_vetted(
     ones forgotten; then the scan's points, and the stored points that are out of view, near enough and young
     enough (in time or in travel), with the time and the odometry path length each was last seen; and the
     points forgotten for moving (present frame). ``spacing`` > 0 thins what is remembered (_thin). The points go
-    into ``dest[row]`` (at least as long as the scan and ``stored`` together), the rest of the row is left as it
-    is; returns how many there are, their times, their path lengths and the forgotten points."""
+    into ``dest[row]`` (at least as long as the scan and ``stored`` together), the rest of the row is padded at
+    FAR_M as fpm.stack_points pads; returns how many there are, their times, their path lengths and the forgotten points."""
     n_s = stored.shape[0]
     n_p = pts.shape[0]
     rx = np.empty(n_s)
@@ -979,6 +989,9 @@ def remember_vetted(
             t[j] = t_stored[i]
             sv[j] = s_stored[i]
             j += 1
+    for i in range(j, dest.shape[1]):  # the rest of the row: padding far away (fpm.stack_points)
+        dest[row, i, 0] = FAR_M
+        dest[row, i, 1] = FAR_M
     return n_p + n_u, t, sv, dropped
 
 

@@ -16,7 +16,6 @@ import numpy as np
 
 from . import kernels
 from .angles import TWO_PI
-from .fpm import FAR_M
 from .sensors import Scan
 
 _EMPTY = np.empty(0)
@@ -330,9 +329,7 @@ class PointMemory:
             used.append(cand_pts)
             self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
         self.dropped_h = tuple(dropped)
-        if compiled is not None:  # padded far away, as fpm.stack_points pads (the number of pads changes nothing)
-            for i, u in enumerate(used):
-                stacked[i, len(u) :] = FAR_M
+        if compiled is not None:  # padded far away by the kernel, as fpm.stack_points pads (how many: no matter)
             self.stacked = stacked
         if self.motion_window_s > 0:
             self._past.append((t_s, pose, tuple(s.ranges_m for s in scans)))
