@@ -142,6 +142,8 @@ class Controller:
         self._rot_multi_arr = np.array(self._rot_multi, dtype=bool)
         self._cs_phi = (np.cos(self.phi), np.sin(self.phi))
         self._unit_phi = fpm.direction_vectors(len(self.phi))  # the obstacle PMF's exact unit vectors (§5.3)
+        # the compiled obstacle PMF's workspace, this controller's own (overwritten by every step)
+        self._paint_table = np.empty(fpm.paint_workspace_size(self._circle_rows.n_heights, len(self.phi)))
 
     def reset(self) -> None:
         self._memory = PointMemory(
@@ -205,11 +207,12 @@ class Controller:
             else wrap_angle(self._travel_yaw - yaw_rad)
         )
         rotated = None  # the compiled control step's rotation, ω and turning-limit factor
+        rotation_compiles, keep, _ = self._derived()
         if kernels.enabled() and not (stuck and t_s >= self._recovery_until and self._hold_yaw is not None):
             # one compiled call from the notches to φ_out (no recovery can start at this step), and on from there
             # to ω and the turning limit where the rotation can be compiled too (_kernels_nb.control_step)
             recovery, started = ("switch" if t_s < self._recovery_until else ""), False
-            if self._derived()[0]:
+            if rotation_compiles:
                 mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v, rotated = self._control_compiled(
                     stacked, phi_g, dist, yaw_rad, recovery, prev
                 )
@@ -241,8 +244,7 @@ class Controller:
             alpha = self._alpha_g  # each group's sensor range (footprint: the longest)
             peak = phi_out if p.rot_goal == "travel" else phi_g
             rmu_g = mu_g if peak == phi_g else fpm.mu_goal(phi, peak, dist, p.epsilon, p.eta)
-            compiles, keep, _ = self._derived()
-            if kernels.enabled() and compiles:
+            if kernels.enabled() and rotation_compiles:
                 la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k = self._rotation_compiled(
                     groups, alpha, phi_g, rmu_g, yaw_rad
                 )
@@ -463,7 +465,7 @@ class Controller:
         mu_o_h, out, k = kernels.get().translation_step(
             stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
             float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
-            fpm.paint_workspace(rows.n_heights, len(phi)),
+            self._paint_table,
             self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
             float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
             float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),
@@ -520,7 +522,7 @@ class Controller:
          factor) = kernels.get().control_step(
             stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
             float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
-            fpm.paint_workspace(rows.n_heights, len(phi)),
+            self._paint_table,
             self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
             float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
             float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),

@@ -323,11 +323,16 @@ def mu_obstacle_heights(
     return mu
 
 
+def paint_workspace_size(n_rows: int, k: int) -> int:
+    """How long the compiled painter's sparse table must be: every level a notch of up to k/2 + 1 bins can need,
+    rows of k + k/2 + 4 bins, and one cell more (where the pairs that block no bin write)."""
+    return (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * (k + k // 2 + 4) + 1
+
+
 def paint_workspace(n_rows: int, k: int) -> np.ndarray:
-    """The compiled painter's sparse table, kept per thread (as :func:`_zeroed_table`): every level a notch of
-    up to k/2 + 1 bins can need, rows of k + k/2 + 4 bins, and one cell more (where the pairs that block no bin
-    write)."""
-    need = (int(math.floor(math.log2(max(k, 2)))) + 2) * n_rows * (k + k // 2 + 4) + 1
+    """The compiled painter's sparse table (:func:`paint_workspace_size`), kept per thread (as
+    :func:`_zeroed_table`); a controller keeps one of its own."""
+    need = paint_workspace_size(n_rows, k)
     buf = getattr(_WORKSPACE, "paint", None)
     if buf is None or len(buf) < need:
         buf = _WORKSPACE.paint = np.empty(need)
