@@ -370,6 +370,7 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
             mu[r, j] = 0.0 if outside_fov[r, j] else 1.0 - v
     return mu
 
+
 # ---------------------------------------------------------------------------------------------
 # L_a (reference: fpm.movable_widths) and the turning limit (fpm.turn_clearance, fpm.turn_limit_factor)
 
@@ -926,7 +927,8 @@ def remember_vetted(
     enough (in time or in travel), with the time and the odometry path length each was last seen; and the
     points forgotten for moving (present frame). ``spacing`` > 0 thins what is remembered (_thin). The points go
     into ``dest[row]`` (at least as long as the scan and ``stored`` together), the rest of the row is padded at
-    FAR_M as fpm.stack_points pads; returns how many there are, their times, their path lengths and the forgotten points."""
+    FAR_M as fpm.stack_points pads; returns how many there are, their times, their path lengths and the forgotten
+    points."""
     n_s = stored.shape[0]
     n_p = pts.shape[0]
     rx = np.empty(n_s)

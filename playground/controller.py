@@ -142,8 +142,9 @@ class Controller:
         self._rot_multi_arr = np.array(self._rot_multi, dtype=bool)
         self._cs_phi = (np.cos(self.phi), np.sin(self.phi))
         self._unit_phi = fpm.direction_vectors(len(self.phi))  # the obstacle PMF's exact unit vectors (§5.3)
-        # the compiled obstacle PMF's workspace, this controller's own (overwritten by every step)
-        self._paint_table = np.empty(fpm.paint_workspace_size(self._circle_rows.n_heights, len(self.phi)))
+        # how long the compiled obstacle PMF's workspace must be (the workspace itself is per thread, not part of the
+        # controller's state: a snapshot of the controller does not carry it)
+        self._paint_size = fpm.paint_workspace_size(self._circle_rows.n_heights, len(self.phi))
 
     def reset(self) -> None:
         self._memory = PointMemory(
@@ -197,7 +198,7 @@ class Controller:
             if self._fov_taper is not None:
                 self._fov_taper = np.ascontiguousarray(self._fov_taper, dtype=float)
             self._no_taper = np.empty((0, len(phi)))
-        stacked = self._memory.stacked if p.memory_s > 0 else None  # the compiled memory stacks them itself
+        stacked = self._memory.take_stacked() if p.memory_s > 0 else None  # the compiled memory stacks them itself
         if stacked is None:
             stacked = fpm.stack_points(points_h)  # (H, P, 2), padded far away
         stuck = self._stuck(pose, t_s, dist)
@@ -465,7 +466,7 @@ class Controller:
         mu_o_h, out, k = kernels.get().translation_step(
             stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
             float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
-            self._paint_table,
+            fpm.paint_workspace_sized(self._paint_size),
             self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
             float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
             float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),
@@ -522,7 +523,7 @@ class Controller:
          factor) = kernels.get().control_step(
             stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
             float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
-            self._paint_table,
+            fpm.paint_workspace_sized(self._paint_size),
             self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
             float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
             float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),

@@ -331,8 +331,12 @@ def paint_workspace_size(n_rows: int, k: int) -> int:
 
 def paint_workspace(n_rows: int, k: int) -> np.ndarray:
     """The compiled painter's sparse table (:func:`paint_workspace_size`), kept per thread (as
-    :func:`_zeroed_table`); a controller keeps one of its own."""
-    need = paint_workspace_size(n_rows, k)
+    :func:`_zeroed_table`)."""
+    return paint_workspace_sized(paint_workspace_size(n_rows, k))
+
+
+def paint_workspace_sized(need: int) -> np.ndarray:
+    """:func:`paint_workspace` of at least ``need`` cells (a controller works the size out once)."""
     buf = getattr(_WORKSPACE, "paint", None)
     if buf is None or len(buf) < need:
         buf = _WORKSPACE.paint = np.empty(need)

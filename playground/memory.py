@@ -173,7 +173,8 @@ class PointMemory:
         self.dropped_h: tuple[np.ndarray, ...] = ()
         #: ``explain``: per height, which points of this update's scan move (a mask over its points); else ()
         self.moving_h: tuple[np.ndarray, ...] = ()
-        #: compiled path: the last update's points of every height as fpm.stack_points stacks them (None: not made)
+        #: compiled path: the last update's points of every height as fpm.stack_points stacks them (None: not made,
+        #: or taken by :meth:`take_stacked`: not part of the memory's state)
         self.stacked: np.ndarray | None = None
 
     def _reference(self, t_s: float):
@@ -236,6 +237,12 @@ class PointMemory:
         like = Scan(scan.name, scan.height_m, scan.range_m, scan.fov_rad, scan.angles_rad, ranges, None, pts)
         whole = moving_points(like, ref_ranges, to_ref, to_now, tol, spread, 2, reach)
         return whole if cand is None else whole[cand]
+
+    def take_stacked(self) -> np.ndarray | None:
+        """The last update's stacked points (compiled path; None otherwise), handed over once: the memory keeps no
+        reference to them, so a snapshot of its state does not carry them."""
+        stacked, self.stacked = self.stacked, None
+        return stacked
 
     def update(self, scans: list[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
         """The points to use now, robot frame, per height: the scan plus what is remembered out of view."""
