@@ -457,16 +457,20 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 @njit(**_JIT)
 def translation_step(
     points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
-    g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
+    g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, recovery_s, may_start, hold, hold_rad, penalty,
+    tie_tolerance, ref
 ):  # fmt: skip
     """The translational decision of one control step from the points (reference: the translation part of
-    Controller.step, fpm.mu_obstacle_heights (:func:`obstacle_pmf`), fpm.travel_weight and
-    fpm.defuzzify_translation; docs/method.md §5, §7.9): tμ_o^{hi} painted, times the view-edge ``taper``
-    (an empty array: none), tμ_o (eq. 3), tμ_g (eqs. 1–2), tμ_mix, the travel weight (``weighted``: around
-    ``prev_rel``, halved within 90° of ``back_rel`` unless that is nan) and φ_out = argmax tμ_mix·weight with
-    fpm.best_direction's ties around ``ref``. Returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows and k, or
-    k = −1 where the ties need the reference's side sums (an exact tie on both sides of ``ref`` with the goal at
-    ``ref``: the caller asks fpm.best_direction)."""
+    Controller.step, fpm.mu_obstacle_heights (:func:`obstacle_pmf`), Controller._travel_hysteresis,
+    fpm.travel_weight and fpm.defuzzify_translation; docs/method.md §5, §7.9): tμ_o^{hi} painted, times the
+    view-edge ``taper`` (an empty array: none), tμ_o (eq. 3), tμ_g (eqs. 1–2), tμ_mix; where ``may_start`` (stuck,
+    no recovery running, a last travel direction ``hold_yaw``), the stuck recovery's start: the best way more than
+    90° from the way it got stuck on; the travel weight (around ``hold_yaw``, halved within 90° of ``stuck_yaw``
+    while a recovery runs; none without ``hold_yaw``) and φ_out = argmax tμ_mix·weight with fpm.best_direction's
+    ties around ``ref``. World yaws are nan for None. Returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows, k,
+    and (hold_yaw, stuck_yaw, recovery_until, started) after the step. k = −1 where the ties need the reference's
+    side sums (an exact tie on both sides of ``ref`` with the goal at ``ref``: the caller asks
+    fpm.best_direction), −2 where the recovery's choice does (the caller runs the reference's step)."""
     k_n = len(phi)
     n_rows = points.shape[0]
     mu_h = obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table)
@@ -477,6 +481,26 @@ def translation_step(
     out = np.empty((4, k_n))
     out[1] = mu_goal(phi, phi_g, g_a, g_b)
     _integrate_mix(mu_h, out[1], out[0], out[2])
+    started = False
+    if may_start:  # Controller._travel_hysteresis: a way out on the other side, if there is one
+        away = _wrap1(hold_yaw - yaw)
+        cand = np.empty(k_n)
+        for i in range(k_n):
+            d = abs(phi[i] - away)
+            e = TWO_PI - d
+            d = d if d <= e else e  # fpm.angular_distance
+            cand[i] = out[2, i] if d > 0.5 * math.pi + 1e-9 else 0.0
+        k = _best_direction(cand, phi, phi_g, 0.0, phi_g)
+        if k < 0:
+            return mu_h, out, -2, (hold_yaw, stuck_yaw, recovery_until, False)
+        if cand[k] > 0:
+            stuck_yaw = hold_yaw
+            hold_yaw = yaw + phi[k]
+            recovery_until = t_s + recovery_s
+            started = True
+    weighted = hold_yaw == hold_yaw and (hold > 0 or penalty > 0)  # Controller._weight_args
+    prev_rel = _wrap1(hold_yaw - yaw) if weighted else 0.0
+    back_rel = _wrap1(stuck_yaw - yaw) if t_s < recovery_until and stuck_yaw == stuck_yaw else np.nan
     score = np.empty(k_n)
     for i in range(k_n):
         wt = 1.0
@@ -498,7 +522,8 @@ def translation_step(
                     wt *= 0.5
         out[3, i] = wt
         score[i] = out[2, i] * wt if weighted else out[2, i]
-    return mu_h, out, _best_direction(score, phi, ref, tie_tolerance, phi_g)
+    k = _best_direction(score, phi, ref, tie_tolerance, phi_g)
+    return mu_h, out, k, (hold_yaw, stuck_yaw, recovery_until, started)
 
 
 @njit(**_JIT)
@@ -659,28 +684,31 @@ def rotation_step(
 @njit(**_JIT)
 def control_step(
     points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
-    g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, travel_tie, ref, footprint, c, s, lookahead, alpha,
-    width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step,
-    tie_tolerance, target_yaw, turn_side, yaw, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
+    g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, recovery_s, may_start, hold, hold_rad, penalty, travel_tie,
+    ref, footprint, c, s, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
+    sin_phi, rot_travel, zeta_n, step, tie_tolerance, target_yaw, turn_side, omega_k, turn_cos, turn_sin, turn_off,
+    turn_matters, turn_on, keep
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
     on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
     ``footprint``) with rμ_g peaked at φ_g, or at φ_out when ``rot_travel``, then ω of eq. (8) from ``omega_k``
     and, when ``turn_on`` and ω ≠ 0, the turning limit of every group whose ``turn_matters`` (docs/method.md §7.4:
     fpm.turn_limit_factor over the sweep's angles ``turn_cos``/``turn_sin`` [turn_off[k], turn_off[k + 1]),
-    clearance ``keep``). Returns translation_step's three results, rμ_g, rotation_step's seven, ω and the
-    turning limit's factor; with k = −1 from the translation (a tie for the reference to break) and
-    ``rot_travel``, the rotation is not run (its k is −1: the caller runs it once φ_out is known)."""
-    mu_h, out, k_t = translation_step(
+    clearance ``keep``). Returns translation_step's four results, rμ_g, rotation_step's seven, ω and the
+    turning limit's factor; where the translation's k is −2 (the recovery's choice is the reference's to make),
+    or −1 (a tie for the reference to break) with ``rot_travel``, the rotation is not run (its k is −1: the
+    caller runs it, or the whole step, in the reference's way)."""
+    mu_h, out, k_t, state = translation_step(
         points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g,
-        g_a, g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, travel_tie, ref,
+        g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, recovery_s, may_start, hold, hold_rad, penalty,
+        travel_tie, ref,
     )  # fmt: skip
     n_h, n_p = points.shape[0], points.shape[1]
     groups = points.reshape((1, n_h * n_p, 2)) if footprint else points
     n_g = groups.shape[0]
-    if rot_travel and k_t < 0:
-        return (mu_h, out, k_t, out[1], np.empty((3, n_g)), np.zeros(n_g, dtype=np.bool_), np.ones((n_g, len(phi))),
-                np.empty((3, len(phi))), -1, target_yaw, turn_side, 0.0, 1.0)  # fmt: skip
+    if k_t == -2 or (rot_travel and k_t < 0):
+        return (mu_h, out, k_t, state, out[1], np.empty((3, n_g)), np.zeros(n_g, dtype=np.bool_),
+                np.ones((n_g, len(phi))), np.empty((3, len(phi))), -1, target_yaw, turn_side, 0.0, 1.0)  # fmt: skip
     peak = phi[k_t] if rot_travel else phi_g
     rmu_g = out[1] if peak == phi_g else mu_goal(phi, peak, g_a, g_b)
     g_out, need, rmu_o_g, pmf, k, target, side = rotation_step(
@@ -699,7 +727,7 @@ def control_step(
                 continue
             f = turn_limit(circ_xy[b0:b1], circ_r[b0:b1], groups[g], turn_cos[a0:a1], turn_sin[a0:a1], keep)
             factor = f if f < factor else factor
-    return mu_h, out, k_t, rmu_g, g_out, need, rmu_o_g, pmf, k, target, side, omega, factor
+    return mu_h, out, k_t, state, rmu_g, g_out, need, rmu_o_g, pmf, k, target, side, omega, factor
 
 
 @njit(**_JIT)
@@ -1329,15 +1357,16 @@ SIGNATURES = {
     mu_obstacle_rot: (f8, A1, f8, f8),
     # points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
     # g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
-    translation_step: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, b1, *(f8,) * 7),
+    translation_step: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, *(f8,) * 6, b1)
+    + (*(f8,) * 5,),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
     # translation_step's, then footprint, c, s, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r,
-    # circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw, omega_k,
+    # circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, target_yaw, turn_side, omega_k,
     # turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
-    control_step: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, b1, *(f8,) * 7)
-    + (b1, f8, f8, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, f8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
+    control_step: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, *(f8,) * 6, b1, *(f8,) * 5)
+    + (b1, f8, f8, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, t, s, pts, c, s, tx, ty, range2 | limited_fov | cos_half, keep2, t_s, memory_s, s_now, travel | n_fresh |
     # ranges_last, ranges_ref, cos, sin | range_m, first, res | full | 8 frame changes, tol, spread | min_ev |

@@ -209,18 +209,18 @@ class Controller:
         )
         rotated = None  # the compiled control step's rotation, ω and turning-limit factor
         rotation_compiles, keep, _ = self._derived()
-        if kernels.enabled() and not (stuck and t_s >= self._recovery_until and self._hold_yaw is not None):
-            # one compiled call from the notches to φ_out (no recovery can start at this step), and on from there
-            # to ω and the turning limit where the rotation can be compiled too (_kernels_nb.control_step)
-            recovery, started = ("switch" if t_s < self._recovery_until else ""), False
+        may_start = stuck and t_s >= self._recovery_until and self._hold_yaw is not None  # a stuck recovery
+        compiled = None
+        if kernels.enabled():
+            # one compiled call from the notches to φ_out, and on from there to ω and the turning limit where the
+            # rotation can be compiled too (_kernels_nb.control_step); None: the reference's step
             if rotation_compiles:
-                mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v, rotated = self._control_compiled(
-                    stacked, phi_g, dist, yaw_rad, recovery, prev
-                )
+                compiled = self._control_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev)
             else:
-                mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v = self._translation_compiled(
-                    stacked, phi_g, dist, yaw_rad, recovery, prev
-                )
+                compiled = self._translation_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev)
+        if compiled is not None:
+            mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v, recovery, started = compiled[:9]
+            rotated = compiled[9] if len(compiled) > 9 else None
         else:
             near = fpm.near_points(stacked, p.influence + self._model_reach)
             mu_o_h = fpm.mu_obstacle_heights(near, self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
@@ -453,27 +453,35 @@ class Controller:
         back = wrap_angle(self._stuck_yaw - yaw) if recovery and self._stuck_yaw is not None else None
         return wrap_angle(self._hold_yaw - yaw), back
 
-    def _translation_compiled(self, stacked, phi_g: float, dist: float, yaw: float, recovery: str, prev):
-        """The translation part of :meth:`step` from the points to φ_out and v in one compiled call
-        (_kernels_nb.translation_step, which leaves out the points beyond reach as fpm.near_points does), for a
-        step at which no recovery starts."""
-        p, lim, phi = self.p, self.limits, self.phi
+    def _translation_args(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start: bool, prev):
+        """The arguments of _kernels_nb.translation_step (the first ones of control_step too)."""
+        p = self.p
         g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
-        args = self._weight_args(yaw, recovery)
-        prev_rel, back = args if args is not None else (0.0, None)
         rows = self._circle_rows
         ux, uy = self._unit_phi
-        mu_o_h, out, k = kernels.get().translation_step(
+        return (
             stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
             float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
             fpm.paint_workspace_sized(self._paint_size),
-            self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
-            float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
-            float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),
+            self._fov_taper if self._fov_taper is not None else self._no_taper, self.phi, float(phi_g), float(g_a),
+            float(g_b), np.nan if self._hold_yaw is None else float(self._hold_yaw),
+            np.nan if self._stuck_yaw is None else float(self._stuck_yaw), float(yaw), float(t_s),
+            float(self._recovery_until), float(p.recovery_s), bool(may_start), float(p.travel_hold),
+            float(p.travel_hold_rad), float(p.reverse_penalty), float(p.travel_tie_tolerance),
             float(phi_g if prev is None else prev),
         )  # fmt: skip
+
+    def _translation_result(self, mu_o_h, out, k, state, phi_g: float, t_s: float, prev):
+        """The compiled translation's results for :meth:`step`, its recovery state applied (as
+        :meth:`_travel_hysteresis` does): (tμ_o^{hi}, tμ_o, tμ_g, tμ_mix, weight, φ_out, v, recovery, started)."""
+        p, lim, phi = self.p, self.limits, self.phi
+        hold_yaw, stuck_yaw, until, started = state
+        if started:  # a way out on the other side: take it
+            self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
+            self._trail.clear()
         mu_mix = out[2]
-        weight = out[3] if args is not None else None
+        weighted = self._hold_yaw is not None and (p.travel_hold > 0 or p.reverse_penalty > 0)  # _weight_args
+        weight = out[3] if weighted else None
         if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
             k = fpm.best_direction(mu_mix if weight is None else mu_mix * weight, phi, phi_g if prev is None else prev,
                                    p.travel_tie_tolerance, phi_g)  # fmt: skip
@@ -485,7 +493,20 @@ class Controller:
             weight,
             float(phi[k]),
             float(mu_mix[k] * (lim.v_max - lim.v_min) + lim.v_min),
+            "switch" if t_s < self._recovery_until else "",
+            bool(started),
         )
+
+    def _translation_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev):
+        """The translation part of :meth:`step` from the points to φ_out and v, the stuck recovery's start
+        included, in one compiled call (_kernels_nb.translation_step, which leaves out the points beyond reach
+        as fpm.near_points does); None where the recovery's choice needs the reference (nothing changed)."""
+        mu_o_h, out, k, state = kernels.get().translation_step(
+            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev)
+        )
+        if k == -2:
+            return None
+        return self._translation_result(mu_o_h, out, k, state, phi_g, t_s, prev)
 
     def _derived(self) -> tuple[bool, float, tuple | None]:
         """What follows from the parameters and the limits alone (the simulator may replace either between two
@@ -503,52 +524,31 @@ class Controller:
             self._derived_of = (p, lim, (compiles, keep, table))
         return self._derived_of[2]
 
-    def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, recovery: str, prev):
+    def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev):
         """:meth:`_translation_compiled`, the rotation (:meth:`_rotation_compiled`), ω and the turning limit in one
         compiled call (_kernels_nb.control_step). Returns the translation's results and (rμ_g, the rotation's
         results, ω, the turning limit's factor), or None for the second where the translation left a tie to the
-        reference and the rotation needs its φ_out (``rot_goal: travel``)."""
-        p, lim, phi = self.p, self.limits, self.phi
-        g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
-        args = self._weight_args(yaw, recovery)
-        prev_rel, back = args if args is not None else (0.0, None)
-        rows = self._circle_rows
-        ux, uy = self._unit_phi
+        reference and the rotation needs its φ_out (``rot_goal: travel``); None where the recovery's choice
+        needs the reference (nothing changed)."""
+        p = self.p
         _, keep, table = self._derived()
         if table is None:  # the kernels were switched on since the last change of parameters
             self._derived_of = None
             _, keep, table = self._derived()
         omega_k, turn_cos, turn_sin, turn_off = table
-        (mu_o_h, out, k, rmu_g, g_out, need_g, rmu_o_g, pmf, k_rot, target, side, omega0,
+        (mu_o_h, out, k, state, rmu_g, g_out, need_g, rmu_o_g, pmf, k_rot, target, side, omega0,
          factor) = kernels.get().control_step(
-            stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
-            float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
-            fpm.paint_workspace_sized(self._paint_size),
-            self._fov_taper if self._fov_taper is not None else self._no_taper, phi, float(phi_g), float(g_a),
-            float(g_b), args is not None, prev_rel, float(p.travel_hold), float(p.travel_hold_rad),
-            float(p.reverse_penalty), np.nan if back is None else back, float(p.travel_tie_tolerance),
-            float(phi_g if prev is None else prev),
+            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev),
             p.model == "footprint", math.cos(phi_g), math.sin(phi_g), float(p.lookahead), self._alpha_g,
             self._width_facing_arr, self._rot_multi_arr, float(p.d_r), self._rot_xy, self._rot_r, self._rot_blocks,
             self._cs_phi[0], self._cs_phi[1], p.rot_goal == "travel", int(round(p.zeta_rad / self.step_rad)),
             self.step_rad, float(p.tie_tolerance), np.nan if self._target_yaw is None else float(self._target_yaw),
-            0.0 if self._turn_side is None else float(self._turn_side), float(yaw), omega_k, turn_cos, turn_sin,
+            0.0 if self._turn_side is None else float(self._turn_side), omega_k, turn_cos, turn_sin,
             turn_off, self._turn_matters_arr, p.turn_horizon_s > 0, float(keep),
         )  # fmt: skip
-        mu_mix = out[2]
-        weight = out[3] if args is not None else None
-        if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
-            k = fpm.best_direction(mu_mix if weight is None else mu_mix * weight, phi, phi_g if prev is None else prev,
-                                   p.travel_tie_tolerance, phi_g)  # fmt: skip
-        translation = (
-            mu_o_h,
-            out[0],
-            out[1],
-            mu_mix,
-            weight,
-            float(phi[k]),
-            float(mu_mix[k] * (lim.v_max - lim.v_min) + lim.v_min),
-        )
+        if k == -2:
+            return None
+        translation = self._translation_result(mu_o_h, out, k, state, phi_g, t_s, prev)
         if k_rot < 0:
             return (*translation, None)
         self._target_yaw = None if target != target else float(target)
