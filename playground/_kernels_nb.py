@@ -456,9 +456,9 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 
 @njit(**_JIT)
 def translation_step(
-    points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
-    g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, recovery_s, may_start, hold, hold_rad, penalty,
-    tie_tolerance, ref
+    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, within, cxy, cr,
+    blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty,
+    tie_tolerance
 ):  # fmt: skip
     """The translational decision of one control step from the points (reference: the translation part of
     Controller.step, fpm.mu_obstacle_heights (:func:`obstacle_pmf`), Controller._travel_hysteresis,
@@ -467,9 +467,10 @@ def translation_step(
     no recovery running, a last travel direction ``hold_yaw``), the stuck recovery's start: the best way more than
     90° from the way it got stuck on; the travel weight (around ``hold_yaw``, halved within 90° of ``stuck_yaw``
     while a recovery runs; none without ``hold_yaw``) and φ_out = argmax tμ_mix·weight with fpm.best_direction's
-    ties around ``ref``. World yaws are nan for None. Returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows, k,
-    and (hold_yaw, stuck_yaw, recovery_until, started) after the step. k = −1 where the ties need the reference's
-    side sums (an exact tie on both sides of ``ref`` with the goal at ``ref``: the caller asks
+    ties around ``ref``. World yaws are nan for None. The arguments from ``within`` on change only with the
+    scene and the parameters (the controller keeps them as one tuple). Returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix,
+    weight) as rows, k, and (hold_yaw, stuck_yaw, recovery_until, started) after the step. k = −1 where the ties
+    need the reference's side sums (an exact tie on both sides of ``ref`` with the goal at ``ref``: the caller asks
     fpm.best_direction), −2 where the recovery's choice does (the caller runs the reference's step)."""
     k_n = len(phi)
     n_rows = points.shape[0]
@@ -683,10 +684,10 @@ def rotation_step(
 
 @njit(**_JIT)
 def control_step(
-    points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
-    g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, recovery_s, may_start, hold, hold_rad, penalty, travel_tie,
-    ref, footprint, c, s, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
-    sin_phi, rot_travel, zeta_n, step, tie_tolerance, target_yaw, turn_side, omega_k, turn_cos, turn_sin, turn_off,
+    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s, target_yaw,
+    turn_side, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold,
+    hold_rad, penalty, travel_tie, footprint, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r,
+    circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, omega_k, turn_cos, turn_sin, turn_off,
     turn_matters, turn_on, keep
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
@@ -699,9 +700,9 @@ def control_step(
     or −1 (a tie for the reference to break) with ``rot_travel``, the rotation is not run (its k is −1: the
     caller runs it, or the whole step, in the reference's way)."""
     mu_h, out, k_t, state = translation_step(
-        points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g,
-        g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, recovery_s, may_start, hold, hold_rad, penalty,
-        travel_tie, ref,
+        points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, within, cxy,
+        cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty,
+        travel_tie,
     )  # fmt: skip
     n_h, n_p = points.shape[0], points.shape[1]
     groups = points.reshape((1, n_h * n_p, 2)) if footprint else points
@@ -1357,16 +1358,18 @@ SIGNATURES = {
     mu_obstacle_rot: (f8, A1, f8, f8),
     # points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
     # g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
-    translation_step: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, *(f8,) * 6, b1)
-    + (*(f8,) * 5,),
+    # points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table | within, cxy, cr,
+    # blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty, tie
+    translation_step: (A3, *(f8,) * 8, b1, f8, A1) + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
-    # translation_step's, then footprint, c, s, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r,
-    # circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, target_yaw, turn_side, omega_k,
-    # turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
-    control_step: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1, A2, A1, f8, f8, f8, *(f8,) * 6, b1, *(f8,) * 5)
-    + (b1, f8, f8, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
+    # translation_step's first 12, c, s, target_yaw, turn_side | translation_step's constants, footprint, lookahead,
+    # alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step,
+    # tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
+    control_step: (A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4)
+    + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5)
+    + (b1, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, t, s, pts, c, s, tx, ty, range2 | limited_fov | cos_half, keep2, t_s, memory_s, s_now, travel | n_fresh |
     # ranges_last, ranges_ref, cos, sin | range_m, first, res | full | 8 frame changes, tol, spread | min_ev |

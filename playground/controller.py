@@ -101,9 +101,15 @@ class Controller:
         self.heights_m = tuple(heights_m)
         self.phi = fpm.direction_grid(params.grid_rad)
         self.step_rad = TWO_PI / len(self.phi)
-        self._derived_of: tuple | None = None  # the (params, limits) that _derived() was made for
         self.set_model(robot)
         self.reset()
+
+    def __getstate__(self) -> dict:
+        """A copy (a timeline's checkpoint, a pickle) leaves out :meth:`_derived`'s cache: it is remade on the next
+        step, and its arrays (the turning limit's table among them) would ride in every copy."""
+        state = self.__dict__.copy()
+        state["_derived_of"] = None
+        return state
 
     def set_model(self, robot: RobotModel) -> None:
         """Per-height circles for the chosen mode (scene-dependent: computed once, not per step)."""
@@ -117,6 +123,7 @@ class Controller:
         self.circles_h: list[Circles] = per_height
         self._circle_rows = fpm.CircleRows([c.xy for c in per_height], [c.r for c in per_height])
         self._outside_fov: np.ndarray | None = None
+        self._derived_of: tuple | None = None  # the (params, limits, values) of _derived()
         self.all_circles = robot.enclosing if mode == "circle" else robot.circles
         c = self.all_circles
         self._model_reach = float(np.max(np.hypot(c.xy[:, 0], c.xy[:, 1]) + c.r))  # the farthest model edge
@@ -208,7 +215,7 @@ class Controller:
             else wrap_angle(self._travel_yaw - yaw_rad)
         )
         rotated = None  # the compiled control step's rotation, ω and turning-limit factor
-        rotation_compiles, keep, _ = self._derived()
+        rotation_compiles, keep = self._derived()[:2]
         may_start = stuck and t_s >= self._recovery_until and self._hold_yaw is not None  # a stuck recovery
         compiled = None
         if kernels.enabled():
@@ -454,21 +461,14 @@ class Controller:
         return wrap_angle(self._hold_yaw - yaw), back
 
     def _translation_args(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start: bool, prev):
-        """The arguments of _kernels_nb.translation_step (the first ones of control_step too)."""
+        """The per-step arguments of _kernels_nb.translation_step (the first ones of control_step too)."""
         p = self.p
         g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
-        rows = self._circle_rows
-        ux, uy = self._unit_phi
+        hold, stuck = self._hold_yaw, self._stuck_yaw
         return (
-            stacked, float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
-            float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
-            fpm.paint_workspace_sized(self._paint_size),
-            self._fov_taper if self._fov_taper is not None else self._no_taper, self.phi, float(phi_g), float(g_a),
-            float(g_b), np.nan if self._hold_yaw is None else float(self._hold_yaw),
-            np.nan if self._stuck_yaw is None else float(self._stuck_yaw), float(yaw), float(t_s),
-            float(self._recovery_until), float(p.recovery_s), bool(may_start), float(p.travel_hold),
-            float(p.travel_hold_rad), float(p.reverse_penalty), float(p.travel_tie_tolerance),
-            float(phi_g if prev is None else prev),
+            stacked, float(phi_g), float(g_a), float(g_b), np.nan if hold is None else float(hold),
+            np.nan if stuck is None else float(stuck), float(yaw), float(t_s), float(self._recovery_until),
+            bool(may_start), float(phi_g if prev is None else prev), fpm.paint_workspace_sized(self._paint_size),
         )  # fmt: skip
 
     def _translation_result(self, mu_o_h, out, k, state, phi_g: float, t_s: float, prev):
@@ -502,26 +502,46 @@ class Controller:
         included, in one compiled call (_kernels_nb.translation_step, which leaves out the points beyond reach
         as fpm.near_points does); None where the recovery's choice needs the reference (nothing changed)."""
         mu_o_h, out, k, state = kernels.get().translation_step(
-            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev)
+            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), *self._derived()[2]
         )
         if k == -2:
             return None
         return self._translation_result(mu_o_h, out, k, state, phi_g, t_s, prev)
 
-    def _derived(self) -> tuple[bool, float, tuple | None]:
-        """What follows from the parameters and the limits alone (the simulator may replace either between two
-        steps): whether the rotation step compiles (not where ζ spans more than the grid, orientation_score's
-        reference case), the turning limit's clearance, and fpm.turn_table (compiled path)."""
+    def _derived(self) -> tuple:
+        """What follows from the parameters, the limits and the model alone (the simulator may replace the
+        parameters or the limits between two steps): whether the rotation step compiles (not where ζ spans more
+        than the grid, orientation_score's reference case), the turning limit's clearance, and on the compiled path
+        the constant arguments of _kernels_nb.translation_step and of control_step's rotation part (else None).
+        Made on a step, after the field of view is known."""
         p, lim = self.p, self.limits
-        if self._derived_of is None or self._derived_of[0] is not p or self._derived_of[1] is not lim:
+        of = self._derived_of
+        if of is None or of[0] is not p or of[1] is not lim or (of[2][2] is None and kernels.enabled()):
             compiles = int(round(p.zeta_rad / self.step_rad)) <= len(self.phi)
             keep = p.d_s if p.turn_clearance_m is None else p.turn_clearance_m
-            table = (
-                fpm.turn_table(self.phi, lim.omega_max, lim.omega_min, self.step_rad, p.turn_horizon_s)
-                if kernels.enabled()
-                else None
-            )
-            self._derived_of = (p, lim, (compiles, keep, table))
+            consts = (None, None)
+            if kernels.enabled():
+                rows = self._circle_rows
+                ux, uy = self._unit_phi
+                translation = (
+                    float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
+                    float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
+                    self._fov_taper if self._fov_taper is not None else self._no_taper, self.phi,
+                    float(p.recovery_s), float(p.travel_hold), float(p.travel_hold_rad), float(p.reverse_penalty),
+                    float(p.travel_tie_tolerance),
+                )  # fmt: skip
+                omega_k, turn_cos, turn_sin, turn_off = fpm.turn_table(
+                    self.phi, lim.omega_max, lim.omega_min, self.step_rad, p.turn_horizon_s
+                )
+                rotation = (
+                    p.model == "footprint", float(p.lookahead), self._alpha_g, self._width_facing_arr,
+                    self._rot_multi_arr, float(p.d_r), self._rot_xy, self._rot_r, self._rot_blocks, self._cs_phi[0],
+                    self._cs_phi[1], p.rot_goal == "travel", int(round(p.zeta_rad / self.step_rad)), self.step_rad,
+                    float(p.tie_tolerance), omega_k, turn_cos, turn_sin, turn_off, self._turn_matters_arr,
+                    p.turn_horizon_s > 0, float(keep),
+                )  # fmt: skip
+                consts = (translation, rotation)
+            self._derived_of = (p, lim, (compiles, keep, *consts))
         return self._derived_of[2]
 
     def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev):
@@ -530,21 +550,12 @@ class Controller:
         results, ω, the turning limit's factor), or None for the second where the translation left a tie to the
         reference and the rotation needs its φ_out (``rot_goal: travel``); None where the recovery's choice
         needs the reference (nothing changed)."""
-        p = self.p
-        _, keep, table = self._derived()
-        if table is None:  # the kernels were switched on since the last change of parameters
-            self._derived_of = None
-            _, keep, table = self._derived()
-        omega_k, turn_cos, turn_sin, turn_off = table
+        _, _, translation_consts, rotation_consts = self._derived()
         (mu_o_h, out, k, state, rmu_g, g_out, need_g, rmu_o_g, pmf, k_rot, target, side, omega0,
          factor) = kernels.get().control_step(
-            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev),
-            p.model == "footprint", math.cos(phi_g), math.sin(phi_g), float(p.lookahead), self._alpha_g,
-            self._width_facing_arr, self._rot_multi_arr, float(p.d_r), self._rot_xy, self._rot_r, self._rot_blocks,
-            self._cs_phi[0], self._cs_phi[1], p.rot_goal == "travel", int(round(p.zeta_rad / self.step_rad)),
-            self.step_rad, float(p.tie_tolerance), np.nan if self._target_yaw is None else float(self._target_yaw),
-            0.0 if self._turn_side is None else float(self._turn_side), omega_k, turn_cos, turn_sin,
-            turn_off, self._turn_matters_arr, p.turn_horizon_s > 0, float(keep),
+            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), math.cos(phi_g),
+            math.sin(phi_g), np.nan if self._target_yaw is None else float(self._target_yaw),
+            0.0 if self._turn_side is None else float(self._turn_side), *translation_consts, *rotation_consts,
         )  # fmt: skip
         if k == -2:
             return None
