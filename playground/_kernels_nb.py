@@ -945,9 +945,9 @@ def moving_points(
 
 @njit(**_JIT)
 def remember_vetted(
-    stored, t_stored, s_stored, pts, c, s, tx, ty, range2, limited_fov, cos_half_fov, keep2, t_s, memory_s, s_now,
-    memory_travel, n_fresh, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2,
-    tx2, ty2, tol, spread, min_evidence, reach, spacing, dest, row
+    stored, t_stored, s_stored, pts, n_fresh, ranges_last, ranges_ref, cos, sin, dest, row, range2, limited_fov,
+    cos_half_fov, range_m, first, res, full, c, s, tx, ty, keep2, t_s, memory_s, s_now, memory_travel, spacing, c1,
+    s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread, min_evidence, reach
 ):  # fmt: skip
     """One height of PointMemory.update (and its references PointMemory._forget and the numpy update): the
     stored points moved into the present frame; of the first ``n_fresh`` (the last scan's) those that leave the
@@ -957,7 +957,8 @@ def remember_vetted(
     points forgotten for moving (present frame). ``spacing`` > 0 thins what is remembered (_thin). The points go
     into ``dest[row]`` (at least as long as the scan and ``stored`` together), the rest of the row is padded at
     FAR_M as fpm.stack_points pads; returns how many there are, their times, their path lengths and the forgotten
-    points."""
+    points. The arguments come in four groups: the height's arrays, the LRF's constants (``range2`` to ``full``),
+    the step's frame change and times (``c`` to ``spacing``) and the motion test's (``c1`` on)."""
     n_s = stored.shape[0]
     n_p = pts.shape[0]
     rx = np.empty(n_s)
@@ -1371,11 +1372,13 @@ SIGNATURES = {
     + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5)
     + (b1, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
-    # stored, t, s, pts, c, s, tx, ty, range2 | limited_fov | cos_half, keep2, t_s, memory_s, s_now, travel | n_fresh |
-    # ranges_last, ranges_ref, cos, sin | range_m, first, res | full | 8 frame changes, tol, spread | min_ev |
-    # reach, spacing, dest, row
-    remember_vetted: (A2, A1, A1, A2, *(f8,) * 5, b1, *(f8,) * 6, i8, *(A1,) * 4, *(f8,) * 3, b1, *(f8,) * 10)
-    + (i8, f8, f8, A3, i8),
+    # stored, t, s, pts, n_fresh, ranges_last, ranges_ref, cos, sin, dest, row | range2, limited_fov, cos_half,
+    # range_m, first, res, full | c, s, tx, ty, keep2, t_s, memory_s, s_now, travel, spacing | 8 frame changes, tol,
+    # spread, min_ev, reach
+    remember_vetted: (A2, A1, A1, A2, i8, *(A1,) * 4, A3, i8)
+    + (f8, b1, f8, f8, f8, f8, b1)
+    + (f8,) * 10
+    + (*(f8,) * 10, i8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 

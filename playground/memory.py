@@ -207,8 +207,9 @@ class PointMemory:
         """(tol, spread, reach) of the motion test; the beams' cos and sin cached per height."""
         if len(self._cos_sin) != len(scans):
             self._cos_sin = [(np.cos(s.angles_rad), np.sin(s.angles_rad)) for s in scans]
-        tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
-        return tol, spread, float(self.keep_radius_m + spread)
+            tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
+            self._test_numbers = (tol, spread, float(self.keep_radius_m + spread))
+        return self._test_numbers
 
     def _moving_whole(self, scans: list[Scan], pose, t_s: float) -> tuple[np.ndarray, ...]:
         """``explain``: every point of these scans judged (the record's ``moving_h``)."""
@@ -258,7 +259,7 @@ class PointMemory:
         if ref is not None:
             tol, spread, reach = self._test_args(scans)
             last_to_ref, ref_to_last = frame_change(last[1], ref[1]), frame_change(ref[1], last[1])
-            vet_args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)
+            vet_args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)  # remember_vetted's motion test
         self.moving_h = self._moving_whole(scans, pose, t_s) if self.explain else ()
         # the previous robot frame in the present one
         c, s, tx, ty = frame_change(self._pose, pose)
@@ -270,23 +271,23 @@ class PointMemory:
         compiled = kernels.get() if kernels.enabled() else None
         self.stacked = None
         if compiled is not None:  # the points of every height go straight into one stacked array (fpm.stack_points)
-            n_max = max(len(scan.points_m) + len(self._pts[i]) for i, scan in enumerate(scans))
+            n_max = max([len(scan.points_m) + len(stored) for scan, stored in zip(scans, self._pts)])
             stacked = np.empty((len(scans), max(1, n_max), 2))
+            consts = self._consts if len(self._consts) == len(scans) else self._beam_consts(scans)
+            step_args = (c, s, tx, ty, keep2, t_s, memory_s, s_now, travel, spacing)
         for i, scan in enumerate(scans):
             pts = scan.points_m
             stored, t_st, s_st = self._pts[i], self._t[i], self._s[i]
             vet = ref is not None and self._fresh[i] > 0
             if compiled is not None:  # vetting and remembering in one compiled call (_kernels_nb.remember_vetted)
-                consts = self._consts[i] if i < len(self._consts) else self._beam_consts(scans)[i]
                 if vet:
                     (cos, sin), r_last, r_ref, test_args = self._cos_sin[i], last[2][i], ref[2][i], vet_args
                 else:  # nothing to vet: the beams and the test's numbers go unused
                     cos = sin = r_last = r_ref = _EMPTY
                     test_args = _NO_TEST
                 n_used, t, sv, gone = compiled.remember_vetted(
-                    stored, t_st, s_st, pts, c, s, tx, ty, consts[0], consts[1], consts[2], keep2, t_s, memory_s,
-                    s_now, travel, self._fresh[i], r_last, r_ref, cos, sin, consts[3], consts[4], consts[5],
-                    consts[6], *test_args, spacing, stacked, i,
+                    stored, t_st, s_st, pts, self._fresh[i], r_last, r_ref, cos, sin, stacked, i, *consts[i],
+                    *step_args, *test_args,
                 )  # fmt: skip
                 cand_pts = stacked[i, :n_used]
                 dropped.append(gone)
