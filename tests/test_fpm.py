@@ -231,6 +231,27 @@ def test_movable_width_follows_the_goal_direction():
     assert (left, right) == (pytest.approx(1.15), pytest.approx(0.3))
 
 
+@pytest.mark.parametrize("mode", kernels.MODES)
+@pytest.mark.parametrize("phi_goal", [-math.pi / 4 + 1e-9, 3 * math.pi / 4 - 1e-9])
+def test_padding_points_never_count_for_the_movable_width(mode, phi_goal):
+    """A goal bearing 1e-9 rad off the diagonal puts the pads at (FAR_M, FAR_M) 1.4 m along it, within the
+    look-ahead, and 1.4e9 m to one side: they must still count on neither side, so a height padded or not has
+    the same L_a (docs/method.md §6.2)."""
+    c, s = math.cos(phi_goal), math.sin(phi_goal)
+    assert 0 < fpm.FAR_M * c + fpm.FAR_M * s <= 2.0  # the case: a pad within the look-ahead
+    pad_side = 1 if fpm.FAR_M * c - fpm.FAR_M * s > 0 else 2  # where a pad would count: 1 left, 2 right
+    lat = -0.5 if pad_side == 1 else 0.5  # one real point, 1 m along the goal, 0.5 m on the other side
+    real = np.array([[1.0 * c - lat * s, 1.0 * s + lat * c]])
+    padded = fpm.stack_points([real, np.zeros((3, 2))])[:1]  # the first height padded with two far points
+    assert padded.shape == (1, 3, 2) and (padded[0, 1:] == fpm.FAR_M).all()
+    with kernels.using(mode):
+        bare = fpm.movable_widths(real.reshape(1, 1, 2), phi_goal, 2.0, np.array([4.0]))
+        with_pads = fpm.movable_widths(np.ascontiguousarray(padded), phi_goal, 2.0, np.array([4.0]))
+    for a, b in zip(bare, with_pads):
+        np.testing.assert_array_equal(b, a)
+    assert with_pads[pad_side][0] == 4.0 and with_pads[3 - pad_side][0] == pytest.approx(0.5)  # α: nothing there
+
+
 def test_robot_width_turns_with_the_model():
     xy, r = np.array([[0.0, 0.4], [0.0, -0.4]]), np.array([0.2, 0.2])
     lr = fpm.robot_width(xy, r, np.array([0.0, math.pi / 2, math.pi / 4]), 0.0)

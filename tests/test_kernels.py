@@ -435,9 +435,10 @@ def test_the_rotation_step_is_the_reference(seed, model):
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seeds, st.sampled_from(["circle", "footprint", "by_height"]))
 def test_a_whole_control_step_is_the_reference(seed, model):
-    """Controller.step compiled (memory, _kernels_nb.translation_step, rotation_step) against the numpy
-    reference, from one random state of the hysteresis, the recovery and the turn, at a random pose in the
-    paper's corridor: every field of the record and the state after it."""
+    """Controller.step compiled (memory, _kernels_nb.control_step: the translation with the stuck recovery's
+    start, the rotation, ω and the turning limit) against the numpy reference, from one random state of the
+    hysteresis, the recovery and the turn, at a random pose in the paper's corridor: every field of the record
+    and the state after it (the stuck trail included: a recovery that starts clears it)."""
     import copy
 
     rng = np.random.default_rng(seed)
@@ -467,7 +468,10 @@ def test_a_whole_control_step_is_the_reference(seed, model):
         c = copy.deepcopy(ctrl)
         with kernels.using(m):
             rec = c.step(scans, goal, pose, t + 0.05)
-        state = (c._hold_yaw, c._travel_yaw, c._stuck_yaw, c._target_yaw, c._turn_side, c._recovery_until, c._vel)
+        state = (
+            c._hold_yaw, c._travel_yaw, c._stuck_yaw, c._target_yaw, c._turn_side, c._recovery_until, c._vel,
+            tuple(c._trail),
+        )  # fmt: skip
         out[m] = (rec, state)
     (ref, s_ref), (new, s_new) = out["numpy"], out["compiled"]
     assert s_new == s_ref
