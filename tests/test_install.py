@@ -121,7 +121,7 @@ def test_serve_from_an_empty_folder_answers(installed):
     proc = subprocess.Popen(
         [str(bin_dir / "playground"), "serve", "--port", str(port)],
         cwd=work,
-        env=_clean_env(),
+        env=_clean_env(work.parent / "user-cache"),  # the installed kernels' cache: the suite compiles them once
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,
