@@ -455,6 +455,14 @@ def turn_limit(centres, radii, points, cos_a, sin_a, clearance_m):
 
 
 @njit(**_JIT)
+def _angular_distance1(a, b):
+    """fpm.angular_distance of two angles: min(|a − b|, 2π − |a − b|)."""
+    d = abs(a - b)
+    e = TWO_PI - d
+    return d if d <= e else e
+
+
+@njit(**_JIT)
 def translation_step(
     points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, within, cxy, cr,
     blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty,
@@ -487,10 +495,7 @@ def translation_step(
         away = _wrap1(hold_yaw - yaw)
         cand = np.empty(k_n)
         for i in range(k_n):
-            d = abs(phi[i] - away)
-            e = TWO_PI - d
-            d = d if d <= e else e  # fpm.angular_distance
-            cand[i] = out[2, i] if d > 0.5 * math.pi + 1e-9 else 0.0
+            cand[i] = out[2, i] if _angular_distance1(phi[i], away) > 0.5 * math.pi + 1e-9 else 0.0
         k = _best_direction(cand, phi, phi_g, 0.0, phi_g)
         if k < 0:
             return mu_h, out, -2, (hold_yaw, stuck_yaw, recovery_until, False)
@@ -506,21 +511,15 @@ def translation_step(
     for i in range(k_n):
         wt = 1.0
         if weighted:
-            d = abs(phi[i] - prev_rel)
-            e = TWO_PI - d
-            d = d if d <= e else e  # fpm.angular_distance
+            d = _angular_distance1(phi[i], prev_rel)
             x = 1.0 - d / hold_rad
             wt = 0.0 if not x > 0.0 else x  # np.maximum(0, ·)
             wt *= hold
             wt += 1.0
             if penalty > 0:
                 wt -= penalty if d > 0.5 * math.pi + 1e-9 else 0.0
-            if back_rel == back_rel:
-                d = abs(phi[i] - back_rel)
-                e = TWO_PI - d
-                d = d if d <= e else e
-                if d < 0.5 * math.pi - 1e-9:
-                    wt *= 0.5
+            if back_rel == back_rel and _angular_distance1(phi[i], back_rel) < 0.5 * math.pi - 1e-9:
+                wt *= 0.5
         out[3, i] = wt
         score[i] = out[2, i] * wt if weighted else out[2, i]
     k = _best_direction(score, phi, ref, tie_tolerance, phi_g)
@@ -1357,8 +1356,6 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
-    # points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table, taper, phi, phi_g, g_a,
-    # g_b, weighted, prev_rel, hold, hold_rad, penalty, back_rel, tie_tolerance, ref
     # points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table | within, cxy, cr,
     # blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty, tie
     translation_step: (A3, *(f8,) * 8, b1, f8, A1) + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5),

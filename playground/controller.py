@@ -214,7 +214,7 @@ class Controller:
             if (self._travel_yaw is None or p.travel_tie_tolerance <= 0)
             else wrap_angle(self._travel_yaw - yaw_rad)
         )
-        rotated = None  # the compiled control step's rotation, ω and turning-limit factor
+        rotated = None  # the compiled control step's (rμ_g, rotation, ω, turning-limit factor)
         rotation_compiles, keep = self._derived()[:2]
         may_start = stuck and t_s >= self._recovery_until and self._hold_yaw is not None  # a stuck recovery
         compiled = None
@@ -226,8 +226,7 @@ class Controller:
             else:
                 compiled = self._translation_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev)
         if compiled is not None:
-            mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v, recovery, started = compiled[:9]
-            rotated = compiled[9] if len(compiled) > 9 else None
+            mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v, recovery, started, rotated = compiled
         else:
             near = fpm.near_points(stacked, p.influence + self._model_reach)
             mu_o_h = fpm.mu_obstacle_heights(near, self._circle_rows, phi, self._outside_fov, p.d_s, p.influence)
@@ -451,11 +450,15 @@ class Controller:
             weight[fpm.angular_distance(self.phi, back) < 0.5 * math.pi - 1e-9] *= 0.5
         return recovery, started, weight
 
+    def _weighted(self) -> bool:
+        """Whether φ_out is chosen with the travel weight: a last travel direction, and a hold or a penalty."""
+        p = self.p
+        return self._hold_yaw is not None and (p.travel_hold > 0 or p.reverse_penalty > 0)
+
     def _weight_args(self, yaw: float, recovery: str) -> tuple[float, float | None] | None:
         """The travel weight's previous direction and, in a recovery, the direction it got stuck on (robot
         frame); None: no weight."""
-        p = self.p
-        if self._hold_yaw is None or (p.travel_hold <= 0 and p.reverse_penalty <= 0):
+        if not self._weighted():
             return None
         back = wrap_angle(self._stuck_yaw - yaw) if recovery and self._stuck_yaw is not None else None
         return wrap_angle(self._hold_yaw - yaw), back
@@ -480,8 +483,7 @@ class Controller:
             self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
             self._trail.clear()
         mu_mix = out[2]
-        weighted = self._hold_yaw is not None and (p.travel_hold > 0 or p.reverse_penalty > 0)  # _weight_args
-        weight = out[3] if weighted else None
+        weight = out[3] if self._weighted() else None
         if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
             k = fpm.best_direction(mu_mix if weight is None else mu_mix * weight, phi, phi_g if prev is None else prev,
                                    p.travel_tie_tolerance, phi_g)  # fmt: skip
@@ -500,13 +502,14 @@ class Controller:
     def _translation_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev):
         """The translation part of :meth:`step` from the points to φ_out and v, the stuck recovery's start
         included, in one compiled call (_kernels_nb.translation_step, which leaves out the points beyond reach
-        as fpm.near_points does); None where the recovery's choice needs the reference (nothing changed)."""
+        as fpm.near_points does), with None for the rotation (made in Python); None where the recovery's choice
+        needs the reference (nothing changed)."""
         mu_o_h, out, k, state = kernels.get().translation_step(
             *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), *self._derived()[2]
         )
         if k == -2:
             return None
-        return self._translation_result(mu_o_h, out, k, state, phi_g, t_s, prev)
+        return (*self._translation_result(mu_o_h, out, k, state, phi_g, t_s, prev), None)
 
     def _derived(self) -> tuple:
         """What follows from the parameters, the limits and the model alone (the simulator may replace the
