@@ -1,0 +1,167 @@
+"""Each compiled kernel alone, on the inputs a real episode gives it: median time per call and per step.
+
+    python benchmarks/bench_kernels.py [--scene paper_situation_c] [--repeats 40] [--against GIT_REF]
+
+One episode of the scene is run with every call that Python makes into playground/_kernels_nb.py recorded
+(its arguments copied); then each kernel is called again on all of its recorded inputs, ``--repeats`` times,
+and the median time per call is printed, with the calls per step and the time per step. The episode's own wall
+time per step, run once more unrecorded, is printed beside the kernels' sum: the difference is what the step
+spends in Python (and in numba's handling of the calls).
+
+``--against GIT_REF`` also loads that commit's kernels (from a temporary git worktree, compiled into the same
+cache on the first run) and calls them on the same inputs, alternating with these repeat by repeat, so both see
+the same load on the machine: it prints the median ratio (theirs / ours) with its quartiles, and whether the two
+return the same values on every input. A kernel whose signature differs there is reported, not compared. This
+is the measure for a change inside a kernel: whole episodes on this machine drift by up to ±30 % within minutes
+(README.md "Speed"), far more than most such changes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import importlib
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from bench_core import load_baseline  # noqa: E402
+
+from playground import kernels  # noqa: E402
+from playground.malloc_tuning import keep_freed_memory  # noqa: E402
+from playground.scene import load_scene  # noqa: E402
+from playground.sim import Simulator  # noqa: E402
+
+
+def record_calls(mod, sim: Simulator) -> tuple[int, dict[str, list[tuple]]]:
+    """Run the episode with every kernel that Python calls on ``mod`` recorded; returns (steps, calls by name).
+    Calls between kernels inside compiled code are not seen (they are part of their caller's time)."""
+    calls: dict[str, list[tuple]] = defaultdict(list)
+    names = [d.__name__ for d in mod.SIGNATURES]
+    originals = {n: getattr(mod, n) for n in names}
+
+    def recorder(name, f):
+        def call(*args):
+            calls[name].append(copy.deepcopy(args))
+            return f(*args)
+
+        return call
+
+    for n, f in originals.items():
+        setattr(mod, n, recorder(n, f))
+    try:
+        sim.reset()
+        steps = 0
+        while not sim.done:
+            sim.step()
+            steps += 1
+    finally:
+        for n, f in originals.items():
+            setattr(mod, n, f)
+    return steps, calls
+
+
+def same(a, b) -> bool:
+    """Whether two kernel results are equal, value for value (nan equal to nan)."""
+    if isinstance(a, tuple):
+        return isinstance(b, tuple) and len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+    if isinstance(a, np.ndarray):
+        return isinstance(b, np.ndarray) and a.shape == b.shape and np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
+    return a == b or (a != a and b != b)
+
+
+def timed(f, inputs) -> float:
+    t0 = time.perf_counter()
+    for args in inputs:
+        f(*args)
+    return time.perf_counter() - t0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scene", default="paper_situation_c", help="a bundled scene's name, or a scene file")
+    ap.add_argument("--repeats", type=int, default=40)
+    ap.add_argument("--against", metavar="GIT_REF", help="also time this commit's kernels on the same inputs")
+    a = ap.parse_args()
+    keep_freed_memory()
+    if not kernels.enabled():
+        print("FPM_PLAYGROUND_KERNELS=numpy: there are no compiled kernels to time", file=sys.stderr)
+        return 2
+    ours = kernels.get()
+    path = Path(a.scene)
+    if not path.exists():
+        path = next((ROOT / "playground" / "scenes").rglob(f"{a.scene}.yaml"))
+    sim = Simulator(load_scene(path))
+    sim.reset()
+    t0 = time.perf_counter()
+    steps = 0
+    while not sim.done:
+        sim.step()
+        steps += 1
+    wall_us = (time.perf_counter() - t0) / steps * 1e6
+    steps, calls = record_calls(ours, sim)
+    tmp = tempfile.TemporaryDirectory(prefix="bench_kernels_")
+    tree = theirs = None
+    try:
+        if a.against:
+            base, tree = load_baseline(a.against, Path(tmp.name))
+            theirs = importlib.import_module(base.__name__ + "._kernels_nb")
+            print(f"loading (or compiling) the kernels of {a.against} ...", flush=True)
+            theirs.warm_up()
+        print(f"scene {path.stem}: {steps} steps; kernels: {', '.join(sorted(calls))}")
+        head = f"{'kernel':<18} {'calls/step':>10} {'us/call':>9} {'us/step':>9}"
+        print(head + (f"   vs {a.against}: {'us/call':>8} {'x faster (quartiles)':>24}  same results" if theirs else ""))
+        total = 0.0
+        for name in sorted(calls, key=lambda n: -len(calls[n])):
+            inputs = calls[name]
+            f = getattr(ours, name)
+            g = getattr(theirs, name, None) if theirs else None
+            comparable = g is not None
+            if comparable:
+                try:
+                    g(*inputs[0])
+                except TypeError:
+                    comparable = False
+            mine, base_t, ratios = [], [], []
+            for _ in range(a.repeats):
+                t_ours = timed(f, inputs)
+                mine.append(t_ours)
+                if comparable:
+                    t_base = timed(g, inputs)
+                    base_t.append(t_base)
+                    ratios.append(t_base / t_ours)
+            per_call = statistics.median(mine) / len(inputs) * 1e6
+            per_step = per_call * len(inputs) / steps
+            total += per_step
+            line = f"{name:<18} {len(inputs) / steps:>10.1f} {per_call:>9.2f} {per_step:>9.2f}"
+            if theirs and not comparable:
+                line += f"   {'':>4}{'(not there, or another signature)':>34}"
+            elif comparable:
+                q = statistics.quantiles(ratios, n=4)
+                equal = all(same(f(*args), g(*args)) for args in inputs)
+                line += (
+                    f"   {'':>4}{statistics.median(base_t) / len(inputs) * 1e6:>8.2f} "
+                    f"{statistics.median(ratios):>8.3f} ({q[0]:.3f}-{q[2]:.3f})  {'yes' if equal else 'NO'}"
+                )
+            print(line, flush=True)
+        print(f"{'all kernels':<18} {'':>10} {'':>9} {total:>9.1f}")
+        print(f"the whole step (one unrecorded episode): {wall_us:.1f} us, so {wall_us - total:.1f} us outside the kernels")
+    finally:
+        if tree is not None:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True)
+        tmp.cleanup()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
