@@ -22,6 +22,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -43,8 +44,23 @@ def run_episode(sim, max_steps: int) -> tuple[int, float, list[float]]:
     return n, time.perf_counter() - t0, ctrl
 
 
+@contextmanager
+def baseline(ref: str | None):
+    """The package as of ``ref`` (None: no baseline, None is yielded), from a temporary git worktree that is
+    removed afterwards."""
+    if ref is None:
+        yield None
+        return
+    with tempfile.TemporaryDirectory(prefix="bench_baseline_") as tmp:
+        mod, tree = load_baseline(ref, Path(tmp))
+        try:
+            yield mod
+        finally:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True)
+
+
 def load_baseline(ref: str, tmp: Path):
-    """The package as of ``ref``, imported as ``playground_baseline`` from a temporary worktree."""
+    """The package as of ``ref``, imported as ``playground_baseline`` from a worktree in ``tmp``."""
     tree = tmp / "tree"
     subprocess.run(
         ["git", "-C", str(ROOT), "worktree", "add", "--detach", "-f", str(tree), ref], check=True, capture_output=True
@@ -89,11 +105,7 @@ def main() -> int:
             5000,
         ),
     ]
-    base = tree = None
-    tmp = tempfile.TemporaryDirectory(prefix="bench_core_")
-    try:
-        if a.against:
-            base, tree = load_baseline(a.against, Path(tmp.name))
+    with baseline(a.against) as base:
         head = f"{'scene':<20} {'steps':>6} {'ctrl ms (median)':>17} {'steps/s (median)':>17}"
         print(head + ("   vs " + a.against + " (x faster)" if base else "") + "   targets")
         for name, items, ctrl_target, sps_target in cases:
@@ -121,10 +133,6 @@ def main() -> int:
             if ctrl_target is not None:
                 line += f"   <= {ctrl_target} ms, >= {sps_target}/s"
             print(line + f"   (steps/s of the runs: {[round(v) for v in sps]})", flush=True)
-    finally:
-        if tree is not None:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True)
-        tmp.cleanup()
     return 0
 
 

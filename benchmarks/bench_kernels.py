@@ -22,9 +22,7 @@ import argparse
 import copy
 import importlib
 import statistics
-import subprocess
 import sys
-import tempfile
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -35,7 +33,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from bench_core import load_baseline  # noqa: E402
+from bench_core import baseline  # noqa: E402
 
 from playground import kernels  # noqa: E402
 from playground.malloc_tuning import keep_freed_memory  # noqa: E402
@@ -110,17 +108,17 @@ def main() -> int:
         steps += 1
     wall_us = (time.perf_counter() - t0) / steps * 1e6
     steps, calls = record_calls(ours, sim)
-    tmp = tempfile.TemporaryDirectory(prefix="bench_kernels_")
-    tree = theirs = None
-    try:
-        if a.against:
-            base, tree = load_baseline(a.against, Path(tmp.name))
+    with baseline(a.against) as base:
+        theirs = None
+        if base is not None:
             theirs = importlib.import_module(base.__name__ + "._kernels_nb")
             print(f"loading (or compiling) the kernels of {a.against} ...", flush=True)
             theirs.warm_up()
         print(f"scene {path.stem}: {steps} steps; kernels: {', '.join(sorted(calls))}")
         head = f"{'kernel':<18} {'calls/step':>10} {'us/call':>9} {'us/step':>9}"
-        print(head + (f"   vs {a.against}: {'us/call':>8} {'x faster (quartiles)':>24}  same results" if theirs else ""))
+        print(
+            head + (f"   vs {a.against}: {'us/call':>8} {'x faster (quartiles)':>24}  same results" if theirs else "")
+        )
         total = 0.0
         for name in sorted(calls, key=lambda n: -len(calls[n])):
             inputs = calls[name]
@@ -155,11 +153,9 @@ def main() -> int:
                 )
             print(line, flush=True)
         print(f"{'all kernels':<18} {'':>10} {'':>9} {total:>9.1f}")
-        print(f"the whole step (one unrecorded episode): {wall_us:.1f} us, so {wall_us - total:.1f} us outside the kernels")
-    finally:
-        if tree is not None:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True)
-        tmp.cleanup()
+        print(
+            f"the whole step (one unrecorded episode): {wall_us:.1f} us; outside the kernels: {wall_us - total:.1f} us"
+        )
     return 0
 
 
