@@ -10,7 +10,8 @@ with 100 boxes. FPM_PLAYGROUND_KERNELS=numpy measures the numpy reference path i
 
 ``--against GIT_REF`` also runs the core of that commit (checked out into a temporary git worktree and imported
 under another name) in the same process, interleaved with this one episode by episode, and prints the ratio
-(baseline wall time / this wall time, median over pairs of runs): both see the same load on the machine.
+(baseline wall time / this wall time, median over pairs of runs, the baseline first in every other pair): both
+see the same load on the machine.
 """
 
 from __future__ import annotations
@@ -116,13 +117,18 @@ def main() -> int:
             ours = sims(sys.modules["playground"])
             theirs = sims(base) if base else None
             sps, ctrl_ms, ratios, steps = [], [], [], 0
-            for _ in range(a.repeats):
+            for rep in range(a.repeats):
                 n_tot, wall, ctrl = 0, 0.0, []
+                # the baseline runs first every other repeat: whichever runs second does not always gain (or lose)
+                first = bool(theirs) and rep % 2 == 1
+                if first:
+                    wall_b = sum(run_episode(sim, a.max_steps)[1] for sim in theirs)
                 for sim in ours:
                     n, w, c = run_episode(sim, a.max_steps)
                     n_tot, wall, ctrl = n_tot + n, wall + w, ctrl + c
                 if theirs:
-                    wall_b = sum(run_episode(sim, a.max_steps)[1] for sim in theirs)
+                    if not first:
+                        wall_b = sum(run_episode(sim, a.max_steps)[1] for sim in theirs)
                     ratios.append(wall_b / wall)
                 sps.append(n_tot / wall)
                 ctrl_ms.append(statistics.median(ctrl) * 1e3)
