@@ -3,10 +3,11 @@
     python benchmarks/bench_kernels.py [--scene paper_situation_c] [--repeats 40] [--against GIT_REF]
 
 One episode of the scene is run with every call that Python makes into playground/_kernels_nb.py recorded
-(its arguments copied); then each kernel is called again on all of its recorded inputs, ``--repeats`` times,
-and the median time per call is printed, with the calls per step and the time per step. The episode's own wall
-time per step, run once more unrecorded, is printed beside the kernels' sum: the difference is what the step
-spends in Python (and in numba's handling of the calls).
+(its arguments copied); then, in each of ``--repeats`` rounds, the episode runs once more unrecorded and each
+kernel is called again on all of its recorded inputs. Printed: the median time per call (numba's handling of
+the call included), the calls per step and the time per step, and the whole step's median for scale. The
+replayed inputs come one after another, not fresh from the step before as in an episode, so a kernel alone can
+take a little longer than inside the step: the sum is no exact share of the step (py-spy gives that).
 
 ``--against GIT_REF`` also loads that commit's kernels (from a temporary git worktree, compiled into the same
 cache on the first run) and calls them on the same inputs, alternating with these repeat by repeat, so both see
@@ -58,11 +59,7 @@ def record_calls(mod, sim: Simulator) -> tuple[int, dict[str, list[tuple]]]:
     for n, f in originals.items():
         setattr(mod, n, recorder(n, f))
     try:
-        sim.reset()
-        steps = 0
-        while not sim.done:
-            sim.step()
-            steps += 1
+        steps = run_episode(sim)
     finally:
         for n, f in originals.items():
             setattr(mod, n, f)
@@ -76,6 +73,15 @@ def same(a, b) -> bool:
     if isinstance(a, np.ndarray):
         return isinstance(b, np.ndarray) and a.shape == b.shape and np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
     return a == b or (a != a and b != b)
+
+
+def run_episode(sim: Simulator) -> int:
+    sim.reset()
+    steps = 0
+    while not sim.done:
+        sim.step()
+        steps += 1
+    return steps
 
 
 def timed(f, inputs) -> float:
@@ -100,62 +106,60 @@ def main() -> int:
     if not path.exists():
         path = next((ROOT / "playground" / "scenes").rglob(f"{a.scene}.yaml"))
     sim = Simulator(load_scene(path))
-    sim.reset()
-    t0 = time.perf_counter()
-    steps = 0
-    while not sim.done:
-        sim.step()
-        steps += 1
-    wall_us = (time.perf_counter() - t0) / steps * 1e6
     steps, calls = record_calls(ours, sim)
+    names = sorted(calls, key=lambda n: -len(calls[n]))
     with baseline(a.against) as base:
         theirs = None
         if base is not None:
             theirs = importlib.import_module(base.__name__ + "._kernels_nb")
             print(f"loading (or compiling) the kernels of {a.against} ...", flush=True)
             theirs.warm_up()
-        print(f"scene {path.stem}: {steps} steps; kernels: {', '.join(sorted(calls))}")
+        compared = {}  # name -> the baseline's kernel, where it takes the same arguments
+        for name in names if theirs else ():
+            g = getattr(theirs, name, None)
+            try:
+                if g is not None:
+                    g(*calls[name][0])
+                    compared[name] = g
+            except TypeError:
+                pass
+        # each round: one whole episode unrecorded, then every kernel on its inputs (and the baseline's)
+        mine, base_t, walls = defaultdict(list), defaultdict(list), []
+        for _ in range(a.repeats):
+            t0 = time.perf_counter()
+            run_episode(sim)
+            wall = time.perf_counter() - t0
+            walls.append(wall / steps * 1e6)
+            for name in names:
+                mine[name].append(timed(getattr(ours, name), calls[name]))
+                if name in compared:
+                    base_t[name].append(timed(compared[name], calls[name]))
+        print(f"scene {path.stem}: {steps} steps; medians over {a.repeats} rounds")
         head = f"{'kernel':<18} {'calls/step':>10} {'us/call':>9} {'us/step':>9}"
-        print(
-            head + (f"   vs {a.against}: {'us/call':>8} {'x faster (quartiles)':>24}  same results" if theirs else "")
-        )
+        if theirs:
+            head += f"   vs {a.against}: {'us/call':>8} {'x faster (quartiles)':>24}  same results"
+        print(head)
         total = 0.0
-        for name in sorted(calls, key=lambda n: -len(calls[n])):
+        for name in names:
             inputs = calls[name]
-            f = getattr(ours, name)
-            g = getattr(theirs, name, None) if theirs else None
-            comparable = g is not None
-            if comparable:
-                try:
-                    g(*inputs[0])
-                except TypeError:
-                    comparable = False
-            mine, base_t, ratios = [], [], []
-            for _ in range(a.repeats):
-                t_ours = timed(f, inputs)
-                mine.append(t_ours)
-                if comparable:
-                    t_base = timed(g, inputs)
-                    base_t.append(t_base)
-                    ratios.append(t_base / t_ours)
-            per_call = statistics.median(mine) / len(inputs) * 1e6
+            per_call = statistics.median(mine[name]) / len(inputs) * 1e6
             per_step = per_call * len(inputs) / steps
             total += per_step
             line = f"{name:<18} {len(inputs) / steps:>10.1f} {per_call:>9.2f} {per_step:>9.2f}"
-            if theirs and not comparable:
+            if theirs and name not in compared:
                 line += f"   {'':>4}{'(not there, or another signature)':>34}"
-            elif comparable:
+            elif theirs:
+                ratios = [b / m for b, m in zip(base_t[name], mine[name])]
                 q = statistics.quantiles(ratios, n=4)
+                f, g = getattr(ours, name), compared[name]
                 equal = all(same(f(*args), g(*args)) for args in inputs)
                 line += (
-                    f"   {'':>4}{statistics.median(base_t) / len(inputs) * 1e6:>8.2f} "
+                    f"   {'':>4}{statistics.median(base_t[name]) / len(inputs) * 1e6:>8.2f} "
                     f"{statistics.median(ratios):>8.3f} ({q[0]:.3f}-{q[2]:.3f})  {'yes' if equal else 'NO'}"
                 )
             print(line, flush=True)
         print(f"{'all kernels':<18} {'':>10} {'':>9} {total:>9.1f}")
-        print(
-            f"the whole step (one unrecorded episode): {wall_us:.1f} us; outside the kernels: {wall_us - total:.1f} us"
-        )
+        print(f"a whole step, for scale (the median of the rounds' episodes): {statistics.median(walls):.1f} us")
     return 0
 
 
