@@ -47,6 +47,15 @@ def passage_expect(width_m: float, robot: str, what: str) -> tuple[str, str]:
     return expect, "the short baggage fits" if expect == "reached" else "too narrow"
 
 
+def _draft(
+    family: str, label: str, name: str, desc: str, expect: str, robot: str, goal_x: float, obstacles: list,
+    note: str = "", **scene: float,
+) -> SceneDraft:  # fmt: skip
+    """A family's scene (:func:`base_scene`) and its comment: "Family <label>: <desc>.", the robot, then ``note``."""
+    comment = f"Family {label}: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.{note}"
+    return SceneDraft(family, base_scene(name, desc, expect, robot, goal_x, obstacles, **scene), comment)
+
+
 def gap(
     width: float,
     gap_w: float,
@@ -90,8 +99,7 @@ def gap(
         how = "the short baggage fits" if expect == "reached" else "too narrow for the short baggage"
     nm = name or f"gap {gap_w:.2f} m {side}, {'low' if low else 'tall'} block"
     desc = f"{width:.2f} m corridor, {height:.2f} m block on the {side} wall leaves {gap_w:.2f} m; {how}"
-    comment = f"Family gap: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model."
-    return SceneDraft("gap", base_scene(nm, desc, expect, robot, length, obstacles), comment)
+    return _draft("gap", "gap", nm, desc, expect, robot, length, obstacles)
 
 
 def narrow(
@@ -113,11 +121,7 @@ def narrow(
     expect, how = passage_expect(narrow_w, robot, "the narrow part")
     nm = name or f"narrow {narrow_w:.2f} m"
     desc = f"{width:.2f} m corridor narrowing to {narrow_w:.2f} m over {section:.1f} m; {how}"
-    return SceneDraft(
-        "narrow",
-        base_scene(nm, desc, expect, robot, length, obstacles),
-        f"Family narrow: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("narrow", "narrow", nm, desc, expect, robot, length, obstacles)
 
 
 def door(
@@ -141,11 +145,7 @@ def door(
     expect, how = passage_expect(door_w, robot, "the doorway")
     nm = name or f"door {door_w:.2f} m"
     desc = f"{width:.2f} m corridor, a doorway {door_w:.2f} m wide at y = {offset:+.2f} m; {how}"
-    return SceneDraft(
-        "door",
-        base_scene(nm, desc, expect, robot, length, obstacles),
-        f"Family door: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("door", "door", nm, desc, expect, robot, length, obstacles)
 
 
 def low_boxes(
@@ -174,12 +174,8 @@ def low_boxes(
     )
     nm = name or f"low boxes {low_gap:.2f} m"
     desc = f"{width:.2f} m corridor, {box_h:.2f} m tall boxes on both walls leave {low_gap:.2f} m at the floor; {how}"
-    return SceneDraft(
-        "low",
-        base_scene(nm, desc, expect, robot, length, obstacles),
-        f"Family low: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model. The footprint model "
-        "treats the boxes as tall and needs the baggage to fit too.",
-    )
+    note = " The footprint model treats the boxes as tall and needs the baggage to fit too."
+    return _draft("low", "low", nm, desc, expect, robot, length, obstacles, note=note)
 
 
 def low_slalom(
@@ -209,12 +205,8 @@ def low_slalom(
         f"{width:.2f} m corridor, {count} boxes {box_h:.2f} m tall on alternating walls leave {gap_w:.2f} m "
         f"at the floor; {how}"
     )
-    return SceneDraft(
-        "low",
-        base_scene(nm, desc, expect, robot, length, obstacles),
-        f"Family low (slalom): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model. The footprint "
-        "model takes the boxes for tall ones and turns at each.",
-    )
+    note = " The footprint model takes the boxes for tall ones and turns at each."
+    return _draft("low", "low (slalom)", nm, desc, expect, robot, length, obstacles, note=note)
 
 
 def shelf(
@@ -249,11 +241,7 @@ def shelf(
         f"{width:.2f} m corridor, a shelf board at {z_min:.2f}-{z_min + board:.2f} m reaches {reach:.2f} m out "
         f"of the {side} wall (free floor below); {how}"
     )
-    return SceneDraft(
-        "shelf",
-        base_scene(nm, desc, expect, robot, length, obstacles),
-        f"Family shelf (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("shelf", "shelf (overhang)", nm, desc, expect, robot, length, obstacles)
 
 
 def table(
@@ -291,11 +279,7 @@ def table(
         )
     nm = name or f"table top {top_z:.2f} m, {robot} robot"
     desc = f"a {legs_l:.1f} x {legs_w:.1f} m table with its top at {top_z:.2f} m across the path; {how}"
-    return SceneDraft(
-        "table",
-        base_scene(nm, desc, expect, robot, length, obstacles),
-        f"Family table (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("table", "table (overhang)", nm, desc, expect, robot, length, obstacles)
 
 
 def mesh_table(
@@ -317,11 +301,7 @@ def mesh_table(
         f"{width:.2f} m corridor, the mesh table (top at 0.70-0.75 m, only its legs are seen) at y = {y:+.2f} m, "
         f"yaw {yaw_deg:g} deg; {how}"
     )
-    return SceneDraft(
-        "mesh",
-        base_scene(nm, desc, expect, robot, length, obstacles),
-        f"Family mesh (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("mesh", "mesh (overhang)", nm, desc, expect, robot, length, obstacles)
 
 
 def mesh_shelf(
@@ -347,11 +327,7 @@ def mesh_shelf(
         f"{width:.2f} m corridor, the mesh shelf (0.4 m deep, kick plate recessed 0.1 m) on the {side} wall "
         f"leaves {width - 0.4:.2f} m at the arms; {how}"
     )
-    return SceneDraft(
-        "mesh",
-        base_scene(nm, desc, expect, robot, length, obstacles),
-        f"Family mesh (overhang): {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("mesh", "mesh (overhang)", nm, desc, expect, robot, length, obstacles)
 
 
 def dead_end(
@@ -367,11 +343,7 @@ def dead_end(
         "(a local method cannot plan around it)"
     )
     nm = name or f"dead end {depth:.1f} m"
-    return SceneDraft(
-        "dead_end",
-        base_scene(nm, desc, "not_reached", robot, goal_x, obstacles, max_time=25.0),
-        f"Family dead_end: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("dead_end", "dead_end", nm, desc, "not_reached", robot, goal_x, obstacles, max_time=25.0)
 
 
 def invisible_bar(
@@ -391,11 +363,7 @@ def invisible_bar(
         "the body hits it"
     )
     nm = name or f"invisible bar {z_min:.2f} m"
-    return SceneDraft(
-        "invisible",
-        base_scene(nm, desc, "collided", robot, 6.0, obstacles),
-        f"Family invisible: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("invisible", "invisible", nm, desc, "collided", robot, 6.0, obstacles)
 
 
 def clutter(
@@ -438,11 +406,7 @@ def clutter(
     )
     expect = "reached"
     nm = name or f"clutter {len(placed)} boxes"
-    return SceneDraft(
-        "clutter",
-        base_scene(nm, desc, expect, robot, length, obstacles, max_time=45.0),
-        f"Family clutter: {desc}.\nRobot: {ROBOT_TEXT[robot]}, by_height model.",
-    )
+    return _draft("clutter", "clutter", nm, desc, expect, robot, length, obstacles, max_time=45.0)
 
 
 # ----------------------------------------------------------------------------------------------
