@@ -10,12 +10,11 @@ import threading
 import numpy as np
 import pytest
 from PIL import Image
-from playwright.sync_api import sync_playwright
 
 from playground.resources import bundled_scenes_dir
 from playground.web.app import App, free_port
 
-from .browser import ARGS, CHROMIUM, wait_for
+from .browser import wait_for
 
 pytestmark = pytest.mark.browser
 
@@ -25,14 +24,6 @@ def app():
     a = App(bundled_scenes_dir() / "paper_situation_c.yaml", port=free_port())
     yield a
     a.close()
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        yield b
-        b.close()
 
 
 @pytest.fixture(scope="module")
