@@ -10,7 +10,8 @@ replayed inputs come one after another, not fresh from the step before as in an 
 take a little longer than inside the step: the sum is no exact share of the step (py-spy gives that).
 
 ``--against GIT_REF`` also loads that commit's kernels (from a temporary git worktree, compiled into the same
-cache on the first run) and calls them on the same inputs, alternating with these repeat by repeat, so both see
+cache on the first run) and calls them on the same inputs, alternating with these (which goes first changes
+from round to round), so both see
 the same load on the machine: it prints the median ratio (theirs / ours) with its quartiles, and whether the two
 return the same values on every input. A kernel whose signature differs there is reported, not compared. This
 is the measure for a change inside a kernel: whole episodes on this machine drift by up to ±30 % within minutes
@@ -48,10 +49,14 @@ def record_calls(mod, sim: Simulator) -> tuple[int, dict[str, list[tuple]]]:
     calls: dict[str, list[tuple]] = defaultdict(list)
     names = [d.__name__ for d in mod.SIGNATURES]
     originals = {n: getattr(mod, n) for n in names}
+    # one memo for every copy: an array passed again (a constant of the scene, the PMF's workspace) is copied
+    # once and shared by the recorded calls, as it is shared by the steps (the memo keeps the originals alive,
+    # so no later array can take an earlier one's id)
+    memo: dict = {}
 
     def recorder(name, f):
         def call(*args):
-            calls[name].append(copy.deepcopy(args))
+            calls[name].append(copy.deepcopy(args, memo))
             return f(*args)
 
         return call
@@ -125,15 +130,16 @@ def main() -> int:
                 pass
         # each round: one whole episode unrecorded, then every kernel on its inputs (and the baseline's)
         mine, base_t, walls = defaultdict(list), defaultdict(list), []
-        for _ in range(a.repeats):
+        for rnd in range(a.repeats):
             t0 = time.perf_counter()
             run_episode(sim)
             wall = time.perf_counter() - t0
             walls.append(wall / steps * 1e6)
-            for name in names:
-                mine[name].append(timed(getattr(ours, name), calls[name]))
-                if name in compared:
-                    base_t[name].append(timed(compared[name], calls[name]))
+            for name in names:  # the baseline first in every other round
+                order = [("ours", getattr(ours, name)), ("theirs", compared.get(name))]
+                for who, f in order if rnd % 2 == 0 else order[::-1]:
+                    if f is not None:
+                        (mine if who == "ours" else base_t)[name].append(timed(f, calls[name]))
         print(f"scene {path.stem}: {steps} steps; medians over {a.repeats} rounds")
         head = f"{'kernel':<18} {'calls/step':>10} {'us/call':>9} {'us/step':>9}"
         if theirs:
