@@ -207,9 +207,8 @@ class PointMemory:
         """(tol, spread, reach) of the motion test; the beams' cos and sin cached per height."""
         if len(self._cos_sin) != len(scans):
             self._cos_sin = [(np.cos(s.angles_rad), np.sin(s.angles_rad)) for s in scans]
-            tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
-            self._test_numbers = (tol, spread, float(self.keep_radius_m + spread))
-        return self._test_numbers
+        tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
+        return tol, spread, float(self.keep_radius_m + spread)
 
     def _moving_whole(self, scans: list[Scan], pose, t_s: float) -> tuple[np.ndarray, ...]:
         """``explain``: every point of these scans judged (the record's ``moving_h``)."""
