@@ -359,3 +359,49 @@ def test_large_scene_texts_are_parsed_once_each_when_a_sweep_interleaves_them(mo
         for k, text in enumerate(texts):
             assert fileio.plain_mapping(text, f"map{k}.yaml")["name"] == f"map {k}"
     assert sorted(calls) == ["map0.yaml", "map1.yaml", "map2.yaml"]
+
+
+def _untimed(metrics: dict) -> dict:
+    """The metrics without the wall-clock ones, as text (so that nan equals nan)."""
+    return {k: repr(v) for k, v in metrics.items() if k != "wall_time_s" and not k.startswith("controller_ms")}
+
+
+def test_a_reused_simulator_gives_the_episode_a_new_one_gives(tiny: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A worker restarts the simulator of an earlier seed of the same combination (jobs.job_simulator) instead
+    of building it again: every trajectory and every metric is the one of a new simulator, bit for bit, in any
+    order of the jobs, also when the kept simulators are fewer than the combinations."""
+    import random
+
+    import numpy as np
+
+    from playground.batch import jobs as jobs_mod
+    from playground.sim import Simulator
+
+    movers = ROOT / "playground" / "scenes" / "movers_doorway_crossing.yaml"
+    jobs = make_jobs(
+        [tiny, movers],
+        parse_grid(["controller.model=circle,by_height"]),
+        sets=["sensors.0.noise_std=0.03", "sim.max_time=4"],
+        seeds=3,
+    )
+    fresh = {}
+    for job in jobs:
+        scene = jobs_mod.job_scene(job)
+        ep = Simulator(scene).run()
+        fresh[job] = (ep.trajectory, ep.metrics())
+    built = []
+    real_init = Simulator.__init__
+    monkeypatch.setattr(Simulator, "__init__", lambda self, *a, **k: built.append(1) or real_init(self, *a, **k))
+    monkeypatch.setattr(jobs_mod, "_SIMULATORS", jobs_mod.OrderedDict())
+    monkeypatch.setattr(jobs_mod, "_KEEP_SIMULATORS", 3)  # four combinations: one is dropped now and then
+    order = jobs * 2
+    random.Random(5).shuffle(order)
+    for job in order:
+        scene = jobs_mod.job_scene(job)
+        ep = jobs_mod.job_simulator(job, scene).run()
+        traj, metrics = fresh[job]
+        assert np.array_equal(ep.trajectory, traj), job
+        assert _untimed(ep.metrics()) == _untimed(metrics), job
+    assert 4 <= len(built) < len(order)  # simulators were reused, and dropped ones built again
+    trajs = [fresh[j][0] for j in jobs if j.overrides == jobs[0].overrides and j.path == jobs[0].path]
+    assert not np.array_equal(trajs[0], trajs[1])  # the seed matters here, so a stale seed would show

@@ -1,6 +1,7 @@
 """The jobs of a sweep: one episode each, every combination of ``--grid`` values × scenes × seeds; and
-running one job, which is exactly ``Simulator(load_scene(path, overrides)).run().metrics()``
-(docs/method.md §10) turned into a CSV row.
+running one job, which gives exactly what ``Simulator(load_scene(path, overrides)).run().metrics()`` gives
+(docs/method.md §10) turned into a CSV row (the simulator of an earlier seed of the same combination is restarted
+rather than built again: :func:`job_simulator`).
 
 A job carries the scene file's *text* (not just its path), so a cluster worker needs the package, not a copy
 of the scenes (mesh assets must still resolve there). Runs are deterministic: the same job gives the same row
@@ -10,6 +11,7 @@ on any worker, except the wall-clock columns (:data:`playground.batch.results.TI
 from __future__ import annotations
 
 import itertools
+from collections import OrderedDict
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -173,11 +175,35 @@ def job_scene(job: Job) -> Scene:
     return scene
 
 
+#: per process, the simulators of the latest (scene file, overrides) combinations: the seeds of one combination
+#: differ in ``sim.seed`` alone, so the world, the robot's model and the sensors built for one seed serve the next
+_SIMULATORS: OrderedDict[tuple[str, str, tuple[str, ...]], Any] = OrderedDict()
+_KEEP_SIMULATORS = 32  # a sweep cycles through its combinations seed after seed (make_jobs' order)
+
+
+def job_simulator(job: Job, scene: Scene) -> Any:
+    """A simulator at the start of the job's episode: the combination's simulator of an earlier seed, given the
+    new seed and restarted (``Simulator.set_scene``, then ``reset``: geometry unchanged, every state of the
+    episode and the controller made anew, docs/batch.md), else a new one. Either gives the same episode."""
+    from ..sim import Simulator
+
+    key = (job.path, job.text, job.overrides)
+    sim = _SIMULATORS.pop(key, None)
+    if sim is None:
+        sim = Simulator(scene)
+    else:
+        sim.set_scene(scene)
+        sim.reset()
+    _SIMULATORS[key] = sim
+    while len(_SIMULATORS) > _KEEP_SIMULATORS:
+        _SIMULATORS.popitem(last=False)
+    return sim
+
+
 def run_job(job: Job) -> dict[str, Any]:
     """Run one episode and return its CSV row (a dict over :data:`playground.batch.results.COLUMNS`)."""
     from ..malloc_tuning import keep_freed_memory
-    from ..sim import Simulator
 
     keep_freed_memory()  # once per process; a Dask worker was not started by our command line
     scene = job_scene(job)
-    return episode_row(job, scene, Simulator(scene).run().metrics())
+    return episode_row(job, scene, job_simulator(job, scene).run().metrics())

@@ -1,7 +1,7 @@
 """``playground sweep``: every combination of ``--grid`` values × scenes × seeds, one episode each, one CSV
 row each, and a summary.
 
-An episode is exactly ``Simulator(load_scene(path, overrides)).run().metrics()`` (docs/method.md §10); the
+An episode is what ``Simulator(load_scene(path, overrides)).run().metrics()`` gives (docs/method.md §10); the
 grid values are ``--set`` overrides. Episodes run on local worker processes (default) or on a Dask distributed
 cluster (``--scheduler tcp://HOST:8786``); either way a row is appended to the CSV and flushed as soon as its
 episode finishes, so Ctrl-C keeps every finished row, and re-running the same command with the same ``--out``
