@@ -100,6 +100,7 @@ class Controller:
         self.dt_s = dt_s  # the control period, for the acceleration limits (None: from the step times)
         self.heights_m = tuple(heights_m)
         self.phi = fpm.direction_grid(params.grid_rad)
+        self._phi_list = self.phi.tolist()  # the same floats, for picking one a step (a list index, not numpy's)
         self.step_rad = TWO_PI / len(self.phi)
         self.set_model(robot)
         self.reset()
@@ -276,42 +277,43 @@ class Controller:
         else:  # footprint: every height reports the one evaluation of all scans together
             la_h, lr_h = np.repeat(la_g, n_h), np.repeat(lr_g, n_h)
             need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
-        psi_ori = float(phi[k])
+        psi_ori = self._phi_list[k]
         omega = omega0 * factor
         v_cmd, phi_cmd, omega = self._accelerate(v, phi_out, omega, factor < 1.0, mu_o, yaw_rad, t_s)
+        # positional, in the fields' order (a class called with keywords builds a dict of them: 1.4 µs a step)
         return ControlRecord(
-            phi_rad=phi,
-            heights_m=self.heights_m,
-            points_h=points_h,
-            phi_goal_rad=phi_g,
-            goal_distance_m=dist,
-            mu_obstacle_h=mu_o_h,
-            mu_obstacle=mu_o,
-            mu_goal=mu_g,
-            mu_mix=mu_mix,
-            phi_out_rad=phi_out,
-            v=v,
-            movable_width_h=la_h,
-            robot_width_h=lr_h,
-            rotation_needed_h=need_h,
-            rot_mu_obstacle_h=rmu_o_h,
-            rot_mu_obstacle=rmu_o,
-            rot_mu_goal=rmu_g,
-            rot_mu_mix=rmu_mix,
-            h=h,
-            psi_ori_rad=psi_ori,
-            omega_unlimited=omega0,
-            turn_factor=factor,
-            omega=omega,
-            model=p.model,
-            travel_weight=weight,
-            stuck=stuck,
-            recovery=recovery,
-            recovery_started=started,
-            v_cmd=v_cmd,
-            phi_cmd_rad=phi_cmd,
-            moving_h=self._memory.moving_h if p.memory_s > 0 else (),
-            forgotten_h=self._memory.dropped_h if p.memory_s > 0 else (),
+            phi,  # phi_rad
+            self.heights_m,  # heights_m
+            points_h,  # points_h
+            phi_g,  # phi_goal_rad
+            dist,  # goal_distance_m
+            mu_o_h,  # mu_obstacle_h
+            mu_o,  # mu_obstacle
+            mu_g,  # mu_goal
+            mu_mix,  # mu_mix
+            phi_out,  # phi_out_rad
+            v,  # v
+            la_h,  # movable_width_h
+            lr_h,  # robot_width_h
+            need_h,  # rotation_needed_h
+            rmu_o_h,  # rot_mu_obstacle_h
+            rmu_o,  # rot_mu_obstacle
+            rmu_g,  # rot_mu_goal
+            rmu_mix,  # rot_mu_mix
+            h,  # h
+            psi_ori,  # psi_ori_rad
+            omega0,  # omega_unlimited
+            factor,  # turn_factor
+            omega,  # omega
+            p.model,  # model
+            weight,  # travel_weight
+            stuck,  # stuck
+            recovery,  # recovery
+            started,  # recovery_started
+            v_cmd,  # v_cmd
+            phi_cmd,  # phi_cmd_rad
+            self._memory.moving_h if p.memory_s > 0 else (),  # moving_h
+            self._memory.dropped_h if p.memory_s > 0 else (),  # forgotten_h
         )
 
     def _rotation(self, groups, alpha, phi_g: float, rmu_g: np.ndarray, yaw_rad: float):
@@ -380,7 +382,7 @@ class Controller:
         speed = math.hypot(ax, ay)
         if speed > 1e-9:
             phi_cmd = wrap_angle(math.atan2(ay, ax) - yaw)
-            k = int(round((phi_cmd - float(self.phi[0])) / self.step_rad)) % len(self.phi)
+            k = int(round((phi_cmd - self._phi_list[0]) / self.step_rad)) % len(self._phi_list)
             grade = float(mu_o[k])
             cap = grade * (lim.v_max - lim.v_min) + lim.v_min if grade > 0 else 0.0
             if speed > cap:  # brake at once: toward an obstacle, or toward the unseen
@@ -482,18 +484,18 @@ class Controller:
         if started:  # a way out on the other side: take it
             self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
             self._trail.clear()
-        mu_mix = out[2]
-        weight = out[3] if self._weighted() else None
+        mu_o, mu_g, mu_mix, weight = out  # its rows
+        weight = weight if self._weighted() else None
         if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
             k = fpm.best_direction(mu_mix if weight is None else mu_mix * weight, phi, phi_g if prev is None else prev,
                                    p.travel_tie_tolerance, phi_g)  # fmt: skip
         return (
             mu_o_h,
-            out[0],
-            out[1],
+            mu_o,
+            mu_g,
             mu_mix,
             weight,
-            float(phi[k]),
+            self._phi_list[k],
             float(mu_mix[k] * (lim.v_max - lim.v_min) + lim.v_min),
             "switch" if t_s < self._recovery_until else "",
             bool(started),
@@ -567,7 +569,7 @@ class Controller:
             return (*translation, None)
         self._target_yaw = None if target != target else float(target)
         self._turn_side = None if side == 0.0 else float(side)
-        rotation = (g_out[0], g_out[1], g_out[2], need_g, rmu_o_g, pmf[0], pmf[1], pmf[2], int(k_rot))
+        rotation = (*g_out, need_g, rmu_o_g, *pmf, int(k_rot))  # (L_a, left, right) and (rμ_o, rμ_mix, h): rows
         return (*translation, (rmu_g, rotation, float(omega0), float(factor)))
 
     def _choose_orientation(

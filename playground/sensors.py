@@ -76,6 +76,7 @@ class LrfArray:
         self.lrfs = lrfs
         counts = [lrf.n_beams for lrf in lrfs]
         self.offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        self._offsets_list = self.offsets.tolist()  # for slicing each step (list items, not numpy scalars)
         self.n_total = int(self.offsets[-1])
         self.cos = np.concatenate([lrf.cos for lrf in lrfs])
         self.sin = np.concatenate([lrf.sin for lrf in lrfs])
@@ -246,9 +247,10 @@ class LrfArray:
 
     def _scans(self, ranges, hit, pts, cut) -> tuple[Scan, ...]:
         out = []
+        offsets, cut = self._offsets_list, cut.tolist()
         for i, lrf in enumerate(self.lrfs):
             spec = lrf.spec
-            a, e = self.offsets[i], self.offsets[i + 1]
+            a, e = offsets[i], offsets[i + 1]
             out.append(
                 Scan(
                     spec.name,

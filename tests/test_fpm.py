@@ -319,3 +319,44 @@ def test_robot_width_facing_the_goal_is_the_models_own_width():
     own = np.max(xy[:, 1] + r) - np.min(xy[:, 1] - r)
     for phi_g in rng.uniform(-math.pi, math.pi, 10):
         assert fpm.robot_width(xy, r, phi_g, phi_g)[0] == pytest.approx(own)
+
+
+def test_each_field_of_the_control_record_holds_its_own_stage():
+    """ControlRecord is built positionally every step (a class called with keywords costs a dict of them): each
+    field holds the stage it is named for, as the equations relate them, at the steps of a paper scene that
+    turns (a field shifted by one would hold its neighbour's)."""
+    from playground.resources import find_scene
+    from playground.scene import load_scene
+    from playground.sim import Simulator
+
+    sim = Simulator(load_scene(find_scene("paper_situation_c")))
+    c, p = sim.controller, sim.scene.controller
+    lim = sim.scene.robot.limits
+    seen_rotation = False
+    for _ in range(400):
+        gx, gy = sim.goal_in_robot_frame(sim.pose)
+        r = sim.step().control
+        assert r.phi_rad is c.phi and r.heights_m == c.heights_m and r.model == p.model
+        assert len(r.points_h) == len(r.heights_m) and all(q.shape[1] == 2 for q in r.points_h)
+        assert r.phi_goal_rad == math.atan2(gy, gx) and r.goal_distance_m == math.hypot(gx, gy)
+        assert r.mu_obstacle_h.shape == (len(r.heights_m), len(c.phi))
+        assert np.array_equal(r.mu_obstacle, r.mu_obstacle_h.min(axis=0))
+        assert np.array_equal(r.mu_goal, fpm.mu_goal(c.phi, r.phi_goal_rad, r.goal_distance_m, p.epsilon, p.eta))
+        assert np.array_equal(r.mu_mix, np.minimum(r.mu_goal, r.mu_obstacle))
+        k = int(np.flatnonzero(c.phi == r.phi_out_rad)[0])
+        assert r.v == r.mu_mix[k] * (lim.v_max - lim.v_min) + lim.v_min
+        assert r.movable_width_h.shape == r.robot_width_h.shape == r.rotation_needed_h.shape == (2,)
+        assert np.array_equal(r.robot_width_h, c._width_facing_arr) and r.rotation_needed_h.dtype == bool
+        assert r.rot_mu_obstacle_h.shape == (2, len(c.phi))
+        assert np.array_equal(r.rot_mu_obstacle, r.rot_mu_obstacle_h.min(axis=0))
+        assert np.array_equal(r.rot_mu_mix, np.minimum(r.rot_mu_goal, r.rot_mu_obstacle))
+        assert r.h.shape == (len(c.phi),) and r.psi_ori_rad in c.phi
+        assert 0.0 <= r.turn_factor <= 1.0 and abs(r.omega) <= abs(r.omega_unlimited) * r.turn_factor + 1e-12 + (
+            lim.alpha_max * sim.scene.sim.dt
+        )
+        assert r.travel_weight is None or r.travel_weight.shape == (len(c.phi),)
+        assert isinstance(r.stuck, bool) and isinstance(r.recovery, str) and isinstance(r.recovery_started, bool)
+        assert 0.0 <= r.v_cmd <= lim.v_max and -math.pi <= r.phi_cmd_rad <= math.pi
+        assert r.moving_h == () and len(r.forgotten_h) == 2
+        seen_rotation |= bool(r.rotation_needed_h.any())
+    assert seen_rotation
