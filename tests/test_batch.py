@@ -405,3 +405,35 @@ def test_a_reused_simulator_gives_the_episode_a_new_one_gives(tiny: Path, monkey
     assert 4 <= len(built) < len(order)  # simulators were reused, and dropped ones built again
     trajs = [fresh[j][0] for j in jobs if j.overrides == jobs[0].overrides and j.path == jobs[0].path]
     assert not np.array_equal(trajs[0], trajs[1])  # the seed matters here, so a stale seed would show
+
+
+def test_the_kept_simulators_stay_within_their_segment_budget(tiny: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A worker keeps the latest simulators only within a budget of sensor segments (about 0.45 kB each): a
+    large map's simulator is kept alone, and let go before the next large one is built."""
+    from playground.batch import jobs as jobs_mod
+
+    jobs = make_jobs([tiny], parse_grid(["controller.d_s=0.1,0.15,0.2,0.25,0.3"]), seeds=2)
+    monkeypatch.setattr(jobs_mod, "_SIMULATORS", jobs_mod.OrderedDict())
+    per_sim = jobs_mod._segments(jobs_mod.job_simulator(jobs[0], jobs_mod.job_scene(jobs[0])))
+    assert per_sim > 0
+    monkeypatch.setattr(jobs_mod, "_KEEP_SEGMENTS", 4.5 * per_sim)  # room for four of these, none of them large
+    held = []
+    for job in jobs:
+        jobs_mod.job_simulator(job, jobs_mod.job_scene(job))
+        held.append(len(jobs_mod._SIMULATORS))
+    assert max(held) == 4 and sum(jobs_mod._segments(s) for s in jobs_mod._SIMULATORS.values()) <= 4.5 * per_sim
+    monkeypatch.setattr(jobs_mod, "_KEEP_SEGMENTS", per_sim)  # each one large: at most one held, even while building
+    built_with = []
+    from playground.sim import Simulator
+
+    real_init = Simulator.__init__
+
+    def init(self, *a, **k):
+        built_with.append(len(jobs_mod._SIMULATORS))  # how many were held as this one was built
+        real_init(self, *a, **k)
+
+    monkeypatch.setattr(Simulator, "__init__", init)
+    for job in jobs:
+        jobs_mod.job_simulator(job, jobs_mod.job_scene(job))
+        assert len(jobs_mod._SIMULATORS) == 1
+    assert built_with and max(built_with) == 0

@@ -179,24 +179,37 @@ def job_scene(job: Job) -> Scene:
 #: differ in ``sim.seed`` alone, so the world, the robot's model and the sensors built for one seed serve the next
 _SIMULATORS: OrderedDict[tuple[str, str, tuple[str, ...]], Any] = OrderedDict()
 _KEEP_SIMULATORS = 32  # a sweep cycles through its combinations seed after seed (make_jobs' order)
+#: the kept simulators' sensor segments together at most (a simulator holds about 0.45 kB a segment: 130 MB for
+#: this many; a paper scene has a few dozen segments, the Nav2 depot 7,600, a 4,000² cell map 285,000)
+_KEEP_SEGMENTS = 300_000
+
+
+def _segments(sim: Any) -> int:
+    return len(sim.lrf_array.segments)
 
 
 def job_simulator(job: Job, scene: Scene) -> Any:
     """A simulator at the start of the job's episode: the combination's simulator of an earlier seed, given the
     new seed and restarted (``Simulator.set_scene``, then ``reset``: geometry unchanged, every state of the
-    episode and the controller made anew, docs/batch.md), else a new one. Either gives the same episode."""
+    episode and the controller made anew, docs/batch.md), else a new one. Either gives the same episode. The
+    simulators kept are the latest ones, within :data:`_KEEP_SIMULATORS` and :data:`_KEEP_SEGMENTS` (a large
+    map's, then, alone: a route sweep, whose every edge is a combination of its own, holds one at a time)."""
     from ..sim import Simulator
 
     key = (job.path, job.text, job.overrides)
     sim = _SIMULATORS.pop(key, None)
     if sim is None:
+        # a large one kept is let go before a new one is built, so that two are never held at once
+        for k in [k for k, s in _SIMULATORS.items() if _segments(s) > _KEEP_SEGMENTS // 4]:
+            del _SIMULATORS[k]
         sim = Simulator(scene)
     else:
         sim.set_scene(scene)
         sim.reset()
     _SIMULATORS[key] = sim
-    while len(_SIMULATORS) > _KEEP_SIMULATORS:
-        _SIMULATORS.popitem(last=False)
+    total = sum(_segments(s) for s in _SIMULATORS.values())
+    while len(_SIMULATORS) > 1 and (len(_SIMULATORS) > _KEEP_SIMULATORS or total > _KEEP_SEGMENTS):
+        total -= _segments(_SIMULATORS.popitem(last=False)[1])
     return sim
 
 
