@@ -160,14 +160,15 @@ def _floor_log2(n):
     return lev
 
 
-#: how far (rad) a guessed end of a notch must lie from a bin for the guess to be sure: fifty times the guess's
-#: error, and far more than the test's tolerance
-GUESS_MARGIN_RAD = 1e-4
+#: how far (rad) a guessed end of a notch must lie from a bin for the guess to be sure: six times the error of a
+#: guessed end (the difference of two guesses, each within 1.7e-6 rad: tests/test_kernels.py measures it), and
+#: far more than the test's tolerance (1e-11 of |q|, below 1e-10 rad for any notch here)
+GUESS_MARGIN_RAD = 2e-5
 
 
 @njit(**_JIT)
 def _atan_guess(t):
-    """atan(t) for t in [0, 1] to 2e-6 rad (an odd polynomial): only to guess where a notch's run of bins ends."""
+    """atan(t) for t in [0, 1] to 1.7e-6 rad (an odd polynomial): only to guess where a notch's run of bins ends."""
     s = t * t
     p = -0.011719112171159727
     p = p * s + 0.05264729432265447
@@ -180,7 +181,7 @@ def _atan_guess(t):
 
 @njit(**_JIT)
 def _atan2_guess(y, x):
-    """atan2(y, x) to 2e-6 rad, without branches (so that a loop over pairs vectorises)."""
+    """atan2(y, x) to 1.7e-6 rad, without branches (so that a loop over pairs vectorises)."""
     ax, ay = abs(x), abs(y)
     steep = ay > ax
     big = ay if steep else ax
@@ -309,7 +310,7 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
                 j1 = lev * size + row + _bin(int(lo), k)
                 j1s[i] = j1 if paints else dummy
                 j2s[i] = j1 + ln - (1 << lev) if paints else dummy
-            for i in range(n):  # the exact ends where the guess was not sure (about 2 pairs in 100), bin by bin
+            for i in range(n):  # the exact ends where the guess was not sure (about 1 pair in 200), bin by bin
                 if sure[i]:
                     continue
                 qx, qy, q2, cc, lo_f, hi_f = _run_guess(xs[i], ys[i], cx, cy, reach, inv_step)

@@ -485,3 +485,28 @@ def test_a_whole_control_step_is_the_reference(seed, model):
             np.testing.assert_array_equal(np.asarray(b), np.asarray(a), err_msg=f)
         else:
             assert a == b, f
+
+
+def test_the_guessed_arctangent_is_well_inside_the_margin_that_trusts_it():
+    """The obstacle PMF and the memory take a polynomial arctangent's guess as exact where it lies more than
+    GUESS_MARGIN_RAD from a bin (docs/method.md §13): a run's end is the difference of two guesses, so the margin
+    must exceed twice the guess's largest error, here with a factor of three to spare, measured on 4 million
+    angles all round (every octant, both signs) and on the ratios of atan's own range."""
+    from numba import njit
+
+    from playground import _kernels_nb as nb
+
+    @njit(cache=False)
+    def worst(ys, xs):
+        m = 0.0
+        for i in range(len(ys)):
+            d = abs(nb._atan2_guess(ys[i], xs[i]) - math.atan2(ys[i], xs[i]))
+            m = max(m, min(d, 2 * math.pi - d))  # (−0.0 on the branch cut: π and −π are one direction)
+        return m
+
+    a = np.linspace(-math.pi, math.pi, 3_000_001)
+    r = np.random.default_rng(3).uniform(0.01, 10.0, len(a))
+    t = np.linspace(0.0, 1.0, 1_000_001)
+    err = max(worst(r * np.sin(a), r * np.cos(a)), worst(t, np.ones_like(t)))
+    assert 0 < err < 1.7e-6
+    assert 3 * 2 * err <= nb.GUESS_MARGIN_RAD
