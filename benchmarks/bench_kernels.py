@@ -7,7 +7,11 @@ One episode of the scene is run with every call that Python makes into playgroun
 kernel is called again on all of its recorded inputs. Printed: the median time per call (numba's handling of
 the call included), the calls per step and the time per step, and the whole step's median for scale. The
 replayed inputs come one after another, not fresh from the step before as in an episode, so a kernel alone can
-take a little longer than inside the step: the sum is no exact share of the step (py-spy gives that).
+take a little longer than inside the step: the sum is no exact share of the step (py-spy gives that). Each
+round also runs the episode with every kernel call answered from the recording, which times the Python between
+the calls alone (the step less the kernels and numba's handling of the calls); under callgrind
+(``valgrind --tool=callgrind``, kernels built with ``NUMBA_CPU_NAME=generic``) that replay counts the Python's
+instructions exactly, the measure for a change of a few per cent there.
 
 ``--against GIT_REF`` also loads that commit's kernels (from a temporary git worktree, compiled into the same
 cache on the first run) and calls them on the same inputs, alternating with these (which goes first changes
@@ -43,9 +47,10 @@ from playground.scene import load_scene  # noqa: E402
 from playground.sim import Simulator  # noqa: E402
 
 
-def record_calls(mod, sim: Simulator) -> tuple[int, dict[str, list[tuple]]]:
-    """Run the episode with every kernel that Python calls on ``mod`` recorded; returns (steps, calls by name).
-    Calls between kernels inside compiled code are not seen (they are part of their caller's time)."""
+def record_calls(mod, sim: Simulator, results: dict | None = None) -> tuple[int, dict[str, list[tuple]]]:
+    """Run the episode with every kernel that Python calls on ``mod`` recorded; returns (steps, calls by name),
+    and puts what each call returned into ``results`` (by name, in order) if given. Calls between kernels
+    inside compiled code are not seen (they are part of their caller's time)."""
     calls: dict[str, list[tuple]] = defaultdict(list)
     names = [d.__name__ for d in mod.SIGNATURES]
     originals = {n: getattr(mod, n) for n in names}
@@ -57,7 +62,10 @@ def record_calls(mod, sim: Simulator) -> tuple[int, dict[str, list[tuple]]]:
     def recorder(name, f):
         def call(*args):
             calls[name].append(copy.deepcopy(args, memo))
-            return f(*args)
+            out = f(*args)
+            if results is not None:
+                results.setdefault(name, []).append(out)
+            return out
 
         return call
 
@@ -69,6 +77,33 @@ def record_calls(mod, sim: Simulator) -> tuple[int, dict[str, list[tuple]]]:
         for n, f in originals.items():
             setattr(mod, n, f)
     return steps, calls
+
+
+def run_replayed(mod, sim: Simulator, results: dict[str, list]) -> float:
+    """The episode's wall time with every kernel call answered from ``results`` (in the recorded order): the
+    Python between the calls alone, without the kernels and without numba's handling of the calls."""
+    originals = {n: getattr(mod, n) for n in results}
+    at = dict.fromkeys(results, 0)
+
+    def player(name):
+        answers = results[name]
+
+        def call(*args):
+            i = at[name]
+            at[name] = i + 1
+            return answers[i]
+
+        return call
+
+    for n in results:
+        setattr(mod, n, player(n))
+    try:
+        t0 = time.perf_counter()
+        run_episode(sim)
+        return time.perf_counter() - t0
+    finally:
+        for n, f in originals.items():
+            setattr(mod, n, f)
 
 
 def same(a, b) -> bool:
@@ -111,7 +146,8 @@ def main() -> int:
     if not path.exists():
         path = next((ROOT / "playground" / "scenes").rglob(f"{a.scene}.yaml"))
     sim = Simulator(load_scene(path))
-    steps, calls = record_calls(ours, sim)
+    results: dict[str, list] = {}
+    steps, calls = record_calls(ours, sim, results)
     names = sorted(calls, key=lambda n: -len(calls[n]))
     with baseline(a.against) as base:
         theirs = None
@@ -129,12 +165,13 @@ def main() -> int:
             except TypeError:
                 pass
         # each round: one whole episode unrecorded, then every kernel on its inputs (and the baseline's)
-        mine, base_t, walls = defaultdict(list), defaultdict(list), []
+        mine, base_t, walls, glue = defaultdict(list), defaultdict(list), [], []
         for rnd in range(a.repeats):
             t0 = time.perf_counter()
             run_episode(sim)
             wall = time.perf_counter() - t0
             walls.append(wall / steps * 1e6)
+            glue.append(run_replayed(ours, sim, results) / steps * 1e6)
             for name in names:  # the baseline first in every other round
                 order = [("ours", getattr(ours, name)), ("theirs", compared.get(name))]
                 for who, f in order if rnd % 2 == 0 else order[::-1]:
@@ -166,6 +203,10 @@ def main() -> int:
             print(line, flush=True)
         print(f"{'all kernels':<18} {'':>10} {'':>9} {total:>9.1f}")
         print(f"a whole step, for scale (the median of the rounds' episodes): {statistics.median(walls):.1f} us")
+        print(
+            f"the step with every kernel call answered from the recording (the Python between the calls alone): "
+            f"{statistics.median(glue):.1f} us"
+        )
     return 0
 
 
