@@ -484,19 +484,19 @@ class Controller:
         if started:  # a way out on the other side: take it
             self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
             self._trail.clear()
-        mu_o, mu_g, mu_mix, weight = out  # its rows
-        weight = weight if self._weighted() else None
+        mu_mix = out[2]  # (rows by index: unpacking a 2-D array iterates it, twice as slow)
+        weight = out[3] if self._weighted() else None
         if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
             k = fpm.best_direction(mu_mix if weight is None else mu_mix * weight, phi, phi_g if prev is None else prev,
                                    p.travel_tie_tolerance, phi_g)  # fmt: skip
         return (
             mu_o_h,
-            mu_o,
-            mu_g,
+            out[0],
+            out[1],
             mu_mix,
             weight,
             self._phi_list[k],
-            float(mu_mix[k] * (lim.v_max - lim.v_min) + lim.v_min),
+            float(mu_mix[k]) * (lim.v_max - lim.v_min) + lim.v_min,  # (a float's arithmetic: the same as numpy's)
             "switch" if t_s < self._recovery_until else "",
             bool(started),
         )
@@ -569,7 +569,7 @@ class Controller:
             return (*translation, None)
         self._target_yaw = None if target != target else float(target)
         self._turn_side = None if side == 0.0 else float(side)
-        rotation = (*g_out, need_g, rmu_o_g, *pmf, int(k_rot))  # (L_a, left, right) and (rμ_o, rμ_mix, h): rows
+        rotation = (g_out[0], g_out[1], g_out[2], need_g, rmu_o_g, pmf[0], pmf[1], pmf[2], int(k_rot))
         return (*translation, (rmu_g, rotation, float(omega0), float(factor)))
 
     def _choose_orientation(

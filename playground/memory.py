@@ -339,7 +339,7 @@ class PointMemory:
         if compiled is not None:  # padded far away by the kernel, as fpm.stack_points pads (how many: no matter)
             self.stacked = stacked
         if self.motion_window_s > 0:
-            self._past.append((t_s, pose, tuple(s.ranges_m for s in scans)))
+            self._past.append((t_s, pose, tuple([s.ranges_m for s in scans])))
             while len(self._past) > 1 and self._past[1][0] <= t_s - self.motion_window_s + 1e-9:
                 self._past.popleft()
         self._pose = pose
