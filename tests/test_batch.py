@@ -363,7 +363,7 @@ def test_large_scene_texts_are_parsed_once_each_when_a_sweep_interleaves_them(mo
 
 def _untimed(metrics: dict) -> dict:
     """The metrics without the wall-clock ones, as text (so that nan equals nan)."""
-    return {k: repr(v) for k, v in metrics.items() if k != "wall_time_s" and not k.startswith("controller_ms")}
+    return {k: repr(v) for k, v in metrics.items() if k not in TIMING_COLUMNS}
 
 
 def test_a_reused_simulator_gives_the_episode_a_new_one_gives(tiny: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -34,6 +34,11 @@ class Job:
     seed: int | None
 
     @property
+    def combination(self) -> tuple[str, str, tuple[str, ...]]:
+        """(path, text, overrides): what the jobs of one combination share, whatever their seeds."""
+        return (self.path, self.text, self.overrides)
+
+    @property
     def overrides_text(self) -> str:
         return OVERRIDE_SEP.join(self.overrides)
 
@@ -156,7 +161,7 @@ _SCENES: dict[tuple[str, str, tuple[str, ...]], Scene] = {}
 def job_scene(job: Job) -> Scene:
     """The scene of a job, as ``load_scene(path, overrides)`` would give it, from the text carried by the job
     (cached per process: the seeds of one combination share it)."""
-    cache_key = (job.path, job.text, job.overrides)
+    cache_key = job.combination
     scene = _SCENES.get(cache_key)
     if scene is None:
         path = Path(job.path)
@@ -196,7 +201,7 @@ def job_simulator(job: Job, scene: Scene) -> Any:
     map's, then, alone: a route sweep, whose every edge is a combination of its own, holds one at a time)."""
     from ..sim import Simulator
 
-    key = (job.path, job.text, job.overrides)
+    key = job.combination
     sim = _SIMULATORS.pop(key, None)
     if sim is None:
         # a large one kept is let go before a new one is built, so that two are never held at once

@@ -67,7 +67,7 @@ def sweep(
     # validate every (scene, overrides) combination before anything runs or is written: a typo fails at once;
     # a job without an explicit seed runs with the scene's own seed, kept here for its key
     own_seed, unplaced = {}, {}
-    for k, j in {(j.path, j.text, j.overrides): j for j in jobs}.items():
+    for k, j in {j.combination: j for j in jobs}.items():
         try:
             own_seed[k] = job_scene(j).sim.seed
         except SceneError as e:
@@ -75,7 +75,7 @@ def sweep(
                 raise
             unplaced[k] = e.field_path
     if unplaced:
-        jobs = [j for j in jobs if (j.path, j.text, j.overrides) not in unplaced]
+        jobs = [j for j in jobs if j.combination not in unplaced]
         starts = sum(1 for f in unplaced.values() if f == "robot.start")
         print(
             f"{len(unplaced)} route edge(s) left out: the robot does not fit at the start ({starts}) or goal "
@@ -86,7 +86,7 @@ def sweep(
     all_keys = set()
     todo = []
     for job in jobs:
-        key = job.key(job.seed if job.seed is not None else own_seed[(job.path, job.text, job.overrides)])
+        key = job.key(job.seed if job.seed is not None else own_seed[job.combination])
         if key not in all_keys and key not in results.done:
             todo.append(job)
         all_keys.add(key)
