@@ -223,7 +223,15 @@ def _run_guess(x, y, cx, cy, reach, inv_step):
 
 @njit(**_JIT)
 def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table):
-    """tμ_o^{hi} of every height (reference: fpm.mu_obstacle_heights on fpm.notch_bins and fpm.paint_max): each
+    """:func:`_obstacle_pmf_into` a new (H, K) array."""
+    mu = np.empty((points.shape[0], len(ux)))
+    _obstacle_pmf_into(mu, points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table)
+    return mu
+
+
+@njit(**_JIT)
+def _obstacle_pmf_into(mu, points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table):
+    """tμ_o^{hi} of every height into ``mu`` (H, K) (reference: fpm.mu_obstacle_heights on fpm.notch_bins and fpm.paint_max): each
     height's points with its own circles (``blocks``: the (start, end) circle rows of each height, end = start
     where a height has none), the depth a(p) from the clearance to the height's circles, the blocked run of
     bins of each (point, circle) pair of depth > 0 (its ends guessed with :func:`_atan2_guess`, then corrected
@@ -360,7 +368,6 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
             v = this[j]
             b = below[j + half_b]
             below[j + half_b] = v if v > b else b
-    mu = np.empty((n_h, k))
     tail = width - k
     for r in range(n_h):
         o = r * width
@@ -369,7 +376,6 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
             if j < tail:
                 v = max(v, table[o + k + j])
             mu[r, j] = 0.0 if outside_fov[r, j] else 1.0 - v
-    return mu
 
 
 # ---------------------------------------------------------------------------------------------
@@ -469,6 +475,24 @@ def translation_step(
     blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty,
     tie_tolerance
 ):  # fmt: skip
+    """:func:`_translation_into` new arrays: returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows, k and the
+    state after the step."""
+    mu_h = np.empty((points.shape[0], len(phi)))
+    out = np.empty((4, len(phi)))
+    k, state = _translation_into(
+        mu_h, out, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table,
+        within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold,
+        hold_rad, penalty, tie_tolerance,
+    )  # fmt: skip
+    return mu_h, out, k, state
+
+
+@njit(**_JIT)
+def _translation_into(
+    mu_h, out, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, within,
+    cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty,
+    tie_tolerance
+):  # fmt: skip
     """The translational decision of one control step from the points (reference: the translation part of
     Controller.step, fpm.mu_obstacle_heights (:func:`obstacle_pmf`), Controller._travel_hysteresis,
     fpm.travel_weight and fpm.defuzzify_translation; docs/method.md §5, §7.9): tμ_o^{hi} painted, times the
@@ -477,18 +501,18 @@ def translation_step(
     90° from the way it got stuck on; the travel weight (around ``hold_yaw``, halved within 90° of ``stuck_yaw``
     while a recovery runs; none without ``hold_yaw``) and φ_out = argmax tμ_mix·weight with fpm.best_direction's
     ties around ``ref``. World yaws are nan for None. The arguments from ``within`` on change only with the
-    scene and the parameters (the controller keeps them as one tuple). Returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix,
-    weight) as rows, k, and (hold_yaw, stuck_yaw, recovery_until, started) after the step. k = −1 where the ties
+    scene and the parameters (the controller keeps them as one tuple). Writes tμ_o^{hi} into ``mu_h`` (H, K) and
+    (tμ_o, tμ_g, tμ_mix, weight) into the rows of ``out`` (4, K); returns k and (hold_yaw, stuck_yaw,
+    recovery_until, started) after the step. k = −1 where the ties
     need the reference's side sums (an exact tie on both sides of ``ref`` with the goal at ``ref``: the caller asks
     fpm.best_direction), −2 where the recovery's choice does (the caller runs the reference's step)."""
     k_n = len(phi)
     n_rows = points.shape[0]
-    mu_h = obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table)
+    _obstacle_pmf_into(mu_h, points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table)
     if taper.shape[0] > 0:
         for r in range(n_rows):
             for i in range(k_n):
                 mu_h[r, i] *= taper[r, i]
-    out = np.empty((4, k_n))
     out[1] = mu_goal(phi, phi_g, g_a, g_b)
     _integrate_mix(mu_h, out[1], out[0], out[2])
     started = False
@@ -499,7 +523,7 @@ def translation_step(
             cand[i] = out[2, i] if _angular_distance1(phi[i], away) > 0.5 * math.pi + 1e-9 else 0.0
         k = _best_direction(cand, phi, phi_g, 0.0, phi_g)
         if k < 0:
-            return mu_h, out, -2, (hold_yaw, stuck_yaw, recovery_until, False)
+            return -2, (hold_yaw, stuck_yaw, recovery_until, False)
         if cand[k] > 0:
             stuck_yaw = hold_yaw
             hold_yaw = yaw + phi[k]
@@ -524,7 +548,7 @@ def translation_step(
         out[3, i] = wt
         score[i] = out[2, i] * wt if weighted else out[2, i]
     k = _best_direction(score, phi, ref, tie_tolerance, phi_g)
-    return mu_h, out, k, (hold_yaw, stuck_yaw, recovery_until, started)
+    return k, (hold_yaw, stuck_yaw, recovery_until, started)
 
 
 @njit(**_JIT)
@@ -606,19 +630,34 @@ def rotation_step(
     groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
 ):  # fmt: skip
+    """:func:`_rotation_into` new arrays: returns (la, left, right) as rows, need, rμ_o per group, (rμ_o, rμ_mix,
+    h) as rows, k, and the new target_yaw and turn_side."""
+    rmu_o_g = np.empty((groups.shape[0], len(phi)))
+    pmf = np.empty((3, len(phi)))
+    g_out, need, k, target, side = _rotation_into(
+        rmu_o_g, pmf, groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r,
+        circ_blocks, cos_phi, sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw,
+    )  # fmt: skip
+    return g_out, need, rmu_o_g, pmf, k, target, side
+
+
+@njit(**_JIT)
+def _rotation_into(
+    rmu_o_g, pmf, groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks,
+    cos_phi, sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
+):  # fmt: skip
     """The rotational decision of one control step (reference: the rotation part of Controller.step and
     Controller._choose_orientation, docs/method.md §6, §7.2): L_a per group (``c``, ``s``: cos and sin of φ_g),
     eq. (5), rμ_o per group (eq. 6, over the group's circles ``circ_blocks``), rμ_o, rμ_mix with ``rmu_g``, h
     (eq. 7) and ψ_ori's index with its tie rules. ``target_yaw`` nan and ``turn_side`` 0 stand for None.
-    Returns (la, left, right) as rows, need, rμ_o per group, (rμ_o, rμ_mix, h) as rows, k, and the new
-    target_yaw and turn_side."""
+    Writes rμ_o per group into ``rmu_o_g`` (G, K) and (rμ_o, rμ_mix, h) into the rows of ``pmf`` (3, K); returns
+    (la, left, right) as rows, need, k, and the new target_yaw and turn_side."""
     n_g = groups.shape[0]
     k_n = len(phi)
     la, left, right = movable_widths(groups, c, s, lookahead, alpha)
     g_out = np.empty((3, n_g))
     need = np.empty(n_g, dtype=np.bool_)
-    rmu_o_g = np.ones((n_g, k_n))
-    pmf = np.empty((3, k_n))
+    rmu_o_g[:] = 1.0
     any_need = False
     for g in range(n_g):
         g_out[0, g], g_out[1, g], g_out[2, g] = la[g], left[g], right[g]
@@ -636,7 +675,7 @@ def rotation_step(
         for i in range(1, k_n):
             if abs(phi[i]) < abs(phi[k]):
                 k = i
-        return g_out, need, rmu_o_g, pmf, k, np.nan, turn_side
+        return g_out, need, k, np.nan, turn_side
     best = h[0]
     for i in range(1, k_n):
         if h[i] > best:
@@ -649,7 +688,7 @@ def rotation_step(
                 d = abs(_wrap1(phi[i] - phi_g))
                 if d < dk:
                     dk, k = d, i
-        return g_out, need, rmu_o_g, pmf, k, np.nan, 0.0
+        return g_out, need, k, np.nan, 0.0
     floor = best * (1.0 - tie_tolerance) - 1e-12
     if turn_side == 0.0:  # fixed when the turn starts: the front turns toward the nearer side of the gap
         i = -1
@@ -679,12 +718,12 @@ def rotation_step(
             if h[i] >= floor and (not on_side or _on_side(phi[i], phi_g, turn_side)):
                 if k < 0 or h[i] > hk:
                     hk, k = h[i], i
-    return g_out, need, rmu_o_g, pmf, k, _wrap1(yaw + phi[k]), turn_side
+    return g_out, need, k, _wrap1(yaw + phi[k]), turn_side
 
 
 @njit(**_JIT)
 def control_step(
-    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s, target_yaw,
+    rows, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s, target_yaw,
     turn_side, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold,
     hold_rad, penalty, travel_tie, footprint, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r,
     circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, omega_k, turn_cos, turn_sin, turn_off,
@@ -695,26 +734,34 @@ def control_step(
     ``footprint``) with rμ_g peaked at φ_g, or at φ_out when ``rot_travel``, then ω of eq. (8) from ``omega_k``
     and, when ``turn_on`` and ω ≠ 0, the turning limit of every group whose ``turn_matters`` (docs/method.md §7.4:
     fpm.turn_limit_factor over the sweep's angles ``turn_cos``/``turn_sin`` [turn_off[k], turn_off[k + 1]),
-    clearance ``keep``). Returns translation_step's four results, rμ_g, rotation_step's seven, ω and the
-    turning limit's factor; where the translation's k is −2 (the recovery's choice is the reference's to make),
-    or −1 (a tie for the reference to break) with ``rot_travel``, the rotation is not run (its k is −1: the
-    caller runs it, or the whole step, in the reference's way)."""
-    mu_h, out, k_t, state = translation_step(
-        points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, within, cxy,
-        cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty,
-        travel_tie,
-    )  # fmt: skip
+    clearance ``keep``). Every PMF goes into a row of ``rows`` (H + G + 8, K; G = 1 when ``footprint``, else H):
+    tμ_o^{hi} (H rows), tμ_o, tμ_g, tμ_mix, the weight, rμ_g, rμ_o per group (G rows), rμ_o, rμ_mix and h (one
+    array filled in place, where each array handed back to Python would cost a call into it). Returns the
+    translation's k and state, (la, left, right) per group as rows, need, the rotation's k, the new target_yaw
+    and turn_side, ω and the turning limit's factor; where the translation's k is −2 (the recovery's choice is the
+    reference's to make), or −1 (a tie for the reference to break) with ``rot_travel``, the rotation is not run
+    (its k is −1: the caller runs it, or the whole step, in the reference's way)."""
     n_h, n_p = points.shape[0], points.shape[1]
     groups = points.reshape((1, n_h * n_p, 2)) if footprint else points
     n_g = groups.shape[0]
+    if rows.shape[0] != n_h + n_g + 8 or rows.shape[1] != len(phi):
+        raise ValueError("control_step: rows must be (H + G + 8, K)")
+    out = rows[n_h : n_h + 4]
+    k_t, state = _translation_into(
+        rows[:n_h], out, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref,
+        table, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold,
+        hold_rad, penalty, travel_tie,
+    )  # fmt: skip
+    rmu_g = rows[n_h + 4]
     if k_t == -2 or (rot_travel and k_t < 0):
-        return (mu_h, out, k_t, state, out[1], np.empty((3, n_g)), np.zeros(n_g, dtype=np.bool_),
-                np.ones((n_g, len(phi))), np.empty((3, len(phi))), -1, target_yaw, turn_side, 0.0, 1.0)  # fmt: skip
+        rmu_g[:] = out[1]
+        return k_t, state, np.empty((3, n_g)), np.zeros(n_g, dtype=np.bool_), -1, target_yaw, turn_side, 0.0, 1.0
     peak = phi[k_t] if rot_travel else phi_g
-    rmu_g = out[1] if peak == phi_g else mu_goal(phi, peak, g_a, g_b)
-    g_out, need, rmu_o_g, pmf, k, target, side = rotation_step(
-        groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
-        sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw,
+    rmu_g[:] = out[1] if peak == phi_g else mu_goal(phi, peak, g_a, g_b)
+    g_out, need, k, target, side = _rotation_into(
+        rows[n_h + 5 : n_h + 5 + n_g], rows[n_h + 5 + n_g :], groups, c, s, lookahead, alpha, width_facing,
+        rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, phi, phi_g, rmu_g, zeta_n, step,
+        tie_tolerance, target_yaw, turn_side, yaw,
     )  # fmt: skip
     omega = omega_k[k]
     factor = 1.0
@@ -728,7 +775,7 @@ def control_step(
                 continue
             f = turn_limit(circ_xy[b0:b1], circ_r[b0:b1], groups[g], turn_cos[a0:a1], turn_sin[a0:a1], keep)
             factor = f if f < factor else factor
-    return mu_h, out, k_t, state, rmu_g, g_out, need, rmu_o_g, pmf, k, target, side, omega, factor
+    return k_t, state, g_out, need, k, target, side, omega, factor
 
 
 @njit(**_JIT)
@@ -1363,10 +1410,10 @@ SIGNATURES = {
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
-    # translation_step's first 12, c, s, target_yaw, turn_side | translation_step's constants, footprint, lookahead,
+    # rows, translation_step's first 12, c, s, target_yaw, turn_side | translation_step's constants, footprint, lookahead,
     # alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step,
     # tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
-    control_step: (A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4)
+    control_step: (A2, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4)
     + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5)
     + (b1, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),

@@ -476,23 +476,24 @@ class Controller:
             bool(may_start), float(phi_g if prev is None else prev), fpm.paint_workspace_sized(self._paint_size),
         )  # fmt: skip
 
-    def _translation_result(self, mu_o_h, out, k, state, phi_g: float, t_s: float, prev):
+    def _translation_result(self, mu_o_h, out, j, k, state, phi_g: float, t_s: float, prev):
         """The compiled translation's results for :meth:`step`, its recovery state applied (as
-        :meth:`_travel_hysteresis` does): (tμ_o^{hi}, tμ_o, tμ_g, tμ_mix, weight, φ_out, v, recovery, started)."""
+        :meth:`_travel_hysteresis` does): (tμ_o^{hi}, tμ_o, tμ_g, tμ_mix, weight, φ_out, v, recovery, started);
+        ``out[j:j + 4]`` holds (tμ_o, tμ_g, tμ_mix, weight)."""
         p, lim, phi = self.p, self.limits, self.phi
         hold_yaw, stuck_yaw, until, started = state
         if started:  # a way out on the other side: take it
             self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
             self._trail.clear()
-        mu_mix = out[2]  # (rows by index: unpacking a 2-D array iterates it, twice as slow)
-        weight = out[3] if self._weighted() else None
+        mu_mix = out[j + 2]  # (rows by index: unpacking a 2-D array iterates it, twice as slow)
+        weight = out[j + 3] if self._weighted() else None
         if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
             k = fpm.best_direction(mu_mix if weight is None else mu_mix * weight, phi, phi_g if prev is None else prev,
                                    p.travel_tie_tolerance, phi_g)  # fmt: skip
         return (
             mu_o_h,
-            out[0],
-            out[1],
+            out[j],
+            out[j + 1],
             mu_mix,
             weight,
             self._phi_list[k],
@@ -511,7 +512,7 @@ class Controller:
         )
         if k == -2:
             return None
-        return (*self._translation_result(mu_o_h, out, k, state, phi_g, t_s, prev), None)
+        return (*self._translation_result(mu_o_h, out, 0, k, state, phi_g, t_s, prev), None)
 
     def _derived(self) -> tuple:
         """What follows from the parameters, the limits and the model alone (the simulator may replace the
@@ -556,21 +557,27 @@ class Controller:
         reference and the rotation needs its φ_out (``rot_goal: travel``); None where the recovery's choice
         needs the reference (nothing changed)."""
         _, _, translation_consts, rotation_consts = self._derived()
-        (mu_o_h, out, k, state, rmu_g, g_out, need_g, rmu_o_g, pmf, k_rot, target, side, omega0,
-         factor) = kernels.get().control_step(
-            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), math.cos(phi_g),
+        n_h = stacked.shape[0]
+        n_g = 1 if rotation_consts[0] else n_h  # footprint: one group
+        # every PMF of the step in one array's rows (_kernels_nb.control_step): one array made here instead of
+        # seven handed back by the kernel (each costs a call into Python)
+        rows = np.empty((n_h + n_g + 8, len(self.phi)))
+        k, state, g_out, need_g, k_rot, target, side, omega0, factor = kernels.get().control_step(
+            rows, *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), math.cos(phi_g),
             math.sin(phi_g), np.nan if self._target_yaw is None else float(self._target_yaw),
             0.0 if self._turn_side is None else float(self._turn_side), *translation_consts, *rotation_consts,
         )  # fmt: skip
         if k == -2:
             return None
-        translation = self._translation_result(mu_o_h, out, k, state, phi_g, t_s, prev)
+        translation = self._translation_result(rows[:n_h], rows, n_h, k, state, phi_g, t_s, prev)
         if k_rot < 0:
             return (*translation, None)
         self._target_yaw = None if target != target else float(target)
         self._turn_side = None if side == 0.0 else float(side)
-        rotation = (g_out[0], g_out[1], g_out[2], need_g, rmu_o_g, pmf[0], pmf[1], pmf[2], int(k_rot))
-        return (*translation, (rmu_g, rotation, float(omega0), float(factor)))
+        j = n_h + 5 + n_g  # rμ_o, rμ_mix, h
+        rotation = (g_out[0], g_out[1], g_out[2], need_g, rows[n_h + 5 : j], rows[j], rows[j + 1], rows[j + 2],
+                    int(k_rot))  # fmt: skip
+        return (*translation, (rows[n_h + 4], rotation, float(omega0), float(factor)))
 
     def _choose_orientation(
         self,
