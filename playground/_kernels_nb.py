@@ -231,19 +231,18 @@ def obstacle_pmf(points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolera
 
 @njit(**_JIT)
 def _obstacle_pmf_into(mu, points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table):
-    """tμ_o^{hi} of every height into ``mu`` (H, K) (reference: fpm.mu_obstacle_heights on fpm.notch_bins and fpm.paint_max): each
-    height's points with its own circles (``blocks``: the (start, end) circle rows of each height, end = start
-    where a height has none), the depth a(p) from the clearance to the height's circles, the blocked run of
-    bins of each (point, circle) pair of depth > 0 (its ends guessed with :func:`_atan2_guess`, then corrected
-    bin by bin with fpm.notch_bins' test, so the very bins of the reference), marked straight into the sparse
-    table of fpm.paint_max (each run's start taken modulo K: a run is at most K/2 + 1 bins, so a row of
-    K + K/2 + 4 bins holds it, and its end past K folds back onto the start at the end), 1 − the max depth per
-    bin, 0 outside the field of view. Points at ``within`` or farther from the robot's centre are left out first
-    (pass d_inf + the model's reach, or inf: such a point has depth 0 and paints nothing). ``table``: a flat
-    workspace of at least (floor(log2 K) + 2) · H · (K + K/2 + 4) + 1 (overwritten; a level is zeroed when
-    first used; the last cell takes the writes of the pairs that block no bin, so that the loop over pairs has no
-    branch). Every pair writes its two cells, with no merging of repeated runs: the max of the depths is the same
-    in any order."""
+    """tμ_o^{hi} of every height into ``mu`` (H, K) (reference: fpm.mu_obstacle_heights on fpm.notch_bins and
+    fpm.paint_max): each height's points with its own circles (``blocks``: the (start, end) circle rows of each
+    height, end = start where a height has none), the depth a(p) from the clearance to the height's circles, the
+    blocked run of bins of each (point, circle) pair of depth > 0 (its ends guessed with :func:`_atan2_guess`, then
+    corrected bin by bin with fpm.notch_bins' test, so the very bins of the reference), marked straight into the
+    sparse table of fpm.paint_max (each run's start taken modulo K: a run is at most K/2 + 1 bins, so a row of K +
+    K/2 + 4 bins holds it, and its end past K folds back onto the start at the end), 1 − the max depth per bin, 0
+    outside the field of view. Points at ``within`` or farther from the robot's centre are left out first (pass
+    d_inf + the model's reach, or inf: such a point has depth 0 and paints nothing). ``table``: a flat workspace of
+    at least (floor(log2 K) + 2) · H · (K + K/2 + 4) + 1 (overwritten; a level is zeroed when first used; the last
+    cell takes the writes of the pairs that block no bin, so that the loop over pairs has no branch). Every pair
+    writes its two cells, with no merging of repeated runs: the max of the depths is the same in any order."""
     n_h, n_p = points.shape[0], points.shape[1]
     k = len(ux)
     inv_step = k / TWO_PI
@@ -723,11 +722,11 @@ def _rotation_into(
 
 @njit(**_JIT)
 def control_step(
-    rows, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s, target_yaw,
-    turn_side, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold,
-    hold_rad, penalty, travel_tie, footprint, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r,
-    circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, omega_k, turn_cos, turn_sin, turn_off,
-    turn_matters, turn_on, keep
+    rows, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s,
+    target_yaw, turn_side, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi,
+    recovery_s, hold, hold_rad, penalty, travel_tie, footprint, lookahead, alpha, width_facing, rot_multi, d_r,
+    circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, omega_k, turn_cos,
+    turn_sin, turn_off, turn_matters, turn_on, keep
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
     on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
@@ -991,87 +990,112 @@ def moving_points(
 
 
 @njit(**_JIT)
-def remember_vetted(
-    stored, t_stored, s_stored, pts, n_fresh, ranges_last, ranges_ref, cos, sin, dest, row, range2, limited_fov,
-    cos_half_fov, range_m, first, res, full, c, s, tx, ty, keep2, t_s, memory_s, s_now, memory_travel, spacing, c1,
-    s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread, min_evidence, reach
+def remember_all(
+    stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on, c, s, tx, ty,
+    keep2, t_s, memory_s, s_now, memory_travel, spacing, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread,
+    min_evidence, reach
 ):  # fmt: skip
-    """One height of PointMemory.update (and its references PointMemory._forget and the numpy update): the
-    stored points moved into the present frame; of the first ``n_fresh`` (the last scan's) those that leave the
-    view now within the memory's radius are vetted by moving_points against the reference scan, and the moving
-    ones forgotten; then the scan's points, and the stored points that are out of view, near enough and young
-    enough (in time or in travel), with the time and the odometry path length each was last seen; and the
-    points forgotten for moving (present frame). ``spacing`` > 0 thins what is remembered (_thin). The points go
-    into ``dest[row]`` (at least as long as the scan and ``stored`` together), the rest of the row is padded at
-    FAR_M as fpm.stack_points pads; returns how many there are, their times, their path lengths and the forgotten
-    points. The arguments come in four groups: the height's arrays, the LRF's constants (``range2`` to ``full``),
-    the step's frame change and times (``c`` to ``spacing``) and the motion test's (``c1`` on)."""
-    n_s = stored.shape[0]
-    n_p = pts.shape[0]
-    rx = np.empty(n_s)
-    ry = np.empty(n_s)
-    keep = np.empty(n_s, dtype=np.bool_)
-    cand = np.empty(n_fresh, dtype=np.int64)
-    n_c = 0
-    vet = ranges_ref.shape[0] > 0  # no reference scan: nothing to vet (the last scan's points are still thinned)
-    for i in range(n_s):
-        px, py = stored[i, 0], stored[i, 1]
-        x = c * px - s * py + tx
-        y = s * px + c * py + ty
-        r2 = x * x + y * y
-        out = r2 >= range2
-        if limited_fov:
-            out = out or x < math.sqrt(r2) * cos_half_fov
-        near = out and r2 <= keep2
-        if near and i < n_fresh and vet:
-            cand[n_c] = i
-            n_c += 1
-        young = (t_s - t_stored[i]) <= memory_s or (s_now - s_stored[i]) <= memory_travel
-        rx[i], ry[i], keep[i] = x, y, near and young
+    """PointMemory.update of every height in one call (references: PointMemory._forget and the numpy update).
+
+    Per height h: the stored points (``stored[h, :counts[h]]``, robot frame at the previous step, with their times
+    ``tsv[0, h]`` and odometry path lengths ``tsv[1, h]``) moved into the present frame; of the first ones, the
+    last scan's (``cut_prev[h + 1] − cut_prev[h]`` of them), those that leave the view now within the memory's
+    radius are vetted by moving_points against the reference scan (when ``vet_on``), and the moving ones
+    forgotten; ``spacing`` > 0 thins what is remembered (_thin). What is used now: the scan's points
+    (``pts[cut[h]:cut[h + 1]]``) and the stored points that are out of view, near enough and young enough (in
+    time or in travel).
+
+    The beams of every LRF end to end: ``ranges_last``, ``ranges_ref`` (the last and the reference scan; empty
+    when not ``vet_on``), ``cos``, ``sin``, LRF h's from ``beam_cut[h]``; ``lrf[h]`` its constants (range², limited
+    field of view, cos of half the field, range, first beam angle, resolution, full circle).
+
+    Returns the points used now, stacked (H, M, 2; M the most any height has, at least 1; each row padded at
+    FAR_M as fpm.stack_points pads), their times and path lengths (2, H, M), the counts (how many points each
+    height uses, then where each height's forgotten points start, then how many there are in all: 2H + 1) and
+    the points forgotten for moving (present frame, height after height). Four arrays for every height: each
+    array handed back costs a call into Python (docs/method.md §13)."""
+    n_h = len(cut) - 1
+    n_prev = stored.shape[1]
+    rx = np.empty((n_h, n_prev))
+    ry = np.empty((n_h, n_prev))
+    keep = np.zeros((n_h, n_prev), dtype=np.bool_)
+    tw = np.empty((n_h, n_prev))
+    sw = np.empty((n_h, n_prev))
+    n_fresh_all = 0
+    for h in range(n_h):
+        n_fresh_all += cut_prev[h + 1] - cut_prev[h]
+    dropped = np.empty((n_fresh_all, 2))
+    out_counts = np.empty(2 * n_h + 1, dtype=np.int64)
     n_d = 0
-    moving = np.zeros(n_c, dtype=np.bool_)
-    if n_c > 0:
-        cand = cand[:n_c].copy()
-        moving = moving_points(
-            stored[:n_fresh], cand, ranges_last, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1,
-            c2, s2, tx2, ty2, tol, spread, min_evidence, reach, False,
-        )  # fmt: skip
-        for k in range(n_c):
-            if moving[k]:
-                keep[cand[k]] = False
-                n_d += 1
-    if spacing > 0.0:
-        t_stored, s_stored = t_stored.copy(), s_stored.copy()
-        _thin(rx, ry, keep, t_stored, s_stored, n_fresh, spacing)
-    dropped = np.empty((n_d, 2))
-    d = 0
-    for k in range(n_c):
-        if moving[k]:
-            dropped[d, 0] = rx[cand[k]]
-            dropped[d, 1] = ry[cand[k]]
-            d += 1
-    n_u = 0
-    for i in range(n_s):
-        n_u += keep[i]
-    t = np.empty(n_p + n_u)
-    sv = np.empty(n_p + n_u)
-    for i in range(n_p):
-        dest[row, i, 0] = pts[i, 0]
-        dest[row, i, 1] = pts[i, 1]
-        t[i] = t_s
-        sv[i] = s_now
-    j = n_p
-    for i in range(n_s):
-        if keep[i]:
-            dest[row, j, 0] = rx[i]
-            dest[row, j, 1] = ry[i]
-            t[j] = t_stored[i]
-            sv[j] = s_stored[i]
+    n_max = 1
+    for h in range(n_h):
+        n_s = counts[h]
+        n_fresh = cut_prev[h + 1] - cut_prev[h]
+        range2, limited_fov, cos_half_fov = lrf[h, 0], lrf[h, 1] != 0.0, lrf[h, 2]
+        cand = np.empty(n_fresh, dtype=np.int64)
+        n_c = 0
+        vet = vet_on  # no reference scan: nothing to vet (the last scan's points are still thinned)
+        for i in range(n_s):
+            px, py = stored[h, i, 0], stored[h, i, 1]
+            x = c * px - s * py + tx
+            y = s * px + c * py + ty
+            r2 = x * x + y * y
+            out = r2 >= range2
+            if limited_fov:
+                out = out or x < math.sqrt(r2) * cos_half_fov
+            near = out and r2 <= keep2
+            if near and i < n_fresh and vet:
+                cand[n_c] = i
+                n_c += 1
+            t_i, s_i = tsv[0, h, i], tsv[1, h, i]
+            young = (t_s - t_i) <= memory_s or (s_now - s_i) <= memory_travel
+            rx[h, i], ry[h, i], keep[h, i] = x, y, near and young
+            tw[h, i], sw[h, i] = t_i, s_i
+        out_counts[n_h + h] = n_d
+        if n_c > 0:
+            cand = cand[:n_c].copy()
+            b0, b1 = beam_cut[h], beam_cut[h + 1]
+            moving = moving_points(
+                stored[h, :n_fresh], cand, ranges_last[b0:b1], ranges_ref[b0:b1], cos[b0:b1], sin[b0:b1], lrf[h, 3],
+                lrf[h, 4], lrf[h, 5], lrf[h, 6] != 0.0, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread,
+                min_evidence, reach, False,
+            )  # fmt: skip
+            for k in range(n_c):
+                if moving[k]:
+                    i = cand[k]
+                    keep[h, i] = False
+                    dropped[n_d, 0] = rx[h, i]
+                    dropped[n_d, 1] = ry[h, i]
+                    n_d += 1
+        if spacing > 0.0:
+            _thin(rx[h, :n_s], ry[h, :n_s], keep[h, :n_s], tw[h, :n_s], sw[h, :n_s], n_fresh, spacing)
+        n_u = cut[h + 1] - cut[h]
+        for i in range(n_s):
+            n_u += keep[h, i]
+        out_counts[h] = n_u
+        n_max = n_u if n_u > n_max else n_max
+    out_counts[2 * n_h] = n_d
+    dest = np.empty((n_h, n_max, 2))
+    t_out = np.zeros((2, n_h, n_max))
+    for h in range(n_h):
+        j = 0
+        for i in range(cut[h], cut[h + 1]):
+            dest[h, j, 0] = pts[i, 0]
+            dest[h, j, 1] = pts[i, 1]
+            t_out[0, h, j] = t_s
+            t_out[1, h, j] = s_now
             j += 1
-    for i in range(j, dest.shape[1]):  # the rest of the row: padding far away (fpm.stack_points)
-        dest[row, i, 0] = FAR_M
-        dest[row, i, 1] = FAR_M
-    return n_p + n_u, t, sv, dropped
+        for i in range(counts[h]):
+            if keep[h, i]:
+                dest[h, j, 0] = rx[h, i]
+                dest[h, j, 1] = ry[h, i]
+                t_out[0, h, j] = tw[h, i]
+                t_out[1, h, j] = sw[h, i]
+                j += 1
+        for i in range(j, n_max):  # the rest of the row: padding far away (fpm.stack_points)
+            dest[h, i, 0] = FAR_M
+            dest[h, i, 1] = FAR_M
+    return dest, t_out, out_counts, dropped[:n_d]
 
 
 @njit(**_JIT)
@@ -1410,20 +1434,16 @@ SIGNATURES = {
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
-    # rows, translation_step's first 12, c, s, target_yaw, turn_side | translation_step's constants, footprint, lookahead,
-    # alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step,
-    # tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
+    # rows, translation_step's first 12, c, s, target_yaw, turn_side | translation_step's constants, footprint,
+    # lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel,
+    # zeta_n, step, tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
     control_step: (A2, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4)
     + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5)
     + (b1, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
-    # stored, t, s, pts, n_fresh, ranges_last, ranges_ref, cos, sin, dest, row | range2, limited_fov, cos_half,
-    # range_m, first, res, full | c, s, tx, ty, keep2, t_s, memory_s, s_now, travel, spacing | 8 frame changes, tol,
-    # spread, min_ev, reach
-    remember_vetted: (A2, A1, A1, A2, i8, *(A1,) * 4, A3, i8)
-    + (f8, b1, f8, f8, f8, f8, b1)
-    + (f8,) * 10
-    + (*(f8,) * 10, i8, f8),
+    # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on | c, s, tx,
+    # ty, keep2, t_s, memory_s, s_now, travel, spacing | 8 frame changes, tol, spread, min_ev, reach
+    remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, I1, A1, A1, A2, b1) + (f8,) * 10 + (*(f8,) * 10, i8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
 }
 

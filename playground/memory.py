@@ -16,10 +16,12 @@ import numpy as np
 
 from . import kernels
 from .angles import TWO_PI
+from .fpm import FAR_M
 from .sensors import Scan
 
 _EMPTY = np.empty(0)
 _NO_TEST = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2, 0.0)  # frame changes and test args, unused
+_NO_POINTS = np.empty((0, 2))
 
 
 def frame_change(pose_from, pose_to) -> tuple[float, float, float, float]:
@@ -164,10 +166,20 @@ class PointMemory:
         self._t: list[np.ndarray] = []
         self._s: list[np.ndarray] = []  # per point, the odometry path length when it was last seen
         self._fresh: list[int] = []  # per height, how many of the stored points (the first) are the last scan's
+        #: the same state on the compiled path, every height in arrays (_kernels_nb.remember_all's): the points
+        #: stacked (H, M, 2), their times and path lengths (2, H, M), the counts (2H + 1: the first H how many
+        #: points each height holds) and the last scan's cut (H + 1: the first of each height's points are its);
+        #: None where the lists above hold the state (the numpy path; :meth:`_state_as_lists` turns one into the
+        #: other if the path changes between two updates)
+        self._block: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         self._pose: tuple[float, float, float] | None = None
-        self._past: deque = deque()  # (t_s, pose, ranges per height) of recent scans, for the motion test
+        #: (t_s, pose, ranges per height, every beam's range end to end) of recent scans, for the motion test
+        self._past: deque = deque()
         self._cos_sin: list[tuple[np.ndarray, np.ndarray]] = []  # per height, of the beam angles
         self._consts: list[tuple] = []  # per height, the LRF's constants for the compiled update
+        #: the compiled update's LRF constants: (H, 7) of _beam_consts, where each LRF's beams start (H + 1), every
+        #: beam's cos and sin end to end (None: not made yet)
+        self._beams: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         #: per height, the points of the last scan that left the view at this update and were not remembered
         #: because they moved (robot frame now)
         self.dropped_h: tuple[np.ndarray, ...] = ()
@@ -226,7 +238,7 @@ class PointMemory:
     def _vet(scan, pts, ranges, ref_ranges, cos_sin, to_ref, to_now, tol, spread, reach, cand) -> np.ndarray:
         """Which of the points ``pts`` of a scan (ranges ``ranges``; ``cand``: only these indices, None: all) move,
         against the earlier ranges ``ref_ranges`` of the same LRF. Compiled only for a whole scan (``explain``):
-        the compiled vetting of candidates runs inside ``remember_vetted``."""
+        the compiled vetting of candidates runs inside ``remember_all``."""
         if cand is None and kernels.enabled():
             return kernels.get().moving_points(  # the same, compiled (playground/_kernels_nb.py)
                 pts, np.arange(len(pts), dtype=np.int64), ranges, ref_ranges, cos_sin[0], cos_sin[1],
@@ -251,6 +263,7 @@ class PointMemory:
             self._t = [np.empty(0) for _ in scans]
             self._s = [np.empty(0) for _ in scans]
             self._fresh = [0 for _ in scans]
+            self._block = None
             self._pose = pose
         # the last scan and the one motion_window_s before it, to vet the last scan's points that leave the view
         last = self._past[-1] if self._past else None
@@ -258,7 +271,7 @@ class PointMemory:
         if ref is not None:
             tol, spread, reach = self._test_args(scans)
             last_to_ref, ref_to_last = frame_change(last[1], ref[1]), frame_change(ref[1], last[1])
-            vet_args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)  # remember_vetted's motion test
+            vet_args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)  # the motion test's
         self.moving_h = self._moving_whole(scans, pose, t_s) if self.explain else ()
         # the previous robot frame in the present one
         c, s, tx, ty = frame_change(self._pose, pose)
@@ -266,33 +279,64 @@ class PointMemory:
         s_now, travel, spacing = float(self.travel_m), float(self.memory_travel_m), float(self.spacing_m)
         t_s, memory_s = float(t_s), float(self.memory_s)
         keep2 = self.keep_radius_m**2
-        used, dropped = [], []
-        compiled = kernels.get() if kernels.enabled() else None
         self.stacked = None
-        if compiled is not None:  # the points of every height go straight into one stacked array (fpm.stack_points)
-            n_max = max([len(scan.points_m) + len(stored) for scan, stored in zip(scans, self._pts)])
-            stacked = np.empty((len(scans), max(1, n_max), 2))
-            consts = self._consts if len(self._consts) == len(scans) else self._beam_consts(scans)
-            step_args = (c, s, tx, ty, keep2, t_s, memory_s, s_now, travel, spacing)
+        ranges_all = getattr(scans, "ranges_all", None)  # sensors.ScanSet: the scans' arrays end to end
+        if kernels.enabled():  # every height in one compiled call (_kernels_nb.remember_all)
+            if ranges_all is None:  # scans made by hand: join their arrays
+                ranges_all = np.concatenate([sc.ranges_m for sc in scans]) if scans else _EMPTY
+                points_all = np.concatenate([sc.points_m for sc in scans]) if scans else _NO_POINTS
+                cut = np.cumsum([0] + [len(sc.points_m) for sc in scans], dtype=np.int64)
+            else:
+                points_all, cut = scans.points_all, scans.cut
+            beams = self._beams
+            if beams is None or len(beams[1]) != len(scans) + 1:
+                beams = self._beam_block(scans)
+            lrf, beam_cut, cos_all, sin_all = beams
+            block = self._block if self._block is not None and len(self._block[3]) == len(scans) + 1 else None
+            stored, tsv, counts, cut_prev = block if block is not None else self._state_as_block(len(scans))
+            if ref is not None:
+                r_last, r_ref, test_args = last[3], ref[3], vet_args
+            else:  # nothing to vet: the beams and the test's numbers go unused
+                r_last = r_ref = _EMPTY
+                test_args = _NO_TEST
+            stacked, tsv, counts, gone = kernels.get().remember_all(
+                stored, tsv, counts, cut_prev, points_all, cut, r_last, r_ref, beam_cut, cos_all, sin_all, lrf,
+                ref is not None, c, s, tx, ty, keep2, t_s, memory_s, s_now, travel, spacing, *test_args,
+            )  # fmt: skip
+            n_h = len(scans)
+            cl = counts.tolist()
+            used = tuple([stacked[i, : cl[i]] for i in range(n_h)])
+            if cl[2 * n_h]:
+                self.dropped_h = tuple([gone[cl[n_h + i] : cl[n_h + i + 1]] for i in range(n_h)])
+            else:  # (nothing forgotten, the usual case)
+                self.dropped_h = tuple([_NO_POINTS] * n_h)
+            self._block = (stacked, tsv, counts, cut)
+            self._pts = None  # the state is the block's (_state_as_lists makes the lists again)
+            self.stacked = stacked  # padded far away by the kernel, as fpm.stack_points pads
+        else:
+            if self._pts is None:
+                self._state_as_lists()
+            used = self._update_reference(scans, ref, last, vet_args if ref is not None else None, c, s, tx, ty,
+                                          keep2, t_s, s_now, travel, spacing)  # fmt: skip
+        if self.motion_window_s > 0:
+            if ranges_all is None:
+                ranges_all = np.concatenate([sc.ranges_m for sc in scans]) if scans else _EMPTY
+            self._past.append((t_s, pose, tuple([sc.ranges_m for sc in scans]), ranges_all))
+            while len(self._past) > 1 and self._past[1][0] <= t_s - self.motion_window_s + 1e-9:
+                self._past.popleft()
+        self._pose = pose
+        return used
+
+    def _update_reference(self, scans, ref, last, vet_args, c, s, tx, ty, keep2, t_s, s_now, travel, spacing):
+        """The numpy reference of :meth:`update`'s compiled call, height by height, on the lists' state."""
+        used, dropped = [], []
+        if vet_args is not None:
+            last_to_ref, ref_to_last = vet_args[0:4], vet_args[4:8]
+            tol, spread, reach = vet_args[8], vet_args[9], vet_args[11]
         for i, scan in enumerate(scans):
             pts = scan.points_m
             stored, t_st, s_st = self._pts[i], self._t[i], self._s[i]
             vet = ref is not None and self._fresh[i] > 0
-            if compiled is not None:  # vetting and remembering in one compiled call (_kernels_nb.remember_vetted)
-                if vet:
-                    (cos, sin), r_last, r_ref, test_args = self._cos_sin[i], last[2][i], ref[2][i], vet_args
-                else:  # nothing to vet: the beams and the test's numbers go unused
-                    cos = sin = r_last = r_ref = _EMPTY
-                    test_args = _NO_TEST
-                n_used, t, sv, gone = compiled.remember_vetted(
-                    stored, t_st, s_st, pts, self._fresh[i], r_last, r_ref, cos, sin, stacked, i, *consts[i],
-                    *step_args, *test_args,
-                )  # fmt: skip
-                cand_pts = stacked[i, :n_used]
-                dropped.append(gone)
-                used.append(cand_pts)
-                self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
-                continue
             n_fresh = self._fresh[i]
             if vet:
                 # the last scan's points that would be remembered now: vetted, the moving ones forgotten
@@ -307,7 +351,6 @@ class PointMemory:
                     n_fresh -= len(gone)
             if len(dropped) < i + 1:
                 dropped.append(np.empty((0, 2)))
-            # the numpy reference
             px, py = stored[:, 0], stored[:, 1]
             rx, ry = c * px - s * py + tx, s * px + c * py + ty
             r2 = rx * rx + ry * ry
@@ -336,18 +379,48 @@ class PointMemory:
             used.append(cand_pts)
             self._pts[i], self._t[i], self._s[i], self._fresh[i] = cand_pts, t, sv, len(pts)
         self.dropped_h = tuple(dropped)
-        if compiled is not None:  # padded far away by the kernel, as fpm.stack_points pads (how many: no matter)
-            self.stacked = stacked
-        if self.motion_window_s > 0:
-            self._past.append((t_s, pose, tuple([s.ranges_m for s in scans])))
-            while len(self._past) > 1 and self._past[1][0] <= t_s - self.motion_window_s + 1e-9:
-                self._past.popleft()
-        self._pose = pose
         return tuple(used)
+
+    def _beam_block(self, scans):
+        """The compiled update's LRF constants (:attr:`_beams`; they do not change within an episode)."""
+        consts = self._beam_consts(scans)
+        lrf = np.array([[float(v) for v in row] for row in consts], dtype=float).reshape(len(scans), 7)
+        beam_cut = np.cumsum([0] + [len(sc.angles_rad) for sc in scans], dtype=np.int64)
+        angles = np.concatenate([sc.angles_rad for sc in scans]) if scans else _EMPTY
+        self._beams = (lrf, beam_cut, np.cos(angles), np.sin(angles))
+        return self._beams
+
+    def _state_as_block(self, n_h: int):
+        """The lists' state (or none) as the compiled update's arrays (:attr:`_block`)."""
+        lists = self._pts if self._pts is not None and len(self._pts) == n_h else None
+        n = [len(p) for p in lists] if lists is not None else [0] * n_h
+        m = max([1, *n])
+        stored = np.full((n_h, m, 2), FAR_M)
+        tsv = np.zeros((2, n_h, m))
+        for i in range(n_h):
+            if n[i]:
+                stored[i, : n[i]] = self._pts[i]
+                tsv[0, i, : n[i]] = self._t[i]
+                tsv[1, i, : n[i]] = self._s[i]
+        counts = np.zeros(2 * n_h + 1, dtype=np.int64)
+        counts[:n_h] = n
+        fresh = self._fresh if lists is not None else [0] * n_h
+        return stored, tsv, counts, np.cumsum([0, *fresh], dtype=np.int64)
+
+    def _state_as_lists(self) -> None:
+        """The compiled update's arrays as the lists' state (the numpy path after the compiled one)."""
+        stored, tsv, counts, cut = self._block
+        n_h = len(cut) - 1
+        n = counts[:n_h].tolist()
+        self._pts = [stored[i, : n[i]] for i in range(n_h)]
+        self._t = [tsv[0, i, : n[i]] for i in range(n_h)]
+        self._s = [tsv[1, i, : n[i]] for i in range(n_h)]
+        self._fresh = [int(cut[i + 1] - cut[i]) for i in range(n_h)]
+        self._block = None
 
     def _forget(self, i, scan, stored, c, s, tx, ty, keep2, last, ref, to_ref, to_last, test) -> np.ndarray:
         """Indices of the last scan's stored points (the first ``_fresh[i]``) that leave the view now and moved
-        (the numpy reference of the vetting in _kernels_nb.remember_vetted); ``test``: (tol, spread, reach)."""
+        (the numpy reference of the vetting in _kernels_nb.remember_all); ``test``: (tol, spread, reach)."""
         tol, spread, reach = test
         n = self._fresh[i]
         px, py = stored[:n, 0], stored[:n, 1]

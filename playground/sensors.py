@@ -40,6 +40,23 @@ class Scan:
     points_m: np.ndarray  # (N, 2)
 
 
+class ScanSet(tuple):
+    """The scans of one LrfArray reading, LRF after LRF (a tuple of :class:`Scan`), with the arrays they are slices
+    of: ``ranges_all`` (every beam's range), ``points_all`` (every hit point) and ``cut`` (int64, H + 1: where each
+    LRF's points start in ``points_all``, then how many there are). The compiled memory takes these whole, one
+    call for every height, instead of joining the scans' arrays again (memory.PointMemory.update)."""
+
+    ranges_all: np.ndarray
+    points_all: np.ndarray
+    cut: np.ndarray
+
+    @classmethod
+    def of(cls, scans, ranges_all: np.ndarray, points_all: np.ndarray, cut: np.ndarray) -> ScanSet:
+        out = cls(scans)
+        out.ranges_all, out.points_all, out.cut = ranges_all, points_all, cut
+        return out
+
+
 class Lrf:
     """One 2-D laser range finder at a height, mounted at the robot centre, beams across its field of view."""
 
@@ -245,9 +262,9 @@ class LrfArray:
         ranges, hit, pts, cut = kn.lrf_finish(ranges, self.beam_range, self.cos, self.sin, self._beam_offsets)
         return self._scans(ranges, hit, pts, cut)
 
-    def _scans(self, ranges, hit, pts, cut) -> tuple[Scan, ...]:
+    def _scans(self, ranges, hit, pts, cut_arr) -> ScanSet:
         out = []
-        offsets, cut = self._offsets_list, cut.tolist()
+        offsets, cut = self._offsets_list, cut_arr.tolist()
         for i, lrf in enumerate(self.lrfs):
             spec = lrf.spec
             a, e = offsets[i], offsets[i + 1]
@@ -263,7 +280,7 @@ class LrfArray:
                     pts[cut[i] : cut[i + 1]],
                 )
             )
-        return tuple(out)
+        return ScanSet.of(out, ranges, pts, cut_arr)
 
     def _cast(self, near: np.ndarray, rel: np.ndarray, cross: np.ndarray, yaw: float, ranges: np.ndarray) -> None:
         """Cast against segments ``near`` (indices), given relative to the sensor (a - p, b - p), with their

@@ -169,7 +169,7 @@ class Simulator:
         movers_now = self.movers_at(self.t_s)  # where the movers are as the robot senses
         scans = self.lrf_array.scan(pose, self.rng, movers_now)
         t0 = time.perf_counter()
-        rec = self.controller.step(list(scans), self.goal_in_robot_frame(pose), pose, self.t_s)
+        rec = self.controller.step(scans, self.goal_in_robot_frame(pose), pose, self.t_s)
         ctrl_s = time.perf_counter() - t0
         new_pose = integrate_se2(pose, rec.v_cmd, rec.phi_cmd_rad, rec.omega, sc.sim.dt)
         self.pose = new_pose

@@ -265,3 +265,101 @@ def test_thinning_bounds_what_a_dithering_robot_remembers(mode):
     assert max(counts[0.0]) > 3000
     assert max(counts[0.03]) < 300
     assert np.mean(counts[0.03]) > 20  # it still remembers
+
+
+def _scan_of(pose, circles, walls, fov_rad, res_rad, range_m, height_m) -> Scan:
+    """:func:`synthetic_scan` for an LRF of its own field of view, resolution, range and height."""
+    full = fov_rad >= 2 * math.pi - 1e-9
+    angles = -fov_rad / 2 + np.arange(int(round(fov_rad / res_rad)) + (0 if full else 1)) * res_rad
+    x, y, yaw = pose
+    dx, dy = np.cos(angles + yaw), np.sin(angles + yaw)
+    r = np.full(len(angles), np.inf)
+    for cx, cy, cr in circles:
+        ox, oy = x - cx, y - cy
+        b = ox * dx + oy * dy
+        disc = b * b - (ox * ox + oy * oy - cr * cr)
+        t = -b - np.sqrt(np.maximum(disc, 0.0))
+        r = np.where((disc >= 0) & (t > 0), np.minimum(r, t), r)
+    for ax, ay, bx, by in walls:
+        ex, ey = bx - ax, by - ay
+        den = dx * ey - dy * ex
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = ((ax - x) * ey - (ay - y) * ex) / den
+            u = ((ax - x) * dy - (ay - y) * dx) / den
+        r = np.where((np.abs(den) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1), np.minimum(r, t), r)
+    hit = r <= range_m
+    ranges = np.where(hit, r, range_m)
+    pts = np.column_stack((ranges * np.cos(angles), ranges * np.sin(angles)))[hit]
+    return Scan(f"h{height_m}", height_m, range_m, fov_rad, angles, ranges, hit, np.ascontiguousarray(pts))
+
+
+def _as_scan_set(scans: list[Scan]):
+    """The scans as an LrfArray hands them over (sensors.ScanSet): views of arrays that run over every LRF."""
+    from playground.sensors import ScanSet
+
+    pts = np.concatenate([s.points_m for s in scans])
+    ranges = np.concatenate([s.ranges_m for s in scans])
+    cut = np.cumsum([0] + [len(s.points_m) for s in scans], dtype=np.int64)
+    beams = np.cumsum([0] + [len(s.ranges_m) for s in scans])
+    views = [
+        Scan(s.name, s.height_m, s.range_m, s.fov_rad, s.angles_rad, ranges[beams[i] : beams[i + 1]], s.hit,
+             pts[cut[i] : cut[i + 1]])
+        for i, s in enumerate(scans)
+    ]  # fmt: skip
+    return ScanSet.of(views, ranges, pts, cut)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_every_height_in_one_compiled_call_is_the_reference_whatever_the_path_did_before(seed):
+    """The compiled memory updates every height in one call (_kernels_nb.remember_all), its state kept in arrays.
+    Three LRFs of different fields of view, resolutions and ranges (one a full circle) among moving and standing
+    circles: the points used, the points forgotten for moving and the stacked points (each row the height's
+    points, then padding far away) are the numpy reference's, whether the scans come as a sensors.ScanSet (the
+    scans' arrays end to end) or as plain scans, and when the path changes between updates (the state turned
+    from arrays into lists and back)."""
+    from playground.fpm import FAR_M
+
+    rng = np.random.default_rng(5000 + seed)
+    kernels.get()
+    lrfs = [(math.radians(240.0), math.radians(0.5), 4.0, 0.3), (2 * math.pi, math.radians(1.0), 3.0, 0.9),
+            (math.radians(180.0), math.radians(0.75), 5.0, 1.2)]  # fmt: skip
+    circles = [(*rng.uniform(-3, 3, 2), rng.uniform(0.05, 0.5)) for _ in range(int(rng.integers(2, 8)))]
+    walls = [tuple(rng.uniform(-4, 4, 4)) for _ in range(int(rng.integers(1, 4)))]
+    steps, pose = [], np.zeros(3)
+    for k in range(16):
+        pose = pose + rng.normal(0, [0.06, 0.06, 0.15])
+        circles = [(x + rng.normal(0, 0.06), y + rng.normal(0, 0.06), r) if i % 2 else (x, y, r)
+                   for i, (x, y, r) in enumerate(circles)]  # fmt: skip
+        scans = [_scan_of(tuple(pose), circles, walls, *lrf) for lrf in lrfs]
+        steps.append((scans, tuple(float(v) for v in pose), 0.05 * k))
+    spacing = float(rng.choice([0.0, 0.03]))
+
+    def run(paths, as_set):
+        mem = PointMemory(0.6, 3.5, motion_window_s=0.1, spacing_m=spacing, memory_travel_m=0.2)
+        out = []
+        for (scans, p, t), path in zip(steps, paths):
+            scans = _as_scan_set(scans) if as_set else scans
+            with kernels.using(path):
+                used = mem.update(scans, p, t)
+                stacked = mem.take_stacked()
+            out.append((used, mem.dropped_h, stacked))
+        return out
+
+    n = len(steps)
+    ref = run(["numpy"] * n, False)
+    assert sum(len(u) for used, _, _ in ref for u in used) > sum(len(s.points_m) for sc, _, _ in steps for s in sc)
+    switching = (["compiled", "compiled", "numpy"] * 6, True), (["numpy", "compiled"] * 8, False)
+    for paths, as_set in ((["compiled"] * n, False), (["compiled"] * n, True), *switching):
+        got = run(paths[:n], as_set)
+        for (u_ref, d_ref, _), (u, d, stacked), path in zip(ref, got, paths):
+            for a, b in zip(u_ref, u):
+                np.testing.assert_array_equal(b, a)
+            for a, b in zip(d_ref, d):
+                np.testing.assert_array_equal(b.reshape(-1, 2), a.reshape(-1, 2))
+            if path == "compiled":  # each row: the height's points, then the padding
+                assert stacked.shape[0] == 3 and stacked.shape[1] == max(1, max(len(x) for x in u))
+                for i, x in enumerate(u):
+                    np.testing.assert_array_equal(stacked[i, : len(x)], x)
+                    assert (stacked[i, len(x) :] == FAR_M).all()
+            else:
+                assert stacked is None
