@@ -1303,11 +1303,41 @@ def clearance(x, y, yaw, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, 
     of the other (GEOS takes the same minimum, edge pair by edge pair); they meet when two edges cross, or when
     one holds a vertex of the other (then the distance is 0). Pieces and edges whose bounds are farther than the
     best distance so far are left out."""
+    return _clearance_pieces(
+        math.cos(yaw), math.sin(yaw), x, y, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, obs_area_rings,
+        obs_box, 0, len(obs_geom) - 1, np.inf, -1, -1,
+    )  # fmt: skip
+
+
+@njit(**_JIT)
+def clearance_all(x, y, yaw, part_xy, part_ring, parts, parts_cut, obs_xy, obs_ring, obs_geom, obs_area, obs_box, cut):
+    """:func:`clearance` of every slab in one call (reference: World.clearance's loop over the slabs): slab k's
+    parts are ``parts[parts_cut[k]:parts_cut[k + 1]]``, its pieces g = cut[k] … cut[k + 1] − 1 of the slabs'
+    pieces packed end to end (world.PackedPieces.joined). Returns (distance, part, piece, slab): the part as an
+    index into the slab's parts, the piece into all the slabs' (−1s and inf without pieces). A slab wins only by
+    a smaller distance than the slabs before it, as in the reference's loop; the best distance so far is carried
+    from slab to slab, which only leaves out pieces that could not win."""
     c, s = math.cos(yaw), math.sin(yaw)
+    best, best_p, best_g, best_k = np.inf, -1, -1, -1
+    for k in range(len(cut) - 1):
+        d, i, g = _clearance_pieces(
+            c, s, x, y, part_xy, part_ring, parts[parts_cut[k] : parts_cut[k + 1]], obs_xy, obs_ring, obs_geom,
+            obs_area, obs_box, cut[k], cut[k + 1], best, -1, -1,
+        )  # fmt: skip
+        if i >= 0 and d < best:
+            best, best_p, best_g, best_k = d, i, g, k
+    return best, best_p, best_g, best_k
+
+
+@njit(**_JIT)
+def _clearance_pieces(
+    c, s, x, y, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, obs_area_rings, obs_box, g0, g1, best,
+    best_p, best_g
+):  # fmt: skip
+    """:func:`clearance` over the pieces g0 … g1 − 1, starting from a best distance ``best`` (of part ``best_p``
+    and piece ``best_g``) that only a smaller distance replaces; (c, s): cos and sin of the yaw."""
     n_parts = len(parts)
-    n_g = len(obs_geom) - 1
-    best, best_p, best_g = np.inf, -1, -1
-    if n_g <= 0:
+    if g1 <= g0:
         return best, best_p, best_g
     # the parts posed, and their bounds
     n_v = 0
@@ -1337,7 +1367,7 @@ def clearance(x, y, yaw, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, 
     bound = np.inf
     for i in range(n_parts):
         vx, vy = pxy[start[i], 0], pxy[start[i], 1]
-        for g in range(n_g):
+        for g in range(g0, g1):
             if obs_geom[g] == obs_geom[g + 1]:
                 continue
             q = obs_ring[obs_geom[g]]
@@ -1346,7 +1376,7 @@ def clearance(x, y, yaw, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, 
                 bound = d
     for i in range(n_parts):
         a0, a1 = start[i], start[i + 1]
-        for g in range(n_g):
+        for g in range(g0, g1):
             r0, r1 = obs_geom[g], obs_geom[g + 1]
             # the distance between the bounds: no more than the distance between the shapes
             gx = max(obs_box[g, 0] - pbox[i, 2], pbox[i, 0] - obs_box[g, 2], 0.0)
@@ -1445,6 +1475,7 @@ SIGNATURES = {
     # ty, keep2, t_s, memory_s, s_now, travel, spacing | 8 frame changes, tol, spread, min_ev, reach
     remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, I1, A1, A1, A2, b1) + (f8,) * 10 + (*(f8,) * 10, i8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
+    clearance_all: (f8, f8, f8, A2, I1, I1, I1, A2, I1, I1, B1, A2, I1),
 }
 
 

@@ -444,6 +444,26 @@ class PackedPieces:
             np.ascontiguousarray(np.array(boxes, dtype=float).reshape(-1, 4)),
         )
 
+    @classmethod
+    def joined(cls, packs: list[PackedPieces]) -> tuple[PackedPieces, np.ndarray]:
+        """Several slabs' pieces end to end (the rings' and pieces' starts shifted), and where each slab's pieces
+        start (len(packs) + 1), for _kernels_nb.clearance_all."""
+        xy = [pk.xy for pk in packs]
+        ring, piece, n_v, n_r = [np.zeros(1, dtype=np.int64)], [np.zeros(1, dtype=np.int64)], 0, 0
+        for pk in packs:
+            ring.append(pk.ring[1:] + n_v)
+            piece.append(pk.piece[1:] + n_r)
+            n_v, n_r = n_v + len(pk.xy), n_r + len(pk.area)
+        cut = np.cumsum([0] + [len(pk.piece) - 1 for pk in packs], dtype=np.int64)
+        joined = cls(
+            np.ascontiguousarray(np.vstack(xy) if xy else np.empty((0, 2)), dtype=float),
+            np.concatenate(ring),
+            np.concatenate(piece),
+            np.concatenate([np.empty(0, dtype=np.bool_)] + [pk.area for pk in packs]),
+            np.ascontiguousarray(np.vstack([np.empty((0, 4))] + [pk.box for pk in packs])),
+        )
+        return joined, cut
+
 
 class World:
     def __init__(self, solids: list[Solid]):
@@ -454,6 +474,8 @@ class World:
         self._tiles: dict[int, tuple[BaseGeometry, list]] = {}  # id(footprint) -> (footprint, its pieces)
         self._query_cache: tuple[list, list[tuple[Slab, np.ndarray]]] | None = None
         self._packed_cache: tuple[object, list[tuple[Slab, np.ndarray, PackedPieces]]] | None = None
+        #: every slab's pieces and queried parts end to end, for the compiled clearance (cached per model)
+        self._joined_cache: tuple[object, tuple] | None = None
 
     @classmethod
     def from_scene(cls, scene: Scene) -> World:
@@ -561,20 +583,34 @@ class World:
                     best_obs = slab.names[int(nearest[k])]
         return best, best_part, best_obs
 
+    def _joined(self, robot) -> tuple:
+        """:meth:`_packed` joined for one compiled call over every slab: (slabs, each slab's queried parts, the
+        parts end to end, where each slab's parts start, the joined pieces, where each slab's pieces start)."""
+        cached = self._joined_cache
+        if cached is not None and cached[0] is robot.parts_by_slab:
+            return cached[1]
+        packed = self._packed(robot)
+        pieces, cut = PackedPieces.joined([pk for _, _, pk in packed])
+        idx = [i for _, i, _ in packed]
+        parts = np.concatenate([np.empty(0, dtype=np.int64), *idx])
+        parts_cut = np.cumsum([0] + [len(i) for i in idx], dtype=np.int64)
+        joined = ([slab for slab, _, _ in packed], idx, parts, parts_cut, pieces, cut)
+        self._joined_cache = (robot.parts_by_slab, joined)
+        return joined
+
     def _clearance_compiled(self, robot, pose: tuple[float, float, float]) -> tuple[float, str | None, str | None]:
         """:meth:`clearance` by the compiled polygon distance (exact: the least distance over every pair of a
-        part's edge and a piece's edge, 0 when one holds a point of the other)."""
-        best, best_part, best_obs = math.inf, None, None
-        kn = kernels.get()
-        x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+        part's edge and a piece's edge, 0 when one holds a point of the other), every slab in one call
+        (_kernels_nb.clearance_all)."""
+        slabs, idx, parts, parts_cut, pk, cut = self._joined(robot)
         part_xy, part_ring = robot.outline_arrays
-        for slab, idx, pk in self._packed(robot):
-            d, i, g = kn.clearance(x, y, yaw, part_xy, part_ring, idx, pk.xy, pk.ring, pk.piece, pk.area, pk.box)
-            if i >= 0 and d < best:
-                best = float(d)
-                best_part = robot.parts[int(idx[i])].name
-                best_obs = slab.names[int(g)]
-        return best, best_part, best_obs
+        d, i, g, k = kernels.get().clearance_all(
+            float(pose[0]), float(pose[1]), float(pose[2]), part_xy, part_ring, parts, parts_cut, pk.xy, pk.ring,
+            pk.piece, pk.area, pk.box, cut,
+        )  # fmt: skip
+        if k < 0:
+            return math.inf, None, None
+        return float(d), robot.parts[int(idx[k][i])].name, slabs[k].names[int(g - cut[k])]
 
     def first_collision(self, robot, pose: tuple[float, float, float]) -> str | None:
         d, _, obs = self.clearance(robot, pose)
