@@ -49,8 +49,9 @@ from playground.sim import Simulator  # noqa: E402
 
 def record_calls(mod, sim: Simulator, results: dict | None = None) -> tuple[int, dict[str, list[tuple]]]:
     """Run the episode with every kernel that Python calls on ``mod`` recorded; returns (steps, calls by name),
-    and puts what each call returned into ``results`` (by name, in order) if given. Calls between kernels
-    inside compiled code are not seen (they are part of their caller's time)."""
+    and puts what each call returned into ``results`` (by name, in order) if given, with what it wrote into its
+    output arguments (``mod.OUTPUTS``). Calls between kernels inside compiled code are not seen (they are part of
+    their caller's time)."""
     calls: dict[str, list[tuple]] = defaultdict(list)
     names = [d.__name__ for d in mod.SIGNATURES]
     originals = {n: getattr(mod, n) for n in names}
@@ -59,12 +60,15 @@ def record_calls(mod, sim: Simulator, results: dict | None = None) -> tuple[int,
     # so no later array can take an earlier one's id)
     memo: dict = {}
 
+    outputs = {d.__name__: pos for d, pos in getattr(mod, "OUTPUTS", {}).items()}
+
     def recorder(name, f):
         def call(*args):
             calls[name].append(copy.deepcopy(args, memo))
             out = f(*args)
             if results is not None:
-                results.setdefault(name, []).append(out)
+                written = tuple(args[i].copy() for i in outputs.get(name, ()))
+                results.setdefault(name, []).append((out, written))
             return out
 
         return call
@@ -81,17 +85,23 @@ def record_calls(mod, sim: Simulator, results: dict | None = None) -> tuple[int,
 
 def run_replayed(mod, sim: Simulator, results: dict[str, list]) -> float:
     """The episode's wall time with every kernel call answered from ``results`` (in the recorded order): the
-    Python between the calls alone, without the kernels and without numba's handling of the calls."""
+    Python between the calls alone, without the kernels and without numba's handling of the calls (but with
+    the copies of what a kernel wrote into its output arguments: :func:`replay_copies` times them)."""
     originals = {n: getattr(mod, n) for n in results}
     at = dict.fromkeys(results, 0)
+    outputs = {d.__name__: pos for d, pos in getattr(mod, "OUTPUTS", {}).items()}
 
     def player(name):
         answers = results[name]
+        pos = outputs.get(name, ())
 
         def call(*args):
             i = at[name]
             at[name] = i + 1
-            return answers[i]
+            out, written = answers[i]
+            for j, w in zip(pos, written):
+                args[j][...] = w
+            return out
 
         return call
 
@@ -104,6 +114,16 @@ def run_replayed(mod, sim: Simulator, results: dict[str, list]) -> float:
     finally:
         for n, f in originals.items():
             setattr(mod, n, f)
+
+
+def replay_copies(results: dict[str, list]) -> float:
+    """How long :func:`run_replayed`'s copies into the output arguments take (to take off its time)."""
+    t0 = time.perf_counter()
+    for answers in results.values():
+        for _, written in answers:
+            for w in written:
+                np.empty_like(w)[...] = w
+    return time.perf_counter() - t0
 
 
 def same(a, b) -> bool:
@@ -171,7 +191,7 @@ def main() -> int:
             run_episode(sim)
             wall = time.perf_counter() - t0
             walls.append(wall / steps * 1e6)
-            glue.append(run_replayed(ours, sim, results) / steps * 1e6)
+            glue.append((run_replayed(ours, sim, results) - replay_copies(results)) / steps * 1e6)
             for name in names:  # the baseline first in every other round
                 order = [("ours", getattr(ours, name)), ("theirs", compared.get(name))]
                 for who, f in order if rnd % 2 == 0 else order[::-1]:
@@ -195,7 +215,12 @@ def main() -> int:
                 ratios = [b / m for b, m in zip(base_t[name], mine[name])]
                 q = statistics.quantiles(ratios, n=4)
                 f, g = getattr(ours, name), compared[name]
-                equal = all(same(f(*args), g(*args)) for args in inputs)
+                pos = {d.__name__: p for d, p in getattr(ours, "OUTPUTS", {}).items()}.get(name, ())
+
+                def run(k, args, pos=pos):  # what the kernel hands back, and what it writes into its outputs
+                    return k(*args), tuple(args[i].copy() for i in pos)
+
+                equal = all(same(run(f, args), run(g, args)) for args in inputs)
                 line += (
                     f"   {'':>4}{statistics.median(base_t[name]) / len(inputs) * 1e6:>8.2f} "
                     f"{statistics.median(ratios):>8.3f} ({q[0]:.3f}-{q[2]:.3f})  {'yes' if equal else 'NO'}"

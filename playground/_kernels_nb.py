@@ -1479,6 +1479,11 @@ SIGNATURES = {
 }
 
 
+#: the arguments (by position) a kernel writes its results into, rather than handing them back (what a recording of
+#: its calls must keep besides what it returns: benchmarks/bench_kernels.py); scratch space is not listed
+OUTPUTS = {control_step: (0,)}
+
+
 def _cached(disp, sig) -> bool:
     try:
         return disp._cache.load_overload(sig, disp.targetctx) is not None
