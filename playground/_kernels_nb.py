@@ -723,10 +723,11 @@ def _rotation_into(
 @njit(**_JIT)
 def control_step(
     rows, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s,
-    target_yaw, turn_side, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi,
-    recovery_s, hold, hold_rad, penalty, travel_tie, footprint, lookahead, alpha, width_facing, rot_multi, d_r,
-    circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step, tie_tolerance, omega_k, turn_cos,
-    turn_sin, turn_off, turn_matters, turn_on, keep
+    target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance,
+    outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty, travel_tie, footprint, lookahead, alpha,
+    width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step,
+    tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep, accel_max, alpha_max, v_max,
+    v_min
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
     on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
@@ -737,9 +738,12 @@ def control_step(
     tμ_o^{hi} (H rows), tμ_o, tμ_g, tμ_mix, the weight, rμ_g, rμ_o per group (G rows), rμ_o, rμ_mix and h (one
     array filled in place, where each array handed back to Python would cost a call into it). Returns the
     translation's k and state, (la, left, right) per group as rows, need, the rotation's k, the new target_yaw
-    and turn_side, ω and the turning limit's factor; where the translation's k is −2 (the recovery's choice is the
-    reference's to make), or −1 (a tie for the reference to break) with ``rot_travel``, the rotation is not run
-    (its k is −1: the caller runs it, or the whole step, in the reference's way)."""
+    and turn_side, ω and the turning limit's factor, and the command after the acceleration limits
+    (:func:`accelerate`, from the time step ``dt`` and the last command (vel_x, vel_y), ``omega_prev``: (v, φ, ω,
+    vx, vy), nan where the caller must apply them itself: where the translation's k is not ≥ 0). Where the
+    translation's k is −2 (the recovery's choice is the reference's to make), or −1 (a tie for the reference to
+    break) with ``rot_travel``, the rotation is not run (its k is −1: the caller runs it, or the whole step, in the
+    reference's way)."""
     n_h, n_p = points.shape[0], points.shape[1]
     groups = points.reshape((1, n_h * n_p, 2)) if footprint else points
     n_g = groups.shape[0]
@@ -752,9 +756,10 @@ def control_step(
         hold_rad, penalty, travel_tie,
     )  # fmt: skip
     rmu_g = rows[n_h + 4]
+    none = (np.nan, np.nan, np.nan, np.nan, np.nan)
     if k_t == -2 or (rot_travel and k_t < 0):
         rmu_g[:] = out[1]
-        return k_t, state, np.empty((3, n_g)), np.zeros(n_g, dtype=np.bool_), -1, target_yaw, turn_side, 0.0, 1.0
+        return k_t, state, np.empty((3, n_g)), np.zeros(n_g, dtype=np.bool_), -1, target_yaw, turn_side, 0.0, 1.0, none
     peak = phi[k_t] if rot_travel else phi_g
     rmu_g[:] = out[1] if peak == phi_g else mu_goal(phi, peak, g_a, g_b)
     g_out, need, k, target, side = _rotation_into(
@@ -774,7 +779,96 @@ def control_step(
                 continue
             f = turn_limit(circ_xy[b0:b1], circ_r[b0:b1], groups[g], turn_cos[a0:a1], turn_sin[a0:a1], keep)
             factor = f if f < factor else factor
-    return k_t, state, g_out, need, k, target, side, omega, factor
+    cmd = none
+    if k_t >= 0:  # Controller._translation_result's v, then Controller._accelerate
+        v = out[2, k_t] * (v_max - v_min) + v_min
+        cmd = accelerate(v, phi[k_t], omega * factor, factor < 1.0, out[0], yaw, dt, vel_x, vel_y, omega_prev,
+                         accel_max, alpha_max, v_max, v_min, phi[0], step, len(phi))  # fmt: skip
+    return k_t, state, g_out, need, k, target, side, omega, factor, cmd
+
+
+@njit(**_JIT)
+def _dl_mul(x, y):
+    """x·y as hi + lo exactly (Dekker's product on Veltkamp's split; no fused multiply-add)."""
+    t = x * 134217729.0  # 2**27 + 1
+    xh = t - (t - x)
+    xl = x - xh
+    t = y * 134217729.0
+    yh = t - (t - y)
+    yl = y - yh
+    z = x * y
+    return z, xh * yh - z + xh * yl + xl * yh + xl * yl
+
+
+@njit(**_JIT)
+def py_hypot(x, y):
+    """Python's math.hypot(x, y), bit for bit: CPython's vector_norm (scaled, lossless squares and sums, one
+    differential correction). libm's hypot, which numba's math.hypot calls, differs from it in the last bit for
+    about 1 pair in 170 (tests/test_kernels.py compares them)."""
+    ax, ay = abs(x), abs(y)
+    if math.isinf(ax) or math.isinf(ay):
+        return math.inf
+    if math.isnan(ax) or math.isnan(ay):
+        return math.nan
+    big = ax if ax > ay else ay
+    if big == 0.0:
+        return big
+    _, max_e = math.frexp(big)
+    if max_e < -1023:  # subnormal: ldexp(1, -max_e) would overflow
+        return 2.2250738585072014e-308 * py_hypot(ax / 2.2250738585072014e-308, ay / 2.2250738585072014e-308)
+    scale = math.ldexp(1.0, -max_e)
+    csum, frac1, frac2 = 1.0, 0.0, 0.0
+    for v in (ax, ay):
+        v *= scale
+        hi, lo = _dl_mul(v, v)
+        z = csum + hi  # dl_fast_sum(csum, hi)
+        frac2 += (csum - z) + hi
+        csum = z
+        frac1 += lo
+    h = math.sqrt(csum - 1.0 + (frac1 + frac2))
+    hi, lo = _dl_mul(-h, h)
+    z = csum + hi
+    frac2 += (csum - z) + hi
+    csum = z
+    frac1 += lo
+    v = csum - 1.0 + (frac1 + frac2)
+    h += v / (2.0 * h)
+    return h / scale
+
+
+@njit(**_JIT)
+def accelerate(
+    v, phi_out, omega, turn_limited, mu_o, yaw, dt, vel_x, vel_y, omega_prev, accel_max, alpha_max, v_max, v_min,
+    phi0, step, k_n
+):  # fmt: skip
+    """Controller._accelerate (docs/method.md §7.9): the command (v, φ_out, ω) after the acceleration limits, from
+    the last command's velocity (vel_x, vel_y) (world frame) and ω; ``dt`` the time since the last command.
+    Returns (speed, φ_cmd, ω, vx, vy): the last two are the new command's velocity, world frame."""
+    ax, ay = v * math.cos(yaw + phi_out), v * math.sin(yaw + phi_out)
+    if accel_max > 0 and dt > 0:
+        dx, dy = ax - vel_x, ay - vel_y
+        d = py_hypot(dx, dy)
+        room = accel_max * dt
+        if d > room:
+            ax, ay = vel_x + dx * room / d, vel_y + dy * room / d
+    speed = py_hypot(ax, ay)
+    if speed > 1e-9:
+        phi_cmd = _wrap1(math.atan2(ay, ax) - yaw)
+        k = int(round((phi_cmd - phi0) / step)) % k_n
+        grade = mu_o[k]
+        cap = grade * (v_max - v_min) + v_min if grade > 0 else 0.0
+        if speed > cap:  # brake at once: toward an obstacle, or toward the unseen
+            ax, ay = ax * cap / speed, ay * cap / speed
+            speed = cap
+    else:
+        phi_cmd, speed, ax, ay = phi_out, 0.0, 0.0, 0.0
+    w = omega
+    if alpha_max > 0 and dt > 0:
+        room = alpha_max * dt
+        w = min(max(omega, omega_prev - room), omega_prev + room)
+        if turn_limited and (w * omega < 0 or abs(w) > abs(omega)):
+            w = omega  # the turning limit cut ω for clearance: that binds over the acceleration
+    return speed, phi_cmd, w, ax, ay
 
 
 @njit(**_JIT)
@@ -1464,18 +1558,23 @@ SIGNATURES = {
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
-    # rows, translation_step's first 12, c, s, target_yaw, turn_side | translation_step's constants, footprint,
-    # lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel,
-    # zeta_n, step, tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep
-    control_step: (A2, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4)
+    # rows, translation_step's first 12, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | translation_step's
+    # constants, footprint, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
+    # sin_phi, rot_travel, zeta_n, step, tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on,
+    # keep, accel_max, alpha_max, v_max, v_min
+    control_step: (A2, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4, *(f8,) * 4)
     + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5)
-    + (b1, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, A1, A1, A1, I1, B1, b1, f8),
+    + (b1, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, A1, A1, A1, I1, B1, b1, f8, *(f8,) * 4),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on | c, s, tx,
     # ty, keep2, t_s, memory_s, s_now, travel, spacing | 8 frame changes, tol, spread, min_ev, reach
     remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, I1, A1, A1, A2, b1) + (f8,) * 10 + (*(f8,) * 10, i8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
     clearance_all: (f8, f8, f8, A2, I1, I1, I1, A2, I1, I1, B1, A2, I1),
+    py_hypot: (f8, f8),
+    # v, phi_out, omega, turn_limited, mu_o, yaw, dt, vel_x, vel_y, omega_prev, accel_max, alpha_max, v_max, v_min,
+    # phi0, step, k_n
+    accelerate: (f8, f8, f8, b1, A1, *(f8,) * 11, i8),
 }
 
 

@@ -215,7 +215,7 @@ class Controller:
             if (self._travel_yaw is None or p.travel_tie_tolerance <= 0)
             else wrap_angle(self._travel_yaw - yaw_rad)
         )
-        rotated = None  # the compiled control step's (rμ_g, rotation, ω, turning-limit factor)
+        rotated = None  # the compiled control step's (rμ_g, rotation, ω, turning-limit factor, command or None)
         rotation_compiles, keep = self._derived()[:2]
         may_start = stuck and t_s >= self._recovery_until and self._hold_yaw is not None  # a stuck recovery
         compiled = None
@@ -246,7 +246,7 @@ class Controller:
 
         # --- rotation: L_a, L_r, eq. (5), eq. (6) per height (footprint: one group for all scans)
         if rotated is not None:
-            rmu_g, (la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k), omega0, factor = rotated
+            rmu_g, (la_g, left_g, right_g, need_g, rmu_o_g, rmu_o, rmu_mix, h, k), omega0, factor, _ = rotated
         else:
             groups = stacked.reshape(1, -1, 2) if p.model == "footprint" else stacked
             alpha = self._alpha_g  # each group's sensor range (footprint: the longest)
@@ -279,7 +279,11 @@ class Controller:
             need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
         psi_ori = self._phi_list[k]
         omega = omega0 * factor
-        v_cmd, phi_cmd, omega = self._accelerate(v, phi_out, omega, factor < 1.0, mu_o, yaw_rad, t_s)
+        if rotated is not None and rotated[4] is not None:  # applied by the compiled step (_kernels_nb.accelerate)
+            v_cmd, phi_cmd, omega, vx, vy = rotated[4]
+            self._t_prev, self._vel, self._omega = t_s, (vx, vy), omega
+        else:
+            v_cmd, phi_cmd, omega = self._accelerate(v, phi_out, omega, factor < 1.0, mu_o, yaw_rad, t_s)
         # positional, in the fields' order (a class called with keywords builds a dict of them: 1.4 µs a step)
         return ControlRecord(
             phi,  # phi_rad
@@ -544,7 +548,8 @@ class Controller:
                     self._rot_multi_arr, float(p.d_r), self._rot_xy, self._rot_r, self._rot_blocks, self._cs_phi[0],
                     self._cs_phi[1], p.rot_goal == "travel", int(round(p.zeta_rad / self.step_rad)), self.step_rad,
                     float(p.tie_tolerance), omega_k, turn_cos, turn_sin, turn_off, self._turn_matters_arr,
-                    p.turn_horizon_s > 0, float(keep),
+                    p.turn_horizon_s > 0, float(keep), float(lim.accel_max), float(lim.alpha_max), float(lim.v_max),
+                    float(lim.v_min),
                 )  # fmt: skip
                 consts = (translation, rotation)
             self._derived_of = (p, lim, (compiles, keep, *consts))
@@ -552,20 +557,23 @@ class Controller:
 
     def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev):
         """:meth:`_translation_compiled`, the rotation (:meth:`_rotation_compiled`), ω and the turning limit in one
-        compiled call (_kernels_nb.control_step). Returns the translation's results and (rμ_g, the rotation's
-        results, ω, the turning limit's factor), or None for the second where the translation left a tie to the
-        reference and the rotation needs its φ_out (``rot_goal: travel``); None where the recovery's choice
-        needs the reference (nothing changed)."""
+        compiled call (_kernels_nb.control_step), the acceleration limits too (:meth:`_accelerate`, compiled).
+        Returns the translation's results and (rμ_g, the rotation's results, ω, the turning limit's factor, the
+        command (v, φ, ω and the velocity vector) or None where the translation left a tie to the reference), or
+        None for the second where the translation left a tie to the reference and the rotation needs its φ_out
+        (``rot_goal: travel``); None where the recovery's choice needs the reference (nothing changed)."""
         _, _, translation_consts, rotation_consts = self._derived()
         n_h = stacked.shape[0]
         n_g = 1 if rotation_consts[0] else n_h  # footprint: one group
         # every PMF of the step in one array's rows (_kernels_nb.control_step): one array made here instead of
         # seven handed back by the kernel (each costs a call into Python)
         rows = np.empty((n_h + n_g + 8, len(self.phi)))
-        k, state, g_out, need_g, k_rot, target, side, omega0, factor = kernels.get().control_step(
+        dt = self.dt_s if self.dt_s is not None else (t_s - self._t_prev if self._t_prev is not None else 0.0)
+        k, state, g_out, need_g, k_rot, target, side, omega0, factor, cmd = kernels.get().control_step(
             rows, *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), math.cos(phi_g),
             math.sin(phi_g), np.nan if self._target_yaw is None else float(self._target_yaw),
-            0.0 if self._turn_side is None else float(self._turn_side), *translation_consts, *rotation_consts,
+            0.0 if self._turn_side is None else float(self._turn_side), float(dt), *self._vel, float(self._omega),
+            *translation_consts, *rotation_consts,
         )  # fmt: skip
         if k == -2:
             return None
@@ -577,7 +585,8 @@ class Controller:
         j = n_h + 5 + n_g  # rμ_o, rμ_mix, h
         rotation = (g_out[0], g_out[1], g_out[2], need_g, rows[n_h + 5 : j], rows[j], rows[j + 1], rows[j + 2],
                     int(k_rot))  # fmt: skip
-        return (*translation, (rows[n_h + 4], rotation, float(omega0), float(factor)))
+        # the command after the acceleration limits, unless the translation left a tie to the reference (k < 0)
+        return (*translation, (rows[n_h + 4], rotation, float(omega0), float(factor), cmd if k >= 0 else None))
 
     def _choose_orientation(
         self,

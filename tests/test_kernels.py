@@ -458,6 +458,8 @@ def test_a_whole_control_step_is_the_reference(seed, model):
     ctrl._target_yaw = pick(0.5, float(rng.uniform(-math.pi, math.pi)))
     ctrl._turn_side = pick(0.5, float(rng.choice([-1.0, 1.0])))
     ctrl._recovery_until = t + 1.0 if rng.random() < 0.3 else -math.inf
+    ctrl._vel = tuple(float(v) for v in rng.normal(0.0, 0.3, 2))  # the last command: the acceleration limits
+    ctrl._omega = float(rng.normal(0.0, 0.5))
     if rng.random() < 0.4:  # stuck: no progress over the whole window
         ctrl._trail.clear()
         ctrl._trail.append((t - 10.0, pose[0], pose[1]))
@@ -470,7 +472,7 @@ def test_a_whole_control_step_is_the_reference(seed, model):
             rec = c.step(scans, goal, pose, t + 0.05)
         state = (
             c._hold_yaw, c._travel_yaw, c._stuck_yaw, c._target_yaw, c._turn_side, c._recovery_until, c._vel,
-            tuple(c._trail),
+            c._omega, c._t_prev, tuple(c._trail),
         )  # fmt: skip
         out[m] = (rec, state)
     (ref, s_ref), (new, s_new) = out["numpy"], out["compiled"]
@@ -510,3 +512,62 @@ def test_the_guessed_arctangent_is_well_inside_the_margin_that_trusts_it():
     err = max(worst(r * np.sin(a), r * np.cos(a)), worst(t, np.ones_like(t)))
     assert 0 < err < 1.7e-6
     assert 3 * 2 * err <= nb.GUESS_MARGIN_RAD
+
+
+def test_the_compiled_hypot_is_pythons_bit_for_bit():
+    """_kernels_nb.py_hypot against math.hypot (CPython's own algorithm, which libm's hypot, numba's math.hypot,
+    differs from in the last bit for about 1 pair in 170): random pairs over many scales, zeros, subnormals,
+    infinities and nan."""
+    from numba import njit
+
+    hypot = kernels.get().py_hypot
+
+    @njit
+    def many(x, y):
+        out = np.empty(len(x))
+        for i in range(len(x)):
+            out[i] = hypot(x[i], y[i])
+        return out
+
+    rng = np.random.default_rng(7)
+    x = np.concatenate([rng.normal(0, s, 20000) for s in (1e-300, 1e-3, 1.0, 1e3, 1e300)])
+    y = x[::-1] * rng.choice([1.0, 1e-9, 1e9], len(x))
+    edge = [0.0, -0.0, 5e-324, 1e-310, 3.0, 4.0, -2.0, 1.7e308, math.inf, -math.inf]
+    x = np.concatenate([x, np.repeat(edge, len(edge)), [math.nan, 1.0]])
+    y = np.concatenate([y, np.tile(edge, len(edge)), [1.0, math.nan]])
+    got = many(x, y)
+    want = np.array([math.hypot(a, b) for a, b in zip(x.tolist(), y.tolist())])
+    assert np.array_equal(got, want, equal_nan=True)
+    libm = np.hypot(x[:100000], y[:100000])  # the case for it: libm's differs
+    assert (libm != want[:100000]).sum() > 10
+
+
+@SETTINGS
+@given(seeds)
+def test_the_acceleration_limits_are_the_reference(seed):
+    """_kernels_nb.accelerate against Controller._accelerate: speed up, slow down and turn by at most the limits,
+    brake at once toward an obstacle, the turning limit's ω kept, no time step (the first), limits off."""
+    rng = np.random.default_rng(seed)
+    sim = Simulator(load_scene("paper_situation_c"))
+    ctrl = sim.controller
+    lim = ctrl.limits
+    phi = ctrl.phi
+    for _ in range(20):
+        dt = float(rng.choice([0.0, 0.05, rng.uniform(0.01, 0.3)]))
+        accel, alpha = (float(rng.choice([0.0, lim.accel_max])), float(rng.choice([0.0, lim.alpha_max])))
+        ctrl.limits = replace(lim, accel_max=accel, alpha_max=alpha)
+        vel, omega_prev = tuple(float(v) for v in rng.normal(0, 0.4, 2)), float(rng.normal(0, 0.6))
+        v = float(rng.choice([0.0, rng.uniform(0, lim.v_max)]))
+        k = int(rng.integers(len(phi)))
+        omega = float(rng.normal(0, 0.8))
+        limited = bool(rng.random() < 0.3)
+        mu_o = np.where(rng.random(len(phi)) < 0.2, 0.0, rng.random(len(phi)))
+        yaw, t_prev = float(rng.uniform(-4, 4)), 1.0
+        ctrl.dt_s, ctrl._t_prev, ctrl._vel, ctrl._omega = None, (t_prev if dt > 0 else None), vel, omega_prev
+        want = ctrl._accelerate(v, float(phi[k]), omega, limited, mu_o, yaw, t_prev + dt)
+        dt = (t_prev + dt) - t_prev if dt > 0 else 0.0  # the time step as the controller works it out
+        got = kernels.get().accelerate(
+            v, float(phi[k]), omega, limited, mu_o, yaw, dt, *vel, omega_prev, accel, alpha, float(lim.v_max),
+            float(lim.v_min), float(phi[0]), ctrl.step_rad, len(phi),
+        )  # fmt: skip
+        assert got[:3] == want and (got[3], got[4]) == ctrl._vel and got[2] == ctrl._omega
