@@ -1084,9 +1084,18 @@ def moving_points(
 
 
 @njit(**_JIT)
+def _frame_change(x0, y0, yaw0, x, y, yaw):
+    """memory.frame_change: (c, s, tx, ty) taking a point of the robot frame at (x0, y0, yaw0) into the one at
+    (x, y, yaw) (the same libm cos and sin, the same operations)."""
+    c, s = math.cos(yaw0 - yaw), math.sin(yaw0 - yaw)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return c, s, cy * (x0 - x) + sy * (y0 - y), cy * (y0 - y) - sy * (x0 - x)
+
+
+@njit(**_JIT)
 def remember_all(
-    stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on, c, s, tx, ty,
-    keep2, t_s, memory_s, s_now, memory_travel, spacing, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread,
+    stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on, x0, y0, yaw0,
+    x1, y1, yaw1, keep2, t_s, memory_s, s_now, memory_travel, spacing, lx, ly, lyaw, rfx, rfy, rfyaw, tol, spread,
     min_evidence, reach
 ):  # fmt: skip
     """PointMemory.update of every height in one call (references: PointMemory._forget and the numpy update).
@@ -1107,7 +1116,13 @@ def remember_all(
     FAR_M as fpm.stack_points pads), their times and path lengths (2, H, M), the counts (how many points each
     height uses, then where each height's forgotten points start, then how many there are in all: 2H + 1) and
     the points forgotten for moving (present frame, height after height). Four arrays for every height: each
-    array handed back costs a call into Python (docs/method.md §13)."""
+    array handed back costs a call into Python (docs/method.md §13).
+
+    The poses (odometry): (x0, y0, yaw0) the previous step's, (x1, y1, yaw1) this step's, (lx, ly, lyaw) the last
+    scan's and (rfx, rfy, rfyaw) the reference scan's (memory.frame_change between them, as the reference does)."""
+    c, s, tx, ty = _frame_change(x0, y0, yaw0, x1, y1, yaw1)
+    c1, s1, tx1, ty1 = _frame_change(lx, ly, lyaw, rfx, rfy, rfyaw)
+    c2, s2, tx2, ty2 = _frame_change(rfx, rfy, rfyaw, lx, ly, lyaw)
     n_h = len(cut) - 1
     n_prev = stored.shape[1]
     rx = np.empty((n_h, n_prev))
@@ -1566,9 +1581,10 @@ SIGNATURES = {
     + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5)
     + (b1, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, A1, A1, A1, I1, B1, b1, f8, *(f8,) * 4),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
-    # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on | c, s, tx,
-    # ty, keep2, t_s, memory_s, s_now, travel, spacing | 8 frame changes, tol, spread, min_ev, reach
-    remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, I1, A1, A1, A2, b1) + (f8,) * 10 + (*(f8,) * 10, i8, f8),
+    # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on | the
+    # previous and this step's poses, keep2, t_s, memory_s, s_now, travel, spacing | the last scan's and the
+    # reference's poses, tol, spread, min_ev, reach
+    remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, I1, A1, A1, A2, b1) + (f8,) * 12 + (*(f8,) * 8, i8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
     clearance_all: (f8, f8, f8, A2, I1, I1, I1, A2, I1, I1, B1, A2, I1),
     py_hypot: (f8, f8),

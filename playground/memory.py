@@ -20,7 +20,7 @@ from .fpm import FAR_M
 from .sensors import Scan
 
 _EMPTY = np.empty(0)
-_NO_TEST = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2, 0.0)  # frame changes and test args, unused
+_NO_TEST = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2, 0.0)  # the two scans' poses and the test's, unused
 _NO_POINTS = np.empty((0, 2))
 
 
@@ -270,11 +270,7 @@ class PointMemory:
         ref = self._reference(last[0]) if last is not None and self.motion_window_s > 0 else None
         if ref is not None:
             tol, spread, reach = self._test_args(scans)
-            last_to_ref, ref_to_last = frame_change(last[1], ref[1]), frame_change(ref[1], last[1])
-            vet_args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)  # the motion test's
         self.moving_h = self._moving_whole(scans, pose, t_s) if self.explain else ()
-        # the previous robot frame in the present one
-        c, s, tx, ty = frame_change(self._pose, pose)
         self.travel_m += math.hypot(pose[0] - self._pose[0], pose[1] - self._pose[1])
         s_now, travel, spacing = float(self.travel_m), float(self.memory_travel_m), float(self.spacing_m)
         t_s, memory_s = float(t_s), float(self.memory_s)
@@ -294,14 +290,14 @@ class PointMemory:
             lrf, beam_cut, cos_all, sin_all = beams
             block = self._block if self._block is not None and len(self._block[3]) == len(scans) + 1 else None
             stored, tsv, counts, cut_prev = block if block is not None else self._state_as_block(len(scans))
-            if ref is not None:
-                r_last, r_ref, test_args = last[3], ref[3], vet_args
+            if ref is not None:  # the frame changes are the kernel's to work out, from the poses
+                r_last, r_ref, test_args = last[3], ref[3], (*last[1], *ref[1], tol, spread, 2, reach)
             else:  # nothing to vet: the beams and the test's numbers go unused
                 r_last = r_ref = _EMPTY
                 test_args = _NO_TEST
             stacked, tsv, counts, gone = kernels.get().remember_all(
                 stored, tsv, counts, cut_prev, points_all, cut, r_last, r_ref, beam_cut, cos_all, sin_all, lrf,
-                ref is not None, c, s, tx, ty, keep2, t_s, memory_s, s_now, travel, spacing, *test_args,
+                ref is not None, *self._pose, *pose, keep2, t_s, memory_s, s_now, travel, spacing, *test_args,
             )  # fmt: skip
             n_h = len(scans)
             cl = counts.tolist()
@@ -316,8 +312,13 @@ class PointMemory:
         else:
             if self._pts is None:
                 self._state_as_lists()
-            used = self._update_reference(scans, ref, last, vet_args if ref is not None else None, c, s, tx, ty,
-                                          keep2, t_s, s_now, travel, spacing)  # fmt: skip
+            vet_args = None
+            if ref is not None:  # the motion test's frame changes and numbers
+                last_to_ref, ref_to_last = frame_change(last[1], ref[1]), frame_change(ref[1], last[1])
+                vet_args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)
+            c, s, tx, ty = frame_change(self._pose, pose)  # the previous robot frame in the present one
+            used = self._update_reference(scans, ref, last, vet_args, c, s, tx, ty, keep2, t_s, s_now, travel,
+                                          spacing)  # fmt: skip
         if self.motion_window_s > 0:
             if ranges_all is None:
                 ranges_all = np.concatenate([sc.ranges_m for sc in scans]) if scans else _EMPTY
