@@ -531,7 +531,8 @@ def test_the_compiled_hypot_is_pythons_bit_for_bit():
 
     rng = np.random.default_rng(7)
     x = np.concatenate([rng.normal(0, s, 20000) for s in (1e-300, 1e-3, 1.0, 1e3, 1e300)])
-    y = x[::-1] * rng.choice([1.0, 1e-9, 1e9], len(x))
+    with np.errstate(over="ignore"):  # (1e300 · 1e9 is inf: one more edge)
+        y = x[::-1] * rng.choice([1.0, 1e-9, 1e9], len(x))
     edge = [0.0, -0.0, 5e-324, 1e-310, 3.0, 4.0, -2.0, 1.7e308, math.inf, -math.inf]
     x = np.concatenate([x, np.repeat(edge, len(edge)), [math.nan, 1.0]])
     y = np.concatenate([y, np.tile(edge, len(edge)), [1.0, math.nan]])
