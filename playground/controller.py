@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -179,7 +180,7 @@ class Controller:
     # -----------------------------------------------------------------------------------------
     def step(
         self,
-        scans: list[Scan],
+        scans: Sequence[Scan],
         goal_robot_m: tuple[float, float],
         pose: tuple[float, float, float] = (0.0, 0.0, 0.0),
         t_s: float = 0.0,

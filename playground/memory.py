@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -222,7 +223,7 @@ class PointMemory:
         tol, spread = float(self.motion_tolerance_m), float(self.motion_spread_m)
         return tol, spread, float(self.keep_radius_m + spread)
 
-    def _moving_whole(self, scans: list[Scan], pose, t_s: float) -> tuple[np.ndarray, ...]:
+    def _moving_whole(self, scans: Sequence[Scan], pose, t_s: float) -> tuple[np.ndarray, ...]:
         """``explain``: every point of these scans judged (the record's ``moving_h``)."""
         ref = self._reference(t_s) if self.motion_window_s > 0 else None
         if ref is None:
@@ -256,7 +257,7 @@ class PointMemory:
         stacked, self.stacked = self.stacked, None
         return stacked
 
-    def update(self, scans: list[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
+    def update(self, scans: Sequence[Scan], pose: tuple[float, float, float], t_s: float) -> tuple[np.ndarray, ...]:
         """The points to use now, robot frame, per height: the scan plus what is remembered out of view."""
         if self._pose is None:
             self._pts = [np.empty((0, 2)) for _ in scans]
