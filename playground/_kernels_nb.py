@@ -1143,7 +1143,6 @@ def remember_all(
         range2, limited_fov, cos_half_fov = lrf[h, 0], lrf[h, 1] != 0.0, lrf[h, 2]
         cand = np.empty(n_fresh, dtype=np.int64)
         n_c = 0
-        vet = vet_on  # no reference scan: nothing to vet (the last scan's points are still thinned)
         for i in range(n_s):
             px, py = stored[h, i, 0], stored[h, i, 1]
             x = c * px - s * py + tx
@@ -1153,7 +1152,7 @@ def remember_all(
             if limited_fov:
                 out = out or x < math.sqrt(r2) * cos_half_fov
             near = out and r2 <= keep2
-            if near and i < n_fresh and vet:
+            if near and i < n_fresh and vet_on:  # no reference scan: nothing to vet (still thinned)
                 cand[n_c] = i
                 n_c += 1
             t_i, s_i = tsv[0, h, i], tsv[1, h, i]

@@ -374,7 +374,7 @@ class Controller:
         nothing moves where the sensors and the memory do not see: tμ_o is 0 there), and a turn the turning
         limit cut is never faster than the cut ω."""
         lim = self.limits
-        dt = self.dt_s if self.dt_s is not None else (t_s - self._t_prev if self._t_prev is not None else 0.0)
+        dt = self._dt(t_s)
         self._t_prev = t_s
         ax, ay = v * math.cos(yaw + phi_out), v * math.sin(yaw + phi_out)
         if lim.accel_max > 0 and dt > 0:
@@ -404,6 +404,10 @@ class Controller:
                 w = omega  # the turning limit cut ω for clearance: that binds over the acceleration
         self._omega = w
         return speed, phi_cmd, w
+
+    def _dt(self, t_s: float) -> float:
+        """The time since the last command, for the acceleration limits (0 before the first)."""
+        return self.dt_s if self.dt_s is not None else (t_s - self._t_prev if self._t_prev is not None else 0.0)
 
     def _stuck(self, pose: tuple[float, float, float], t_s: float, dist: float) -> bool:
         """Stuck: less than ``stuck_progress_m`` net motion over the last ``stuck_window_s`` (and not at the
@@ -569,7 +573,7 @@ class Controller:
         # every PMF of the step in one array's rows (_kernels_nb.control_step): one array made here instead of
         # seven handed back by the kernel (each costs a call into Python)
         rows = np.empty((n_h + n_g + 8, len(self.phi)))
-        dt = self.dt_s if self.dt_s is not None else (t_s - self._t_prev if self._t_prev is not None else 0.0)
+        dt = self._dt(t_s)
         k, state, g_out, need_g, k_rot, target, side, omega0, factor, cmd = kernels.get().control_step(
             rows, *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), math.cos(phi_g),
             math.sin(phi_g), np.nan if self._target_yaw is None else float(self._target_yaw),

@@ -177,9 +177,8 @@ class PointMemory:
         #: (t_s, pose, ranges per height, every beam's range end to end) of recent scans, for the motion test
         self._past: deque = deque()
         self._cos_sin: list[tuple[np.ndarray, np.ndarray]] = []  # per height, of the beam angles
-        self._consts: list[tuple] = []  # per height, the LRF's constants for the compiled update
-        #: the compiled update's LRF constants: (H, 7) of _beam_consts, where each LRF's beams start (H + 1), every
-        #: beam's cos and sin end to end (None: not made yet)
+        #: the compiled update's LRF constants: (H, 7) (see :meth:`_beam_block`), where each LRF's beams start
+        #: (H + 1), every beam's cos and sin end to end (None: not made yet)
         self._beams: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         #: per height, the points of the last scan that left the view at this update and were not remembered
         #: because they moved (robot frame now)
@@ -199,22 +198,6 @@ class PointMemory:
             else:
                 break
         return ref
-
-    def _beam_consts(self, scans) -> list[tuple]:
-        """Per height, what the compiled update needs of the LRF (it does not change within an episode)."""
-        self._consts = [
-            (
-                s.range_m**2,
-                s.fov_rad < TWO_PI,
-                math.cos(s.fov_rad / 2),
-                float(s.range_m),
-                float(s.angles_rad[0]) if len(s.angles_rad) > 1 else 0.0,
-                float(s.angles_rad[1] - s.angles_rad[0]) if len(s.angles_rad) > 1 else 1.0,
-                s.fov_rad >= TWO_PI - 1e-9,
-            )
-            for s in scans
-        ]
-        return self._consts
 
     def _test_args(self, scans):
         """(tol, spread, reach) of the motion test; the beams' cos and sin cached per height."""
@@ -384,9 +367,24 @@ class PointMemory:
         return tuple(used)
 
     def _beam_block(self, scans):
-        """The compiled update's LRF constants (:attr:`_beams`; they do not change within an episode)."""
-        consts = self._beam_consts(scans)
-        lrf = np.array([[float(v) for v in row] for row in consts], dtype=float).reshape(len(scans), 7)
+        """The compiled update's LRF constants (:attr:`_beams`; they do not change within an episode): per LRF its
+        range², whether its field of view is limited, cos of half of it, its range, first beam angle, resolution
+        and whether it sees the full circle; where each LRF's beams start; every beam's cos and sin."""
+        lrf = np.array(
+            [
+                [
+                    s.range_m**2,
+                    s.fov_rad < TWO_PI,
+                    math.cos(s.fov_rad / 2),
+                    s.range_m,
+                    s.angles_rad[0] if len(s.angles_rad) > 1 else 0.0,
+                    s.angles_rad[1] - s.angles_rad[0] if len(s.angles_rad) > 1 else 1.0,
+                    s.fov_rad >= TWO_PI - 1e-9,
+                ]
+                for s in scans
+            ],
+            dtype=float,
+        ).reshape(len(scans), 7)
         beam_cut = np.cumsum([0] + [len(sc.angles_rad) for sc in scans], dtype=np.int64)
         angles = np.concatenate([sc.angles_rad for sc in scans]) if scans else _EMPTY
         self._beams = (lrf, beam_cut, np.cos(angles), np.sin(angles))

@@ -157,7 +157,7 @@ class LrfArray:
         pose: tuple[float, float, float],
         rng: np.random.Generator | None,
         movers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-    ) -> tuple[Scan, ...]:
+    ) -> ScanSet:
         """Every LRF's scan at a pose. ``movers``: (centres (M, 2), radii (M,), heights (M,)) of the people
         walking now (``playground.movers``), seen by each LRF below their height."""
         if kernels.enabled():

@@ -473,7 +473,6 @@ class World:
         self._slabs: dict[tuple[float, float], Slab] = {}
         self._tiles: dict[int, tuple[BaseGeometry, list]] = {}  # id(footprint) -> (footprint, its pieces)
         self._query_cache: tuple[list, list[tuple[Slab, np.ndarray]]] | None = None
-        self._packed_cache: tuple[object, list[tuple[Slab, np.ndarray, PackedPieces]]] | None = None
         #: every slab's pieces and queried parts end to end, for the compiled clearance (cached per model)
         self._joined_cache: tuple[object, tuple] | None = None
 
@@ -554,18 +553,6 @@ class World:
         self._query_cache = (robot.parts_by_slab, queries)  # holds the list: its id cannot be reused
         return queries
 
-    def _packed(self, robot) -> list[tuple[Slab, np.ndarray, PackedPieces]]:
-        """:meth:`_queries` with each slab's pieces as flat arrays, for the compiled distance (cached per model)."""
-        cached = self._packed_cache
-        if cached is not None and cached[0] is robot.parts_by_slab:
-            return cached[1]
-        packed = [
-            (slab, np.ascontiguousarray(idx, dtype=np.int64), PackedPieces.of(slab.geoms))
-            for slab, idx in self._queries(robot)
-        ]
-        self._packed_cache = (robot.parts_by_slab, packed)
-        return packed
-
     def clearance(self, robot, pose: tuple[float, float, float]) -> tuple[float, str | None, str | None]:
         """3-D ground truth: the smallest distance between any robot part and any obstacle whose z-range
         overlaps that part's, with the part and obstacle names (0 or less: a collision)."""
@@ -584,17 +571,18 @@ class World:
         return best, best_part, best_obs
 
     def _joined(self, robot) -> tuple:
-        """:meth:`_packed` joined for one compiled call over every slab: (slabs, each slab's queried parts, the
-        parts end to end, where each slab's parts start, the joined pieces, where each slab's pieces start)."""
+        """:meth:`_queries` as flat arrays for one compiled call over every slab (cached per model): (slabs, each
+        slab's queried parts, the parts end to end, where each slab's parts start, the slabs' pieces joined
+        (PackedPieces.joined), where each slab's pieces start)."""
         cached = self._joined_cache
         if cached is not None and cached[0] is robot.parts_by_slab:
             return cached[1]
-        packed = self._packed(robot)
-        pieces, cut = PackedPieces.joined([pk for _, _, pk in packed])
-        idx = [i for _, i, _ in packed]
+        queries = self._queries(robot)
+        pieces, cut = PackedPieces.joined([PackedPieces.of(slab.geoms) for slab, _ in queries])
+        idx = [np.ascontiguousarray(i, dtype=np.int64) for _, i in queries]
         parts = np.concatenate([np.empty(0, dtype=np.int64), *idx])
         parts_cut = np.cumsum([0] + [len(i) for i in idx], dtype=np.int64)
-        joined = ([slab for slab, _, _ in packed], idx, parts, parts_cut, pieces, cut)
+        joined = ([slab for slab, _ in queries], idx, parts, parts_cut, pieces, cut)
         self._joined_cache = (robot.parts_by_slab, joined)
         return joined
 

@@ -24,26 +24,7 @@ ANGLES = -FOV / 2 + np.arange(int(round(FOV / RES)) + 1) * RES
 
 def synthetic_scan(pose, circles=(), walls=()) -> Scan:
     """An exact LRF scan (240°, 0.5°, 4 m) from ``pose`` of circles (x, y, r) and wall segments, world frame."""
-    x, y, yaw = pose
-    dx, dy = np.cos(ANGLES + yaw), np.sin(ANGLES + yaw)
-    r = np.full(len(ANGLES), np.inf)
-    for cx, cy, cr in circles:
-        ox, oy = x - cx, y - cy
-        b = ox * dx + oy * dy
-        disc = b * b - (ox * ox + oy * oy - cr * cr)
-        t = -b - np.sqrt(np.maximum(disc, 0.0))
-        r = np.where((disc >= 0) & (t > 0), np.minimum(r, t), r)
-    for ax, ay, bx, by in walls:
-        ex, ey = bx - ax, by - ay
-        den = dx * ey - dy * ex
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = ((ax - x) * ey - (ay - y) * ex) / den
-            u = ((ax - x) * dy - (ay - y) * dx) / den
-        r = np.where((np.abs(den) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1), np.minimum(r, t), r)
-    hit = r <= RANGE
-    ranges = np.where(hit, r, RANGE)
-    pts = np.column_stack((ranges * np.cos(ANGLES), ranges * np.sin(ANGLES)))[hit]
-    return Scan("s", 0.5, RANGE, FOV, ANGLES.copy(), ranges, hit, np.ascontiguousarray(pts))
+    return _scan_of(pose, circles, walls, FOV, RES, RANGE, 0.5, name="s")
 
 
 def remembered(mem: PointMemory, scan: Scan, pose, t) -> np.ndarray:
@@ -267,8 +248,9 @@ def test_thinning_bounds_what_a_dithering_robot_remembers(mode):
     assert np.mean(counts[0.03]) > 20  # it still remembers
 
 
-def _scan_of(pose, circles, walls, fov_rad, res_rad, range_m, height_m) -> Scan:
-    """:func:`synthetic_scan` for an LRF of its own field of view, resolution, range and height."""
+def _scan_of(pose, circles, walls, fov_rad, res_rad, range_m, height_m, name=None) -> Scan:
+    """An exact scan from ``pose`` of circles (x, y, r) and wall segments (world frame) by an LRF of the given
+    field of view, resolution, range and height."""
     full = fov_rad >= 2 * math.pi - 1e-9
     angles = -fov_rad / 2 + np.arange(int(round(fov_rad / res_rad)) + (0 if full else 1)) * res_rad
     x, y, yaw = pose
@@ -290,7 +272,8 @@ def _scan_of(pose, circles, walls, fov_rad, res_rad, range_m, height_m) -> Scan:
     hit = r <= range_m
     ranges = np.where(hit, r, range_m)
     pts = np.column_stack((ranges * np.cos(angles), ranges * np.sin(angles)))[hit]
-    return Scan(f"h{height_m}", height_m, range_m, fov_rad, angles, ranges, hit, np.ascontiguousarray(pts))
+    name = f"h{height_m}" if name is None else name
+    return Scan(name, height_m, range_m, fov_rad, angles, ranges, hit, np.ascontiguousarray(pts))
 
 
 def _as_scan_set(scans: list[Scan]):
