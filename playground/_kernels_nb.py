@@ -17,6 +17,47 @@ FAR_M = 1e9  # fpm.FAR_M
 _JIT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 
 # ---------------------------------------------------------------------------------------------
+# Constant arrays packed into three buffers (kernels.pack): views of array j by its entry in the table that starts
+# the int64 buffer ``ip`` (where it starts in its buffer, rows, columns)
+
+
+@njit(**_JIT)
+def _f1(fp, ip, j):
+    o = ip[3 * j]
+    return fp[o : o + ip[3 * j + 1]]
+
+
+@njit(**_JIT)
+def _f2(fp, ip, j):
+    o, r, c = ip[3 * j], ip[3 * j + 1], ip[3 * j + 2]
+    return fp[o : o + r * c].reshape((r, c))
+
+
+@njit(**_JIT)
+def _i1(ip, j):
+    o = ip[3 * j]
+    return ip[o : o + ip[3 * j + 1]]
+
+
+@njit(**_JIT)
+def _i2(ip, j):
+    o, r, c = ip[3 * j], ip[3 * j + 1], ip[3 * j + 2]
+    return ip[o : o + r * c].reshape((r, c))
+
+
+@njit(**_JIT)
+def _b1(bp, ip, j):
+    o = ip[3 * j]
+    return bp[o : o + ip[3 * j + 1]]
+
+
+@njit(**_JIT)
+def _b2(bp, ip, j):
+    o, r, c = ip[3 * j], ip[3 * j + 1], ip[3 * j + 2]
+    return bp[o : o + r * c].reshape((r, c))
+
+
+# ---------------------------------------------------------------------------------------------
 # LRF (reference: sensors.LrfArray.scan / _cast)
 
 
@@ -36,8 +77,28 @@ def _cast_interval(lo, width, res, n_beams, offset, ax, ay, ex, ey, cross, cos, 
                 ranges[b] = t
 
 
+#: the constant arrays of the LRF kernels, in the order kernels.pack packs them (sensors.LrfArray; no booleans)
+LRF_ARRAYS = ("segments", "seg_ex", "seg_ey", "seg_side", "reach", "seg_params", "cos", "sin", "beam_range", "offsets")
+
+
 @njit(**_JIT)
-def lrf_cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, ranges):
+def _lrf_arrays(fp, ip):
+    """The LRF kernels' constant arrays out of their pack (LRF_ARRAYS)."""
+    return (
+        _f2(fp, ip, 0), _f1(fp, ip, 1), _f1(fp, ip, 2), _f1(fp, ip, 3), _f2(fp, ip, 4), _f2(fp, ip, 5), _f1(fp, ip, 6),
+        _f1(fp, ip, 7), _f1(fp, ip, 8), _i1(ip, 9),
+    )  # fmt: skip
+
+
+@njit(**_JIT)
+def lrf_cast(x, y, yaw, cand, fp, ip, ranges):
+    """:func:`_cast` with the constant arrays packed (LRF_ARRAYS)."""
+    segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, _, _ = _lrf_arrays(fp, ip)
+    _cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, ranges)
+
+
+@njit(**_JIT)
+def _cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, ranges):
     """Cast every beam against the candidate segments ``cand`` (indices) that the sensor is in reach of and
     faces; ``ranges`` (all beams, inf) keeps the nearest crossing of each beam."""
     c, s = math.cos(yaw), math.sin(yaw)
@@ -73,7 +134,14 @@ def lrf_cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_par
 
 
 @njit(**_JIT)
-def lrf_finish(ranges, beam_range, cos, sin, offsets):
+def lrf_finish(ranges, fp, ip):
+    """:func:`_finish` with the constant arrays packed (LRF_ARRAYS)."""
+    _, _, _, _, _, _, cos, sin, beam_range, offsets = _lrf_arrays(fp, ip)
+    return _finish(ranges, beam_range, cos, sin, offsets)
+
+
+@njit(**_JIT)
+def _finish(ranges, beam_range, cos, sin, offsets):
     """Hits (range < the sensor's), ranges clipped to the range, the hit points (robot frame) and where each
     sensor's points start (``cut``, len(offsets))."""
     n = len(ranges)
@@ -105,13 +173,14 @@ def lrf_finish(ranges, beam_range, cos, sin, offsets):
 
 
 @njit(**_JIT)
-def lrf_scan(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, beam_range, offsets):
-    """:func:`lrf_cast` into fresh ranges (inf) and :func:`lrf_finish` in one call: the scan of a scene with no
-    movers and no noise (nothing to add between the two)."""
+def lrf_scan(x, y, yaw, cand, fp, ip):
+    """:func:`_cast` into fresh ranges (inf) and :func:`_finish` in one call: the scan of a scene with no movers
+    and no noise (nothing to add between the two). The constant arrays come packed (LRF_ARRAYS)."""
+    segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, beam_range, offsets = _lrf_arrays(fp, ip)
     ranges = np.full(len(cos), np.inf)
     if len(cand) > 0:
-        lrf_cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, ranges)
-    return lrf_finish(ranges, beam_range, cos, sin, offsets)
+        _cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, ranges)
+    return _finish(ranges, beam_range, cos, sin, offsets)
 
 
 @njit(**_JIT)
@@ -468,14 +537,31 @@ def _angular_distance1(a, b):
     return d if d <= e else e
 
 
+#: the constant arrays of control_step and translation_step, in the order kernels.pack packs them (translation_step
+#: reads the first eight)
+CONTROL_ARRAYS = (
+    "cxy", "cr", "blocks", "ux", "uy", "outside_fov", "taper", "phi", "alpha", "width_facing", "rot_multi", "circ_xy",
+    "circ_r", "circ_blocks", "cos_phi", "sin_phi", "omega_k", "turn_cos", "turn_sin", "turn_off", "turn_matters",
+)  # fmt: skip
+
+
+@njit(**_JIT)
+def _translation_arrays(fp, ip, bp):
+    """The translation's constant arrays out of their pack (CONTROL_ARRAYS' first eight)."""
+    return (
+        _f2(fp, ip, 0), _f1(fp, ip, 1), _i2(ip, 2), _f1(fp, ip, 3), _f1(fp, ip, 4), _b2(bp, ip, 5), _f2(fp, ip, 6),
+        _f1(fp, ip, 7),
+    )  # fmt: skip
+
+
 @njit(**_JIT)
 def translation_step(
-    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, within, cxy, cr,
-    blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty,
-    tie_tolerance
+    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, fp, ip, bp, within,
+    d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, tie_tolerance
 ):  # fmt: skip
     """:func:`_translation_into` new arrays: returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows, k and the
-    state after the step."""
+    state after the step. The constant arrays packed (kernels.pack) in the order of CONTROL_ARRAYS."""
+    cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
     mu_h = np.empty((points.shape[0], len(phi)))
     out = np.empty((4, len(phi)))
     k, state = _translation_into(
@@ -723,11 +809,9 @@ def _rotation_into(
 @njit(**_JIT)
 def control_step(
     rows, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s,
-    target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance,
-    outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty, travel_tie, footprint, lookahead, alpha,
-    width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, rot_travel, zeta_n, step,
-    tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on, keep, accel_max, alpha_max, v_max,
-    v_min
+    target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp, within, d_s, influence, tolerance, recovery_s,
+    hold, hold_rad, penalty, travel_tie, footprint, lookahead, d_r, rot_travel, zeta_n, step, tie_tolerance, turn_on,
+    keep, accel_max, alpha_max, v_max, v_min
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
     on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
@@ -743,7 +827,14 @@ def control_step(
     vx, vy), nan where the caller must apply them itself: where the translation's k is not ≥ 0). Where the
     translation's k is −2 (the recovery's choice is the reference's to make), or −1 (a tie for the reference to
     break) with ``rot_travel``, the rotation is not run (its k is −1: the caller runs it, or the whole step, in the
-    reference's way)."""
+    reference's way). The constant arrays come packed (kernels.pack), in the order of CONTROL_ARRAYS."""
+    cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
+    alpha, width_facing, rot_multi = _f1(fp, ip, 8), _f1(fp, ip, 9), _b1(bp, ip, 10)
+    circ_xy, circ_r, circ_blocks = _f2(fp, ip, 11), _f1(fp, ip, 12), _i2(ip, 13)
+    cos_phi, sin_phi, omega_k, turn_cos, turn_sin = (
+        _f1(fp, ip, 14), _f1(fp, ip, 15), _f1(fp, ip, 16), _f1(fp, ip, 17), _f1(fp, ip, 18)
+    )  # fmt: skip
+    turn_off, turn_matters = _i1(ip, 19), _b1(bp, ip, 20)
     n_h, n_p = points.shape[0], points.shape[1]
     groups = points.reshape((1, n_h * n_p, 2)) if footprint else points
     n_g = groups.shape[0]
@@ -1418,7 +1509,17 @@ def clearance(x, y, yaw, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, 
 
 
 @njit(**_JIT)
-def clearance_all(x, y, yaw, part_xy, part_ring, parts, parts_cut, obs_xy, obs_ring, obs_geom, obs_area, obs_box, cut):
+def clearance_all(x, y, yaw, fp, ip, bp):
+    """:func:`_clearance_all` with its arrays packed (kernels.pack, world.World._joined): part_xy, part_ring, parts,
+    parts_cut, obs_xy, obs_ring, obs_geom, obs_area, obs_box, cut."""
+    return _clearance_all(
+        x, y, yaw, _f2(fp, ip, 0), _i1(ip, 1), _i1(ip, 2), _i1(ip, 3), _f2(fp, ip, 4), _i1(ip, 5), _i1(ip, 6),
+        _b1(bp, ip, 7), _f2(fp, ip, 8), _i1(ip, 9),
+    )  # fmt: skip
+
+
+@njit(**_JIT)
+def _clearance_all(x, y, yaw, part_xy, part_ring, parts, parts_cut, obs_xy, obs_ring, obs_geom, obs_area, obs_box, cut):
     """:func:`clearance` of every slab in one call (reference: World.clearance's loop over the slabs): slab k's
     parts are ``parts[parts_cut[k]:parts_cut[k + 1]]``, its pieces g = cut[k] … cut[k + 1] − 1 of the slabs'
     pieces packed end to end (world.PackedPieces.joined). Returns (distance, part, piece, slab): the part as an
@@ -1553,9 +1654,10 @@ B2 = types.Array(b1, 2, "C")
 
 #: each kernel with the one signature the package calls it with (the wrappers make their inputs match)
 SIGNATURES = {
-    lrf_cast: (f8, f8, f8, I1, A2, A1, A1, A1, A2, A2, A1, A1, A1),
-    lrf_finish: (A1, A1, A1, A1, I1),
-    lrf_scan: (f8, f8, f8, I1, A2, A1, A1, A1, A2, A2, A1, A1, A1, I1),
+    # x, y, yaw, cand, the pack (LRF_ARRAYS) | ranges
+    lrf_cast: (f8, f8, f8, I1, A1, I1, A1),
+    lrf_finish: (A1, A1, I1),
+    lrf_scan: (f8, f8, f8, I1, A1, I1),
     # points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table
     obstacle_pmf: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1),
     movable_widths: (A3, f8, f8, f8, A1),
@@ -1566,26 +1668,25 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
-    # points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table | within, cxy, cr,
-    # blocks, d_s, influence, ux, uy, tolerance, outside_fov, taper, phi, recovery_s, hold, hold_rad, penalty, tie
-    translation_step: (A3, *(f8,) * 8, b1, f8, A1) + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5),
+    # points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table | the pack
+    # (CONTROL_ARRAYS), within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, tie
+    translation_step: (A3, *(f8,) * 8, b1, f8, A1) + (A1, I1, B1, *(f8,) * 9),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
     # rows, translation_step's first 12, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | translation_step's
-    # constants, footprint, lookahead, alpha, width_facing, rot_multi, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
-    # sin_phi, rot_travel, zeta_n, step, tie_tolerance, omega_k, turn_cos, turn_sin, turn_off, turn_matters, turn_on,
-    # keep, accel_max, alpha_max, v_max, v_min
+    # constants, footprint, lookahead, d_r, rot_travel, zeta_n, step, tie_tolerance, turn_on, keep, accel_max,
+    # alpha_max, v_max, v_min
     control_step: (A2, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4, *(f8,) * 4)
-    + (f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A2, A1, *(f8,) * 5)
-    + (b1, f8, A1, A1, B1, f8, A2, A1, I2, A1, A1, b1, i8, f8, f8, A1, A1, A1, I1, B1, b1, f8, *(f8,) * 4),
+    + (A1, I1, B1, *(f8,) * 9)
+    + (b1, f8, f8, b1, i8, f8, f8, b1, f8, *(f8,) * 4),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on | the
     # previous and this step's poses, keep2, t_s, memory_s, s_now, travel, spacing | the last scan's and the
     # reference's poses, tol, spread, min_ev, reach
     remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, I1, A1, A1, A2, b1) + (f8,) * 12 + (*(f8,) * 8, i8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
-    clearance_all: (f8, f8, f8, A2, I1, I1, I1, A2, I1, I1, B1, A2, I1),
+    clearance_all: (f8, f8, f8, A1, I1, B1),
     py_hypot: (f8, f8),
     # v, phi_out, omega, turn_limited, mu_o, yaw, dt, vel_x, vel_y, omega_prev, accel_max, alpha_max, v_max, v_min,
     # phi0, step, k_n

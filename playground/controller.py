@@ -538,21 +538,27 @@ class Controller:
             if kernels.enabled():
                 rows = self._circle_rows
                 ux, uy = self._unit_phi
-                translation = (
-                    float(p.influence + self._model_reach), rows.xy, rows.r, rows.block_rows, float(p.d_s),
-                    float(p.influence), ux, uy, fpm.NOTCH_TOLERANCE, self._outside_fov,
-                    self._fov_taper if self._fov_taper is not None else self._no_taper, self.phi,
-                    float(p.recovery_s), float(p.travel_hold), float(p.travel_hold_rad), float(p.reverse_penalty),
-                    float(p.travel_tie_tolerance),
-                )  # fmt: skip
                 omega_k, turn_cos, turn_sin, turn_off = fpm.turn_table(
                     self.phi, lim.omega_max, lim.omega_min, self.step_rad, p.turn_horizon_s
                 )
+                # the constant arrays in one pack, in the order of _kernels_nb.CONTROL_ARRAYS
+                packed = kernels.pack(
+                    (
+                        rows.xy, rows.r, rows.block_rows, ux, uy, self._outside_fov,
+                        self._fov_taper if self._fov_taper is not None else self._no_taper, self.phi, self._alpha_g,
+                        self._width_facing_arr, self._rot_multi_arr, self._rot_xy, self._rot_r, self._rot_blocks,
+                        self._cs_phi[0], self._cs_phi[1], omega_k, turn_cos, turn_sin, turn_off,
+                        self._turn_matters_arr,
+                    )
+                )  # fmt: skip
+                translation = (
+                    *packed, float(p.influence + self._model_reach), float(p.d_s), float(p.influence),
+                    fpm.NOTCH_TOLERANCE, float(p.recovery_s), float(p.travel_hold), float(p.travel_hold_rad),
+                    float(p.reverse_penalty), float(p.travel_tie_tolerance),
+                )  # fmt: skip
                 rotation = (
-                    p.model == "footprint", float(p.lookahead), self._alpha_g, self._width_facing_arr,
-                    self._rot_multi_arr, float(p.d_r), self._rot_xy, self._rot_r, self._rot_blocks, self._cs_phi[0],
-                    self._cs_phi[1], p.rot_goal == "travel", int(round(p.zeta_rad / self.step_rad)), self.step_rad,
-                    float(p.tie_tolerance), omega_k, turn_cos, turn_sin, turn_off, self._turn_matters_arr,
+                    p.model == "footprint", float(p.lookahead), float(p.d_r), p.rot_goal == "travel",
+                    int(round(p.zeta_rad / self.step_rad)), self.step_rad, float(p.tie_tolerance),
                     p.turn_horizon_s > 0, float(keep), float(lim.accel_max), float(lim.alpha_max), float(lim.v_max),
                     float(lim.v_min),
                 )  # fmt: skip

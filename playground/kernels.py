@@ -19,8 +19,11 @@ from __future__ import annotations
 import os
 import sys
 import threading
+from collections.abc import Sequence
 from contextlib import contextmanager
 from pathlib import Path
+
+import numpy as np
 
 MODES = ("compiled", "numpy")
 _ENV = "FPM_PLAYGROUND_KERNELS"
@@ -96,6 +99,33 @@ def get():
     return _k
 
 
+def pack(arrays: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Arrays that stay the same from one compiled call to the next (a scene's, a model's) as three buffers, for one
+    argument per kind instead of one per array: unboxing each array a compiled call takes costs 0.1–0.2 µs
+    (docs/method.md §13). Returns (float64, int64, bool): each array's elements go, in C order, into the buffer of
+    its kind (floats, integers, booleans), and the int64 buffer starts with a table of three entries per array, in
+    the order given: where its elements start in their buffer, its rows and its columns (a 1-D array: its length
+    and 1). The kernels read them back as views (``_kernels_nb._f1`` and the others), by position."""
+    n = len(arrays)
+    table = np.zeros((n, 3), dtype=np.int64)
+    parts: dict[str, list[np.ndarray]] = {"f": [], "i": [], "b": []}
+    used = {"f": 0, "i": 3 * n, "b": 0}
+    for j, a in enumerate(arrays):
+        a = np.asarray(a)
+        if a.ndim not in (1, 2):
+            raise ValueError(f"kernels.pack: array {j} has {a.ndim} dimensions, expected 1 or 2")
+        kind = {"f": "f", "i": "i", "u": "i", "b": "b"}.get(a.dtype.kind)
+        if kind is None:
+            raise ValueError(f"kernels.pack: array {j} is of dtype {a.dtype}, expected floats, integers or booleans")
+        table[j] = used[kind], a.shape[0], a.shape[1] if a.ndim == 2 else 1
+        parts[kind].append(a.ravel())
+        used[kind] += a.size
+    floats = np.concatenate([np.empty(0), *parts["f"]]).astype(np.float64)
+    ints = np.concatenate([table.ravel(), *parts["i"]]).astype(np.int64)
+    bools = np.concatenate([np.empty(0, dtype=bool), *parts["b"]]).astype(np.bool_)
+    return floats, ints, bools
+
+
 def _announce() -> None:
     print(
         f"fpm-playground: compiling the numba kernels (once, some seconds; cached in {cache_dir()})",
@@ -104,4 +134,4 @@ def _announce() -> None:
     )
 
 
-__all__ = ["MODES", "cache_dir", "enabled", "get", "mode", "set_mode", "using"]
+__all__ = ["MODES", "cache_dir", "enabled", "get", "mode", "pack", "set_mode", "using"]

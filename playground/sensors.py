@@ -135,7 +135,14 @@ class LrfArray:
             np.column_stack([self.reach_x0, self.reach_y0, self.reach_x1, self.reach_y1]), dtype=float
         ).reshape(-1, 4)
         self._all_segments = np.arange(len(self.segments), dtype=np.int64)
-        self._beam_offsets = np.ascontiguousarray(self.offsets, dtype=np.int64)
+        #: the compiled kernels' constant arrays in one pack (kernels.pack, in the order of _kernels_nb.LRF_ARRAYS;
+        #: no booleans among them: the float and int buffers)
+        self._packed = kernels.pack(
+            (
+                self.segments, self.seg_ex, self.seg_ey, self.seg_side, self._reach, self.seg_params, self.cos,
+                self.sin, self.beam_range, self.offsets,
+            )
+        )[:2]  # fmt: skip
 
     def _build_index(self) -> dict[int, np.ndarray]:
         """Cell key -> the (ascending) indices of the segments whose reach box overlaps that cell."""
@@ -248,18 +255,16 @@ class LrfArray:
             cand = self._all_segments
         if cand is None:
             cand = _NO_SEGMENTS
-        args = (
-            self.segments, self.seg_ex, self.seg_ey, self.seg_side, self._reach, self.seg_params, self.cos, self.sin,
-        )  # fmt: skip
+        fp, ip = self._packed
         if not self.noisy and (movers is None or not len(movers[1])):  # nothing to add between cast and hits
-            ranges, hit, pts, cut = kn.lrf_scan(x, y, yaw, cand, *args, self.beam_range, self._beam_offsets)
+            ranges, hit, pts, cut = kn.lrf_scan(x, y, yaw, cand, fp, ip)
             return self._scans(ranges, hit, pts, cut)
         ranges = np.full(self.n_total, np.inf)
         if len(cand):
-            kn.lrf_cast(x, y, yaw, cand, *args, ranges)
+            kn.lrf_cast(x, y, yaw, cand, fp, ip, ranges)
         self._movers(ranges, x, y, yaw, movers)
         self._noise(ranges, rng)
-        ranges, hit, pts, cut = kn.lrf_finish(ranges, self.beam_range, self.cos, self.sin, self._beam_offsets)
+        ranges, hit, pts, cut = kn.lrf_finish(ranges, fp, ip)
         return self._scans(ranges, hit, pts, cut)
 
     def _scans(self, ranges, hit, pts, cut_arr) -> ScanSet:

@@ -572,8 +572,9 @@ class World:
 
     def _joined(self, robot) -> tuple:
         """:meth:`_queries` as flat arrays for one compiled call over every slab (cached per model): (slabs, each
-        slab's queried parts, the parts end to end, where each slab's parts start, the slabs' pieces joined
-        (PackedPieces.joined), where each slab's pieces start)."""
+        slab's queried parts, where each slab's pieces start, and the kernel's arrays in one pack (kernels.pack):
+        the model's outlines (robot.outline_arrays), the parts end to end, where each slab's parts start, the
+        slabs' pieces joined (PackedPieces.joined: vertices, rings, pieces, area flags, boxes), the pieces' cut)."""
         cached = self._joined_cache
         if cached is not None and cached[0] is robot.parts_by_slab:
             return cached[1]
@@ -582,7 +583,11 @@ class World:
         idx = [np.ascontiguousarray(i, dtype=np.int64) for _, i in queries]
         parts = np.concatenate([np.empty(0, dtype=np.int64), *idx])
         parts_cut = np.cumsum([0] + [len(i) for i in idx], dtype=np.int64)
-        joined = ([slab for slab, _ in queries], idx, parts, parts_cut, pieces, cut)
+        part_xy, part_ring = robot.outline_arrays
+        packed = kernels.pack(
+            (part_xy, part_ring, parts, parts_cut, pieces.xy, pieces.ring, pieces.piece, pieces.area, pieces.box, cut)
+        )
+        joined = ([slab for slab, _ in queries], idx, cut, packed)
         self._joined_cache = (robot.parts_by_slab, joined)
         return joined
 
@@ -590,12 +595,8 @@ class World:
         """:meth:`clearance` by the compiled polygon distance (exact: the least distance over every pair of a
         part's edge and a piece's edge, 0 when one holds a point of the other), every slab in one call
         (_kernels_nb.clearance_all)."""
-        slabs, idx, parts, parts_cut, pk, cut = self._joined(robot)
-        part_xy, part_ring = robot.outline_arrays
-        d, i, g, k = kernels.get().clearance_all(
-            float(pose[0]), float(pose[1]), float(pose[2]), part_xy, part_ring, parts, parts_cut, pk.xy, pk.ring,
-            pk.piece, pk.area, pk.box, cut,
-        )  # fmt: skip
+        slabs, idx, cut, packed = self._joined(robot)
+        d, i, g, k = kernels.get().clearance_all(float(pose[0]), float(pose[1]), float(pose[2]), *packed)
         if k < 0:
             return math.inf, None, None
         return float(d), robot.parts[int(idx[k][i])].name, slabs[k].names[int(g - cut[k])]

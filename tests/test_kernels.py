@@ -514,6 +514,45 @@ def test_the_guessed_arctangent_is_well_inside_the_margin_that_trusts_it():
     assert 3 * 2 * err <= nb.GUESS_MARGIN_RAD
 
 
+def test_packed_constants_come_back_as_the_arrays_they_were():
+    """kernels.pack and the kernels' views of it (_kernels_nb._f1 and the others): every array, of each kind and
+    shape (empty ones included), comes back equal, with its dtype and shape, in the order it was given."""
+    kn = kernels.get()
+    rng = np.random.default_rng(7)
+    arrays = [
+        rng.normal(size=(5, 2)),
+        np.arange(4, dtype=np.int64),
+        rng.random(6) < 0.5,
+        np.empty((0, 360)),
+        rng.normal(size=7),
+        np.array([[0, 1], [1, 7]], dtype=np.int64),
+        rng.random((2, 3)) < 0.5,
+        np.empty(0, dtype=np.int64),
+        rng.normal(size=(3, 4)),
+    ]
+    fp, ip, bp = kernels.pack(arrays)
+    assert fp.dtype == np.float64 and ip.dtype == np.int64 and bp.dtype == np.bool_
+    views = {
+        ("f", 1): (kn._f1, (fp, ip)),
+        ("f", 2): (kn._f2, (fp, ip)),
+        ("i", 1): (kn._i1, (ip,)),
+        ("i", 2): (kn._i2, (ip,)),
+        ("b", 1): (kn._b1, (bp, ip)),
+        ("b", 2): (kn._b2, (bp, ip)),
+    }
+    for j, a in enumerate(arrays):
+        f, buffers = views[(a.dtype.kind, a.ndim)]
+        view = f(*buffers, j)
+        assert view.dtype == a.dtype and view.shape == a.shape and np.array_equal(view, a), j
+
+
+def test_packing_refuses_what_it_cannot_hold():
+    with pytest.raises(ValueError, match="array 1 has 3 dimensions"):
+        kernels.pack([np.zeros(2), np.zeros((2, 2, 2))])
+    with pytest.raises(ValueError, match="array 0 is of dtype complex128"):
+        kernels.pack([np.zeros(2, dtype=complex)])
+
+
 def test_the_compiled_hypot_is_pythons_bit_for_bit():
     """_kernels_nb.py_hypot against math.hypot (CPython's own algorithm, which libm's hypot, numba's math.hypot,
     differs from in the last bit for about 1 pair in 170): random pairs over many scales, zeros, subnormals,
