@@ -1185,7 +1185,7 @@ def _frame_change(x0, y0, yaw0, x, y, yaw):
 
 @njit(**_JIT)
 def remember_all(
-    stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on, x0, y0, yaw0,
+    stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, fp, ip, vet_on, x0, y0, yaw0,
     x1, y1, yaw1, keep2, t_s, memory_s, s_now, memory_travel, spacing, lx, ly, lyaw, rfx, rfy, rfyaw, tol, spread,
     min_evidence, reach
 ):  # fmt: skip
@@ -1201,7 +1201,8 @@ def remember_all(
 
     The beams of every LRF end to end: ``ranges_last``, ``ranges_ref`` (the last and the reference scan; empty
     when not ``vet_on``), ``cos``, ``sin``, LRF h's from ``beam_cut[h]``; ``lrf[h]`` its constants (range², limited
-    field of view, cos of half the field, range, first beam angle, resolution, full circle).
+    field of view, cos of half the field, range, first beam angle, resolution, full circle). ``lrf``, ``beam_cut``,
+    ``cos`` and ``sin`` come packed in that order (kernels.pack: ``fp``, ``ip``).
 
     Returns the points used now, stacked (H, M, 2; M the most any height has, at least 1; each row padded at
     FAR_M as fpm.stack_points pads), their times and path lengths (2, H, M), the counts (how many points each
@@ -1211,6 +1212,7 @@ def remember_all(
 
     The poses (odometry): (x0, y0, yaw0) the previous step's, (x1, y1, yaw1) this step's, (lx, ly, lyaw) the last
     scan's and (rfx, rfy, rfyaw) the reference scan's (memory.frame_change between them, as the reference does)."""
+    lrf, beam_cut, cos, sin = _f2(fp, ip, 0), _i1(ip, 1), _f1(fp, ip, 2), _f1(fp, ip, 3)
     c, s, tx, ty = _frame_change(x0, y0, yaw0, x1, y1, yaw1)
     c1, s1, tx1, ty1 = _frame_change(lx, ly, lyaw, rfx, rfy, rfyaw)
     c2, s2, tx2, ty2 = _frame_change(rfx, rfy, rfyaw, lx, ly, lyaw)
@@ -1681,10 +1683,10 @@ SIGNATURES = {
     + (A1, I1, B1, *(f8,) * 9)
     + (b1, f8, f8, b1, i8, f8, f8, b1, f8, *(f8,) * 4),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
-    # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, beam_cut, cos, sin, lrf, vet_on | the
+    # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, the pack (lrf, beam_cut, cos, sin), vet_on | the
     # previous and this step's poses, keep2, t_s, memory_s, s_now, travel, spacing | the last scan's and the
     # reference's poses, tol, spread, min_ev, reach
-    remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, I1, A1, A1, A2, b1) + (f8,) * 12 + (*(f8,) * 8, i8, f8),
+    remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, A1, I1, b1) + (f8,) * 12 + (*(f8,) * 8, i8, f8),
     clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
     clearance_all: (f8, f8, f8, A1, I1, B1),
     py_hypot: (f8, f8),

@@ -177,9 +177,9 @@ class PointMemory:
         #: (t_s, pose, ranges per height, every beam's range end to end) of recent scans, for the motion test
         self._past: deque = deque()
         self._cos_sin: list[tuple[np.ndarray, np.ndarray]] = []  # per height, of the beam angles
-        #: the compiled update's LRF constants: (H, 7) (see :meth:`_beam_block`), where each LRF's beams start
-        #: (H + 1), every beam's cos and sin end to end (None: not made yet)
-        self._beams: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        #: the compiled update's LRF constants (see :meth:`_beam_block`): how many LRFs, and the float and int
+        #: buffers of their pack (kernels.pack; None: not made yet)
+        self._beams: tuple[int, np.ndarray, np.ndarray] | None = None
         #: per height, the points of the last scan that left the view at this update and were not remembered
         #: because they moved (robot frame now)
         self.dropped_h: tuple[np.ndarray, ...] = ()
@@ -269,9 +269,8 @@ class PointMemory:
             else:
                 points_all, cut = scans.points_all, scans.cut
             beams = self._beams
-            if beams is None or len(beams[1]) != len(scans) + 1:
+            if beams is None or beams[0] != len(scans):
                 beams = self._beam_block(scans)
-            lrf, beam_cut, cos_all, sin_all = beams
             block = self._block if self._block is not None and len(self._block[3]) == len(scans) + 1 else None
             stored, tsv, counts, cut_prev = block if block is not None else self._state_as_block(len(scans))
             if ref is not None:  # the frame changes are the kernel's to work out, from the poses
@@ -280,7 +279,7 @@ class PointMemory:
                 r_last = r_ref = _EMPTY
                 test_args = _NO_TEST
             stacked, tsv, counts, gone = kernels.get().remember_all(
-                stored, tsv, counts, cut_prev, points_all, cut, r_last, r_ref, beam_cut, cos_all, sin_all, lrf,
+                stored, tsv, counts, cut_prev, points_all, cut, r_last, r_ref, beams[1], beams[2],
                 ref is not None, *self._pose, *pose, keep2, t_s, memory_s, s_now, travel, spacing, *test_args,
             )  # fmt: skip
             n_h = len(scans)
@@ -387,7 +386,7 @@ class PointMemory:
         ).reshape(len(scans), 7)
         beam_cut = np.cumsum([0] + [len(sc.angles_rad) for sc in scans], dtype=np.int64)
         angles = np.concatenate([sc.angles_rad for sc in scans]) if scans else _EMPTY
-        self._beams = (lrf, beam_cut, np.cos(angles), np.sin(angles))
+        self._beams = (len(scans), *kernels.pack((lrf, beam_cut, np.cos(angles), np.sin(angles)))[:2])
         return self._beams
 
     def _state_as_block(self, n_h: int):
