@@ -9,7 +9,11 @@ the call included), the calls per step and the time per step, and the whole step
 replayed inputs come one after another, not fresh from the step before as in an episode, so a kernel alone can
 take a little longer than inside the step: the sum is no exact share of the step (py-spy gives that). Each
 round also runs the episode with every kernel call answered from the recording, which times the Python between
-the calls alone (the step less the kernels and numba's handling of the calls); under callgrind
+the calls alone (the step less the kernels and numba's handling of the calls), and once more per kernel with that
+kernel called twice where the step calls it once: the difference ("in step", us/step) is what the kernel costs
+inside a real step, its inputs fresh from the step before, though still a floor, since the second call finds
+them in the cache the first one warmed (the replayed inputs, one after another, are colder: "us/step" overstates
+a kernel as much as "in step" understates it); under callgrind
 (``valgrind --tool=callgrind``, kernels built with ``NUMBA_CPU_NAME=generic``) that replay counts the Python's
 instructions exactly, the measure for a change of a few per cent there.
 
@@ -144,6 +148,24 @@ def run_episode(sim: Simulator) -> int:
     return steps
 
 
+def run_doubled(mod, sim: Simulator, name: str) -> float:
+    """One episode with the kernel ``name`` called twice wherever the step calls it once (the second call's answer
+    is used; the kernels are pure functions of their inputs, but for the outputs they overwrite): wall seconds."""
+    f = getattr(mod, name)
+
+    def twice(*args):
+        f(*args)
+        return f(*args)
+
+    setattr(mod, name, twice)
+    try:
+        t0 = time.perf_counter()
+        run_episode(sim)
+        return time.perf_counter() - t0
+    finally:
+        setattr(mod, name, f)
+
+
 def timed(f, inputs) -> float:
     t0 = time.perf_counter()
     for args in inputs:
@@ -185,12 +207,14 @@ def main() -> int:
             except TypeError:
                 pass
         # each round: one whole episode unrecorded, then every kernel on its inputs (and the baseline's)
-        mine, base_t, walls, glue = defaultdict(list), defaultdict(list), [], []
+        mine, base_t, walls, glue, extra = defaultdict(list), defaultdict(list), [], [], defaultdict(list)
         for rnd in range(a.repeats):
             t0 = time.perf_counter()
             run_episode(sim)
             wall = time.perf_counter() - t0
             walls.append(wall / steps * 1e6)
+            for name in names:  # what a second call costs inside the step, against the plain episode just run
+                extra[name].append((run_doubled(ours, sim, name) - wall) / steps * 1e6)
             glue.append((run_replayed(ours, sim, results) - replay_copies(results)) / steps * 1e6)
             for name in names:  # the baseline first in every other round
                 order = [("ours", getattr(ours, name)), ("theirs", compared.get(name))]
@@ -198,7 +222,7 @@ def main() -> int:
                     if f is not None:
                         (mine if who == "ours" else base_t)[name].append(timed(f, calls[name]))
         print(f"scene {path.stem}: {steps} steps; medians over {a.repeats} rounds")
-        head = f"{'kernel':<18} {'calls/step':>10} {'us/call':>9} {'us/step':>9}"
+        head = f"{'kernel':<18} {'calls/step':>10} {'us/call':>9} {'us/step':>9} {'in step':>8}"
         if theirs:
             head += f"   vs {a.against}: {'us/call':>8} {'x faster (quartiles)':>24}  same results"
         print(head)
@@ -208,7 +232,10 @@ def main() -> int:
             per_call = statistics.median(mine[name]) / len(inputs) * 1e6
             per_step = per_call * len(inputs) / steps
             total += per_step
-            line = f"{name:<18} {len(inputs) / steps:>10.1f} {per_call:>9.2f} {per_step:>9.2f}"
+            line = (
+                f"{name:<18} {len(inputs) / steps:>10.1f} {per_call:>9.2f} {per_step:>9.2f} "
+                f"{statistics.median(extra[name]):>8.2f}"
+            )
             if theirs and name not in compared:
                 line += f"   {'':>4}{'(not there, or another signature)':>34}"
             elif theirs:
@@ -226,7 +253,7 @@ def main() -> int:
                     f"{statistics.median(ratios):>8.3f} ({q[0]:.3f}-{q[2]:.3f})  {'yes' if equal else 'NO'}"
                 )
             print(line, flush=True)
-        print(f"{'all kernels':<18} {'':>10} {'':>9} {total:>9.1f}")
+        print(f"{'all kernels':<18} {'':>10} {'':>9} {total:>9.1f} {sum(map(statistics.median, extra.values())):>8.1f}")
         print(f"a whole step, for scale (the median of the rounds' episodes): {statistics.median(walls):.1f} us")
         print(
             f"the step with every kernel call answered from the recording (the Python between the calls alone): "
