@@ -10,10 +10,10 @@ replayed inputs come one after another, not fresh from the step before as in an 
 take a little longer than inside the step: the sum is no exact share of the step (py-spy gives that). Each
 round also runs the episode with every kernel call answered from the recording, which times the Python between
 the calls alone (the step less the kernels and numba's handling of the calls), and once more per kernel with that
-kernel called twice where the step calls it once: the difference ("in step", us/step) is what the kernel costs
-inside a real step, its inputs fresh from the step before, though still a floor, since the second call finds
-them in the cache the first one warmed (the replayed inputs, one after another, are colder: "us/step" overstates
-a kernel as much as "in step" understates it); under callgrind
+kernel called 1 + EXTRA_CALLS times where the step calls it once: the difference over EXTRA_CALLS ("in step",
+us/step) is what the kernel costs inside a real step, its inputs fresh from the step before, though still a
+floor, since the extra calls find them in the cache the first one warmed (the replayed inputs, one after another,
+are colder: "us/step" overstates a kernel as much as "in step" understates it); under callgrind
 (``valgrind --tool=callgrind``, kernels built with ``NUMBA_CPU_NAME=generic``) that replay counts the Python's
 instructions exactly, the measure for a change of a few per cent there.
 
@@ -148,13 +148,18 @@ def run_episode(sim: Simulator) -> int:
     return steps
 
 
+EXTRA_CALLS = 4  # the in-step measure's extra calls of a kernel per call the step makes
+
+
 def run_doubled(mod, sim: Simulator, name: str) -> float:
-    """One episode with the kernel ``name`` called twice wherever the step calls it once (the second call's answer
-    is used; the kernels are pure functions of their inputs, but for the outputs they overwrite): wall seconds."""
+    """One episode with the kernel ``name`` called 1 + EXTRA_CALLS times wherever the step calls it once (the last
+    call's answer is used; the kernels are pure functions of their inputs, but for the outputs they overwrite):
+    wall seconds."""
     f = getattr(mod, name)
 
     def twice(*args):
-        f(*args)
+        for _ in range(EXTRA_CALLS):
+            f(*args)
         return f(*args)
 
     setattr(mod, name, twice)
@@ -214,7 +219,7 @@ def main() -> int:
             wall = time.perf_counter() - t0
             walls.append(wall / steps * 1e6)
             for name in names:  # what a second call costs inside the step, against the plain episode just run
-                extra[name].append((run_doubled(ours, sim, name) - wall) / steps * 1e6)
+                extra[name].append((run_doubled(ours, sim, name) - wall) / steps / EXTRA_CALLS * 1e6)
             glue.append((run_replayed(ours, sim, results) - replay_copies(results)) / steps * 1e6)
             for name in names:  # the baseline first in every other round
                 order = [("ours", getattr(ours, name)), ("theirs", compared.get(name))]
