@@ -1,11 +1,11 @@
-"""The compiled hot path (docs/method.md §13): numba kernels for the LRF cast, the obstacle PMF, L_a, the turning
-limit and the 3-D ground truth.
+"""The compiled hot path (docs/method.md §13): numba kernels for the LRF cast, the memory, the whole control step
+(obstacle PMF, L_a, the turning limit, the small PMFs, the acceleration limits) and the 3-D ground truth.
 
-The numpy functions in :mod:`playground.fpm`, :mod:`playground.sensors` and :mod:`playground.world` stay the
-readable statement of each equation and the reference: every kernel here computes the same floating-point
-operations in the same order (tests/test_kernels.py checks them against each other on random inputs and whole
-scenes). The transcendental functions a step needs in bulk (the notches' β and w) are left to numpy on the
-arrays a kernel returns, so both paths take them from the same implementation.
+The numpy functions in :mod:`playground.fpm`, :mod:`playground.sensors`, :mod:`playground.memory` and
+:mod:`playground.world` stay the readable statement of each equation and the reference: every kernel gives the
+same numbers (tests/test_kernels.py checks them against each other on random inputs and whole scenes). Where a
+kernel needs no arctangent to be exact (the notches' ends, the motion test's bearings), it guesses with a
+polynomial and decides near a boundary exactly, as docs/method.md §13 explains.
 
 ``FPM_PLAYGROUND_KERNELS=numpy`` runs the numpy reference instead (``compiled``, the default, runs these). numba
 is imported, and the kernels compiled (or loaded from numba's cache), on the first use, not on import of the
