@@ -17,44 +17,20 @@ FAR_M = 1e9  # fpm.FAR_M
 _JIT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 
 # ---------------------------------------------------------------------------------------------
-# Constant arrays packed into three buffers (kernels.pack): views of array j by its entry in the table that starts
-# the int64 buffer ``ip`` (where it starts in its buffer, rows, columns)
+# Constant arrays packed into three buffers (kernels.pack): views of array j of a buffer (float64, int64 or bool) by its
+# entry in the table that starts the int64 buffer ``ip`` (where it starts in its buffer, rows, columns)
 
 
 @njit(**_JIT)
-def _f1(fp, ip, j):
+def _view1(buf, ip, j):
     o = ip[3 * j]
-    return fp[o : o + ip[3 * j + 1]]
+    return buf[o : o + ip[3 * j + 1]]
 
 
 @njit(**_JIT)
-def _f2(fp, ip, j):
+def _view2(buf, ip, j):
     o, r, c = ip[3 * j], ip[3 * j + 1], ip[3 * j + 2]
-    return fp[o : o + r * c].reshape((r, c))
-
-
-@njit(**_JIT)
-def _i1(ip, j):
-    o = ip[3 * j]
-    return ip[o : o + ip[3 * j + 1]]
-
-
-@njit(**_JIT)
-def _i2(ip, j):
-    o, r, c = ip[3 * j], ip[3 * j + 1], ip[3 * j + 2]
-    return ip[o : o + r * c].reshape((r, c))
-
-
-@njit(**_JIT)
-def _b1(bp, ip, j):
-    o = ip[3 * j]
-    return bp[o : o + ip[3 * j + 1]]
-
-
-@njit(**_JIT)
-def _b2(bp, ip, j):
-    o, r, c = ip[3 * j], ip[3 * j + 1], ip[3 * j + 2]
-    return bp[o : o + r * c].reshape((r, c))
+    return buf[o : o + r * c].reshape((r, c))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -85,8 +61,8 @@ LRF_ARRAYS = ("segments", "seg_ex", "seg_ey", "seg_side", "reach", "seg_params",
 def _lrf_arrays(fp, ip):
     """The LRF kernels' constant arrays out of their pack (LRF_ARRAYS)."""
     return (
-        _f2(fp, ip, 0), _f1(fp, ip, 1), _f1(fp, ip, 2), _f1(fp, ip, 3), _f2(fp, ip, 4), _f2(fp, ip, 5), _f1(fp, ip, 6),
-        _f1(fp, ip, 7), _f1(fp, ip, 8), _i1(ip, 9),
+        _view2(fp, ip, 0), _view1(fp, ip, 1), _view1(fp, ip, 2), _view1(fp, ip, 3), _view2(fp, ip, 4),
+        _view2(fp, ip, 5), _view1(fp, ip, 6), _view1(fp, ip, 7), _view1(fp, ip, 8), _view1(ip, ip, 9),
     )  # fmt: skip
 
 
@@ -549,8 +525,8 @@ CONTROL_ARRAYS = (
 def _translation_arrays(fp, ip, bp):
     """The translation's constant arrays out of their pack (CONTROL_ARRAYS' first eight)."""
     return (
-        _f2(fp, ip, 0), _f1(fp, ip, 1), _i2(ip, 2), _f1(fp, ip, 3), _f1(fp, ip, 4), _b2(bp, ip, 5), _f2(fp, ip, 6),
-        _f1(fp, ip, 7),
+        _view2(fp, ip, 0), _view1(fp, ip, 1), _view2(ip, ip, 2), _view1(fp, ip, 3), _view1(fp, ip, 4),
+        _view2(bp, ip, 5), _view2(fp, ip, 6), _view1(fp, ip, 7),
     )  # fmt: skip
 
 
@@ -829,12 +805,12 @@ def control_step(
     break) with ``rot_travel``, the rotation is not run (its k is −1: the caller runs it, or the whole step, in the
     reference's way). The constant arrays come packed (kernels.pack), in the order of CONTROL_ARRAYS."""
     cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
-    alpha, width_facing, rot_multi = _f1(fp, ip, 8), _f1(fp, ip, 9), _b1(bp, ip, 10)
-    circ_xy, circ_r, circ_blocks = _f2(fp, ip, 11), _f1(fp, ip, 12), _i2(ip, 13)
+    alpha, width_facing, rot_multi = _view1(fp, ip, 8), _view1(fp, ip, 9), _view1(bp, ip, 10)
+    circ_xy, circ_r, circ_blocks = _view2(fp, ip, 11), _view1(fp, ip, 12), _view2(ip, ip, 13)
     cos_phi, sin_phi, omega_k, turn_cos, turn_sin = (
-        _f1(fp, ip, 14), _f1(fp, ip, 15), _f1(fp, ip, 16), _f1(fp, ip, 17), _f1(fp, ip, 18)
+        _view1(fp, ip, 14), _view1(fp, ip, 15), _view1(fp, ip, 16), _view1(fp, ip, 17), _view1(fp, ip, 18)
     )  # fmt: skip
-    turn_off, turn_matters = _i1(ip, 19), _b1(bp, ip, 20)
+    turn_off, turn_matters = _view1(ip, ip, 19), _view1(bp, ip, 20)
     n_h, n_p = points.shape[0], points.shape[1]
     groups = points.reshape((1, n_h * n_p, 2)) if footprint else points
     n_g = groups.shape[0]
@@ -1212,7 +1188,7 @@ def remember_all(
 
     The poses (odometry): (x0, y0, yaw0) the previous step's, (x1, y1, yaw1) this step's, (lx, ly, lyaw) the last
     scan's and (rfx, rfy, rfyaw) the reference scan's (memory.frame_change between them, as the reference does)."""
-    lrf, beam_cut, cos, sin = _f2(fp, ip, 0), _i1(ip, 1), _f1(fp, ip, 2), _f1(fp, ip, 3)
+    lrf, beam_cut, cos, sin = _view2(fp, ip, 0), _view1(ip, ip, 1), _view1(fp, ip, 2), _view1(fp, ip, 3)
     c, s, tx, ty = _frame_change(x0, y0, yaw0, x1, y1, yaw1)
     c1, s1, tx1, ty1 = _frame_change(lx, ly, lyaw, rfx, rfy, rfyaw)
     c2, s2, tx2, ty2 = _frame_change(rfx, rfy, rfyaw, lx, ly, lyaw)
@@ -1494,35 +1470,18 @@ def _edges_cross(axy, a0, a1, bxy, b0, b1):
 
 
 @njit(**_JIT)
-def clearance(x, y, yaw, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, obs_area_rings, obs_box):
-    """The smallest distance between the robot's posed parts ``parts`` (indices; each part one closed ring of
-    ``part_xy``, robot frame, rows part_ring[i] … part_ring[i + 1] − 1) and the obstacle pieces (piece g: rings
-    obs_geom[g] … obs_geom[g + 1] − 1 of ``obs_xy``, of which those flagged in ``obs_area_rings`` bound its area;
-    ``obs_box`` its bounds). Returns (distance, part, piece); (inf, -1, -1) without pieces.
-
-    The distance of two shapes whose boundaries do not meet is the least distance of a vertex of one to an edge
-    of the other (GEOS takes the same minimum, edge pair by edge pair); they meet when two edges cross, or when
-    one holds a vertex of the other (then the distance is 0). Pieces and edges whose bounds are farther than the
-    best distance so far are left out."""
-    return _clearance_pieces(
-        math.cos(yaw), math.sin(yaw), x, y, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, obs_area_rings,
-        obs_box, 0, len(obs_geom) - 1, np.inf, -1, -1,
-    )  # fmt: skip
-
-
-@njit(**_JIT)
 def clearance_all(x, y, yaw, fp, ip, bp):
     """:func:`_clearance_all` with its arrays packed (kernels.pack, world.World._joined): part_xy, part_ring, parts,
     parts_cut, obs_xy, obs_ring, obs_geom, obs_area, obs_box, cut."""
     return _clearance_all(
-        x, y, yaw, _f2(fp, ip, 0), _i1(ip, 1), _i1(ip, 2), _i1(ip, 3), _f2(fp, ip, 4), _i1(ip, 5), _i1(ip, 6),
-        _b1(bp, ip, 7), _f2(fp, ip, 8), _i1(ip, 9),
+        x, y, yaw, _view2(fp, ip, 0), _view1(ip, ip, 1), _view1(ip, ip, 2), _view1(ip, ip, 3), _view2(fp, ip, 4),
+        _view1(ip, ip, 5), _view1(ip, ip, 6), _view1(bp, ip, 7), _view2(fp, ip, 8), _view1(ip, ip, 9),
     )  # fmt: skip
 
 
 @njit(**_JIT)
 def _clearance_all(x, y, yaw, part_xy, part_ring, parts, parts_cut, obs_xy, obs_ring, obs_geom, obs_area, obs_box, cut):
-    """:func:`clearance` of every slab in one call (reference: World.clearance's loop over the slabs): slab k's
+    """:func:`_clearance_pieces` of every slab in one call (reference: World.clearance's loop over the slabs): slab k's
     parts are ``parts[parts_cut[k]:parts_cut[k + 1]]``, its pieces g = cut[k] … cut[k + 1] − 1 of the slabs'
     pieces packed end to end (world.PackedPieces.joined). Returns (distance, part, piece, slab): the part as an
     index into the slab's parts, the piece into all the slabs' (−1s and inf without pieces). A slab wins only by
@@ -1545,8 +1504,16 @@ def _clearance_pieces(
     c, s, x, y, part_xy, part_ring, parts, obs_xy, obs_ring, obs_geom, obs_area_rings, obs_box, g0, g1, best,
     best_p, best_g
 ):  # fmt: skip
-    """:func:`clearance` over the pieces g0 … g1 − 1, starting from a best distance ``best`` (of part ``best_p``
-    and piece ``best_g``) that only a smaller distance replaces; (c, s): cos and sin of the yaw."""
+    """The smallest distance between the robot's posed parts ``parts`` (indices; each part one closed ring of
+    ``part_xy``, robot frame, rows part_ring[i] … part_ring[i + 1] − 1) and the obstacle pieces g0 … g1 − 1 (piece
+    g: rings obs_geom[g] … obs_geom[g + 1] − 1 of ``obs_xy``, of which those flagged in ``obs_area_rings`` bound its
+    area; ``obs_box`` its bounds), starting from a best distance ``best`` (of part ``best_p`` and piece ``best_g``)
+    that only a smaller distance replaces; (c, s): cos and sin of the yaw. Returns (distance, part, piece).
+
+    The distance of two shapes whose boundaries do not meet is the least distance of a vertex of one to an edge
+    of the other (GEOS takes the same minimum, edge pair by edge pair); they meet when two edges cross, or when
+    one holds a vertex of the other (then the distance is 0). Pieces and edges whose bounds are farther than the
+    best distance so far are left out."""
     n_parts = len(parts)
     if g1 <= g0:
         return best, best_p, best_g
@@ -1687,7 +1654,6 @@ SIGNATURES = {
     # previous and this step's poses, keep2, t_s, memory_s, s_now, travel, spacing | the last scan's and the
     # reference's poses, tol, spread, min_ev, reach
     remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, A1, I1, b1) + (f8,) * 12 + (*(f8,) * 8, i8, f8),
-    clearance: (f8, f8, f8, A2, I1, I1, A2, I1, I1, B1, A2),
     clearance_all: (f8, f8, f8, A1, I1, B1),
     py_hypot: (f8, f8),
     # v, phi_out, omega, turn_limited, mu_o, yaw, dt, vel_x, vel_y, omega_prev, accel_max, alpha_max, v_max, v_min,

@@ -105,7 +105,7 @@ def pack(arrays: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarr
     (docs/method.md §13). Returns (float64, int64, bool): each array's elements go, in C order, into the buffer of
     its kind (floats, integers, booleans), and the int64 buffer starts with a table of three entries per array, in
     the order given: where its elements start in their buffer, its rows and its columns (a 1-D array: its length
-    and 1). The kernels read them back as views (``_kernels_nb._f1`` and the others), by position."""
+    and 1). The kernels read them back as views (``_kernels_nb._view1``, ``_view2``), by position."""
     n = len(arrays)
     table = np.zeros((n, 3), dtype=np.int64)
     parts: dict[str, list[np.ndarray]] = {"f": [], "i": [], "b": []}

@@ -295,13 +295,11 @@ class PointMemory:
         else:
             if self._pts is None:
                 self._state_as_lists()
-            vet_args = None
-            if ref is not None:  # the motion test's frame changes and numbers
-                last_to_ref, ref_to_last = frame_change(last[1], ref[1]), frame_change(ref[1], last[1])
-                vet_args = (*last_to_ref, *ref_to_last, tol, spread, 2, reach)
+            vet = None  # the motion test's frame changes and numbers (tol, spread, reach)
+            if ref is not None:
+                vet = (frame_change(last[1], ref[1]), frame_change(ref[1], last[1]), (tol, spread, reach))
             c, s, tx, ty = frame_change(self._pose, pose)  # the previous robot frame in the present one
-            used = self._update_reference(scans, ref, last, vet_args, c, s, tx, ty, keep2, t_s, s_now, travel,
-                                          spacing)  # fmt: skip
+            used = self._update_reference(scans, ref, last, vet, c, s, tx, ty, keep2, t_s, s_now, travel, spacing)
         if self.motion_window_s > 0:
             if ranges_all is None:
                 ranges_all = np.concatenate([sc.ranges_m for sc in scans]) if scans else _EMPTY
@@ -311,21 +309,17 @@ class PointMemory:
         self._pose = pose
         return used
 
-    def _update_reference(self, scans, ref, last, vet_args, c, s, tx, ty, keep2, t_s, s_now, travel, spacing):
-        """The numpy reference of :meth:`update`'s compiled call, height by height, on the lists' state."""
+    def _update_reference(self, scans, ref, last, vet, c, s, tx, ty, keep2, t_s, s_now, travel, spacing):
+        """The numpy reference of :meth:`update`'s compiled call, height by height, on the lists' state; ``vet``:
+        (last scan → reference frame change, its inverse, (tol, spread, reach)), None without a reference scan."""
         used, dropped = [], []
-        if vet_args is not None:
-            last_to_ref, ref_to_last = vet_args[0:4], vet_args[4:8]
-            tol, spread, reach = vet_args[8], vet_args[9], vet_args[11]
         for i, scan in enumerate(scans):
             pts = scan.points_m
             stored, t_st, s_st = self._pts[i], self._t[i], self._s[i]
-            vet = ref is not None and self._fresh[i] > 0
             n_fresh = self._fresh[i]
-            if vet:
+            if vet is not None and n_fresh > 0:
                 # the last scan's points that would be remembered now: vetted, the moving ones forgotten
-                test = (tol, spread, reach)
-                gone = self._forget(i, scan, stored, c, s, tx, ty, keep2, last, ref, last_to_ref, ref_to_last, test)
+                gone = self._forget(i, scan, stored, c, s, tx, ty, keep2, last, ref, *vet)
                 if len(gone):
                     gx, gy = stored[gone, 0], stored[gone, 1]
                     dropped.append(np.column_stack((c * gx - s * gy + tx, s * gx + c * gy + ty)))

@@ -515,7 +515,7 @@ def test_the_guessed_arctangent_is_well_inside_the_margin_that_trusts_it():
 
 
 def test_packed_constants_come_back_as_the_arrays_they_were():
-    """kernels.pack and the kernels' views of it (_kernels_nb._f1 and the others): every array, of each kind and
+    """kernels.pack and the kernels' views of it (_kernels_nb._view1, _view2): every array, of each kind and
     shape (empty ones included), comes back equal, with its dtype and shape, in the order it was given."""
     kn = kernels.get()
     rng = np.random.default_rng(7)
@@ -532,17 +532,10 @@ def test_packed_constants_come_back_as_the_arrays_they_were():
     ]
     fp, ip, bp = kernels.pack(arrays)
     assert fp.dtype == np.float64 and ip.dtype == np.int64 and bp.dtype == np.bool_
-    views = {
-        ("f", 1): (kn._f1, (fp, ip)),
-        ("f", 2): (kn._f2, (fp, ip)),
-        ("i", 1): (kn._i1, (ip,)),
-        ("i", 2): (kn._i2, (ip,)),
-        ("b", 1): (kn._b1, (bp, ip)),
-        ("b", 2): (kn._b2, (bp, ip)),
-    }
+    buffers = {"f": fp, "i": ip, "b": bp}
+    views = {1: kn._view1, 2: kn._view2}
     for j, a in enumerate(arrays):
-        f, buffers = views[(a.dtype.kind, a.ndim)]
-        view = f(*buffers, j)
+        view = views[a.ndim](buffers[a.dtype.kind], ip, j)
         assert view.dtype == a.dtype and view.shape == a.shape and np.array_equal(view, a), j
 
 
