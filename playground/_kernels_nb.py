@@ -41,16 +41,20 @@ def _view2(buf, ip, j):
 def _cast_interval(lo, width, res, n_beams, offset, ax, ay, ex, ey, cross, cos, sin, ranges):
     i0 = max(math.floor(lo / res), 0.0)
     i1 = min(math.ceil((lo + width) / res), n_beams - 1.0)
-    for i in range(int(i0), int(i1) + 1):
-        b = int(offset) + i
-        bc, bs = cos[b], sin[b]
+    b0 = int(offset) + int(i0)
+    n = int(i1) - int(i0) + 1
+    if n <= 0:
+        return
+    # views from the first beam (indices from 0: numba's wraparound test on offset + i would stop vectorising)
+    cs, sn, rg = cos[b0 : b0 + n], sin[b0 : b0 + n], ranges[b0 : b0 + n]
+    for i in range(n):
+        bc, bs = cs[i], sn[i]
         denom = bc * ey - bs * ex
         inv = 1.0 / denom
         t = cross * inv
         u = (ax * bs - ay * bc) * inv
-        if abs(denom) > 1e-12 and t > 0 and u >= -1e-12 and u <= 1 + 1e-12:
-            if t < ranges[b]:
-                ranges[b] = t
+        ok = (abs(denom) > 1e-12) & (t > 0) & (u >= -1e-12) & (u <= 1 + 1e-12) & (t < rg[i])
+        rg[i] = t if ok else rg[i]
 
 
 #: the constant arrays of the LRF kernels, in the order kernels.pack packs them (sensors.LrfArray; no booleans)
@@ -408,10 +412,11 @@ def _obstacle_pmf_into(mu, points, within, cxy, cr, blocks, d_s, influence, ux, 
             v = this[j]
             b = below[j]
             below[j] = v if v > b else b
+        shifted = below[half_b:]  # (indices from 0: numba's wraparound test on j + half_b would stop vectorising)
         for j in range(size - half_b):
             v = this[j]
-            b = below[j + half_b]
-            below[j + half_b] = v if v > b else b
+            b = shifted[j]
+            shifted[j] = v if v > b else b
     tail = width - k
     for r in range(n_h):
         o = r * width
@@ -969,10 +974,19 @@ def orientation_score(mu, n, step):
     c = np.empty(k + 2 * n + 1)
     c[0] = 0.0
     acc = 0.0
-    for j in range(k + 2 * n):
-        m = j - n  # ext = mu[-n:], mu, mu[:n]
-        acc += mu[m % k]
+    # the cumulative sum over ext = mu[-n:], mu, mu[:n], in that order (n <= k: the caller's reference case else)
+    tail = mu[k - n :]
+    for j in range(n):
+        acc += tail[j]
         c[j + 1] = acc
+    body = c[n + 1 :]
+    for j in range(k):
+        acc += mu[j]
+        body[j] = acc
+    rest = c[n + k + 1 :]
+    for j in range(n):
+        acc += mu[j]
+        rest[j] = acc
     for i in range(k):
         out[i] = (c[2 * n + 1 + i] - c[i]) * step
     return out

@@ -144,7 +144,7 @@ def test_small_pmfs_are_the_reference(seed, k):
     g = float(rng.uniform(-math.pi, math.pi))
     assert_same(*both(fpm.mu_goal, phi, g, float(rng.uniform(0, 5)), 0.5, 0.3))
     mu = rng.uniform(0, 1, k)
-    for zeta in (0.0, math.radians(10), math.radians(50)):
+    for zeta in (0.0, math.radians(10), math.radians(50), 1.5 * math.pi, 2.0 * math.pi):  # up to n = K
         assert_same(*both(fpm.orientation_score, mu, zeta))
     c = rng.uniform(-0.5, 0.5, (int(rng.integers(1, 7)), 2))
     r = rng.uniform(0.02, 0.35, len(c))
