@@ -136,19 +136,17 @@ def _finish(ranges, beam_range, cos, sin, offsets):
     pts = np.empty((n_hit, 2))
     cut = np.empty(len(offsets), dtype=np.int64)
     i = 0
-    o = 0
-    for b in range(n):
-        while o < len(offsets) and offsets[o] <= b:
-            cut[o] = i
-            o += 1
-        if hit[b]:
-            r = out[b]
-            pts[i, 0] = r * cos[b]
-            pts[i, 1] = r * sin[b]
-            i += 1
-    while o < len(offsets):
+    for o in range(len(offsets)):  # sensor by sensor over views from its first beam (offsets rise; the last is n)
         cut[o] = i
-        o += 1
+        if o + 1 < len(offsets):
+            b0, b1 = min(offsets[o], n), min(offsets[o + 1], n)
+            out_o, hit_o, cos_o, sin_o = out[b0:b1], hit[b0:b1], cos[b0:b1], sin[b0:b1]
+            for b in range(b1 - b0):
+                if hit_o[b]:
+                    r = out_o[b]
+                    pts[i, 0] = r * cos_o[b]
+                    pts[i, 1] = r * sin_o[b]
+                    i += 1
     return out, hit, pts, cut
 
 
