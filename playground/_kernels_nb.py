@@ -517,10 +517,20 @@ def _angular_distance1(a, b):
 
 
 #: the constant arrays of control_step and translation_step, in the order kernels.pack packs them (translation_step
-#: reads the first eight)
+#: reads the first eight, and the scalars)
 CONTROL_ARRAYS = (
     "cxy", "cr", "blocks", "ux", "uy", "outside_fov", "taper", "phi", "alpha", "width_facing", "rot_multi", "circ_xy",
     "circ_r", "circ_blocks", "cos_phi", "sin_phi", "omega_k", "turn_cos", "turn_sin", "turn_off", "turn_matters",
+    "scalars",
+)  # fmt: skip
+
+#: the numbers of control_step and translation_step that change only with the parameters, the limits and the model,
+#: in the order of the pack's "scalars" array (float64; True/False as 1/0): translation_step reads the first nine.
+#: As one array in the pack they cost nothing to pass; as 22 arguments they cost about 1 µs a call to unbox.
+CONTROL_SCALARS = (
+    "within", "d_s", "influence", "tolerance", "recovery_s", "hold", "hold_rad", "penalty", "travel_tie", "footprint",
+    "lookahead", "d_r", "rot_travel", "zeta_n", "step", "tie_tolerance", "turn_on", "keep", "accel_max", "alpha_max",
+    "v_max", "v_min",
 )  # fmt: skip
 
 
@@ -534,13 +544,21 @@ def _translation_arrays(fp, ip, bp):
 
 
 @njit(**_JIT)
+def _translation_scalars(fp, ip):
+    """The translation's constant numbers out of the pack's scalars (CONTROL_SCALARS' first nine)."""
+    k = _view1(fp, ip, 21)
+    return k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8]
+
+
+@njit(**_JIT)
 def translation_step(
-    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, fp, ip, bp, within,
-    d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, tie_tolerance
+    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, fp, ip, bp
 ):  # fmt: skip
     """:func:`_translation_into` new arrays: returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows, k and the
-    state after the step. The constant arrays packed (kernels.pack) in the order of CONTROL_ARRAYS."""
+    state after the step. The constant arrays and numbers packed (kernels.pack) in the order of CONTROL_ARRAYS
+    and CONTROL_SCALARS."""
     cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
+    within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, tie_tolerance = _translation_scalars(fp, ip)
     mu_h = np.empty((points.shape[0], len(phi)))
     out = np.empty((4, len(phi)))
     k, state = _translation_into(
@@ -788,9 +806,7 @@ def _rotation_into(
 @njit(**_JIT)
 def control_step(
     rows, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s,
-    target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp, within, d_s, influence, tolerance, recovery_s,
-    hold, hold_rad, penalty, travel_tie, footprint, lookahead, d_r, rot_travel, zeta_n, step, tie_tolerance, turn_on,
-    keep, accel_max, alpha_max, v_max, v_min
+    target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
     on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
@@ -806,8 +822,14 @@ def control_step(
     vx, vy), nan where the caller must apply them itself: where the translation's k is not ≥ 0). Where the
     translation's k is −2 (the recovery's choice is the reference's to make), or −1 (a tie for the reference to
     break) with ``rot_travel``, the rotation is not run (its k is −1: the caller runs it, or the whole step, in the
-    reference's way). The constant arrays come packed (kernels.pack), in the order of CONTROL_ARRAYS."""
+    reference's way). The constant arrays and numbers come packed (kernels.pack), in the order of CONTROL_ARRAYS
+    and CONTROL_SCALARS."""
     cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
+    within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, travel_tie = _translation_scalars(fp, ip)
+    k_s = _view1(fp, ip, 21)
+    footprint, lookahead, d_r, rot_travel = k_s[9] != 0.0, k_s[10], k_s[11], k_s[12] != 0.0
+    zeta_n, step, tie_tolerance, turn_on, keep = int(k_s[13]), k_s[14], k_s[15], k_s[16] != 0.0, k_s[17]
+    accel_max, alpha_max, v_max, v_min = k_s[18], k_s[19], k_s[20], k_s[21]
     alpha, width_facing, rot_multi = _view1(fp, ip, 8), _view1(fp, ip, 9), _view1(bp, ip, 10)
     circ_xy, circ_r, circ_blocks = _view2(fp, ip, 11), _view1(fp, ip, 12), _view2(ip, ip, 13)
     cos_phi, sin_phi, omega_k, turn_cos, turn_sin = (
@@ -1650,17 +1672,13 @@ SIGNATURES = {
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
     # points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table | the pack
-    # (CONTROL_ARRAYS), within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, tie
-    translation_step: (A3, *(f8,) * 8, b1, f8, A1) + (A1, I1, B1, *(f8,) * 9),
+    # (CONTROL_ARRAYS, CONTROL_SCALARS)
+    translation_step: (A3, *(f8,) * 8, b1, f8, A1) + (A1, I1, B1),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
-    # rows, translation_step's first 12, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | translation_step's
-    # constants, footprint, lookahead, d_r, rot_travel, zeta_n, step, tie_tolerance, turn_on, keep, accel_max,
-    # alpha_max, v_max, v_min
-    control_step: (A2, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4, *(f8,) * 4)
-    + (A1, I1, B1, *(f8,) * 9)
-    + (b1, f8, f8, b1, i8, f8, f8, b1, f8, *(f8,) * 4),
+    # rows, translation_step's first 12, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | the pack
+    control_step: (A2, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4, *(f8,) * 4) + (A1, I1, B1),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, the pack (lrf, beam_cut, cos, sin), vet_on | the
     # previous and this step's poses, keep2, t_s, memory_s, s_now, travel, spacing | the last scan's and the

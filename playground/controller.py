@@ -518,7 +518,7 @@ class Controller:
         needs the reference (nothing changed)."""
         mu_o_h, out, k, state = kernels.get().translation_step(
             *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), *self._derived()[2]
-        )
+        )  # (the pack: its arrays and numbers)
         if k == -2:
             return None
         return (*self._translation_result(mu_o_h, out, 0, k, state, phi_g, t_s, prev), None)
@@ -527,43 +527,42 @@ class Controller:
         """What follows from the parameters, the limits and the model alone (the simulator may replace the
         parameters or the limits between two steps): whether the rotation step compiles (not where ζ spans more
         than the grid, orientation_score's reference case), the turning limit's clearance, and on the compiled path
-        the constant arguments of _kernels_nb.translation_step and of control_step's rotation part (else None).
-        Made on a step, after the field of view is known."""
+        the constant arguments of _kernels_nb.translation_step and control_step: their arrays and numbers in one pack
+        (else None). Made on a step, after the field of view is known."""
         p, lim = self.p, self.limits
         of = self._derived_of
         if of is None or of[0] is not p or of[1] is not lim or (of[2][2] is None and kernels.enabled()):
             compiles = int(round(p.zeta_rad / self.step_rad)) <= len(self.phi)
             keep = p.d_s if p.turn_clearance_m is None else p.turn_clearance_m
-            consts = (None, None)
+            packed = None
             if kernels.enabled():
                 rows = self._circle_rows
                 ux, uy = self._unit_phi
                 omega_k, turn_cos, turn_sin, turn_off = fpm.turn_table(
                     self.phi, lim.omega_max, lim.omega_min, self.step_rad, p.turn_horizon_s
                 )
-                # the constant arrays in one pack, in the order of _kernels_nb.CONTROL_ARRAYS
+                # the numbers, in the order of _kernels_nb.CONTROL_SCALARS (True and False as 1 and 0)
+                scalars = np.array(
+                    [
+                        p.influence + self._model_reach, p.d_s, p.influence, fpm.NOTCH_TOLERANCE, p.recovery_s,
+                        p.travel_hold, p.travel_hold_rad, p.reverse_penalty, p.travel_tie_tolerance,
+                        p.model == "footprint", p.lookahead, p.d_r, p.rot_goal == "travel",
+                        int(round(p.zeta_rad / self.step_rad)), self.step_rad, p.tie_tolerance, p.turn_horizon_s > 0,
+                        keep, lim.accel_max, lim.alpha_max, lim.v_max, lim.v_min,
+                    ],
+                    dtype=float,
+                )  # fmt: skip
+                # the constant arrays and the numbers in one pack, in the order of _kernels_nb.CONTROL_ARRAYS
                 packed = kernels.pack(
                     (
                         rows.xy, rows.r, rows.block_rows, ux, uy, self._outside_fov,
                         self._fov_taper if self._fov_taper is not None else self._no_taper, self.phi, self._alpha_g,
                         self._width_facing_arr, self._rot_multi_arr, self._rot_xy, self._rot_r, self._rot_blocks,
                         self._cs_phi[0], self._cs_phi[1], omega_k, turn_cos, turn_sin, turn_off,
-                        self._turn_matters_arr,
+                        self._turn_matters_arr, scalars,
                     )
                 )  # fmt: skip
-                translation = (
-                    *packed, float(p.influence + self._model_reach), float(p.d_s), float(p.influence),
-                    fpm.NOTCH_TOLERANCE, float(p.recovery_s), float(p.travel_hold), float(p.travel_hold_rad),
-                    float(p.reverse_penalty), float(p.travel_tie_tolerance),
-                )  # fmt: skip
-                rotation = (
-                    p.model == "footprint", float(p.lookahead), float(p.d_r), p.rot_goal == "travel",
-                    int(round(p.zeta_rad / self.step_rad)), self.step_rad, float(p.tie_tolerance),
-                    p.turn_horizon_s > 0, float(keep), float(lim.accel_max), float(lim.alpha_max), float(lim.v_max),
-                    float(lim.v_min),
-                )  # fmt: skip
-                consts = (translation, rotation)
-            self._derived_of = (p, lim, (compiles, keep, *consts))
+            self._derived_of = (p, lim, (compiles, keep, packed))
         return self._derived_of[2]
 
     def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev):
@@ -573,9 +572,9 @@ class Controller:
         command (v, φ, ω and the velocity vector) or None where the translation left a tie to the reference), or
         None for the second where the translation left a tie to the reference and the rotation needs its φ_out
         (``rot_goal: travel``); None where the recovery's choice needs the reference (nothing changed)."""
-        _, _, translation_consts, rotation_consts = self._derived()
+        packed = self._derived()[2]
         n_h = stacked.shape[0]
-        n_g = 1 if rotation_consts[0] else n_h  # footprint: one group
+        n_g = 1 if self.p.model == "footprint" else n_h  # footprint: one group
         # every PMF of the step in one array's rows (_kernels_nb.control_step): one array made here instead of
         # seven handed back by the kernel (each costs a call into Python)
         rows = np.empty((n_h + n_g + 8, len(self.phi)))
@@ -584,7 +583,7 @@ class Controller:
             rows, *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), math.cos(phi_g),
             math.sin(phi_g), np.nan if self._target_yaw is None else float(self._target_yaw),
             0.0 if self._turn_side is None else float(self._turn_side), float(dt), *self._vel, float(self._omega),
-            *translation_consts, *rotation_consts,
+            *packed,
         )  # fmt: skip
         if k == -2:
             return None
