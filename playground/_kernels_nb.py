@@ -136,17 +136,18 @@ def _finish(ranges, beam_range, cos, sin, offsets):
     pts = np.empty((n_hit, 2))
     cut = np.empty(len(offsets), dtype=np.int64)
     i = 0
-    for o in range(len(offsets)):  # sensor by sensor over views from its first beam (offsets rise; the last is n)
+    for o in range(len(offsets) - 1):  # sensor by sensor, over views from its first beam (offsets rise to n)
         cut[o] = i
-        if o + 1 < len(offsets):
-            b0, b1 = min(offsets[o], n), min(offsets[o + 1], n)
-            out_o, hit_o, cos_o, sin_o = out[b0:b1], hit[b0:b1], cos[b0:b1], sin[b0:b1]
-            for b in range(b1 - b0):
-                if hit_o[b]:
-                    r = out_o[b]
-                    pts[i, 0] = r * cos_o[b]
-                    pts[i, 1] = r * sin_o[b]
-                    i += 1
+        b0, b1 = min(offsets[o], n), min(offsets[o + 1], n)
+        out_o, hit_o, cos_o, sin_o = out[b0:b1], hit[b0:b1], cos[b0:b1], sin[b0:b1]
+        for b in range(b1 - b0):
+            if hit_o[b]:
+                r = out_o[b]
+                pts[i, 0] = r * cos_o[b]
+                pts[i, 1] = r * sin_o[b]
+                i += 1
+    if len(offsets) > 0:
+        cut[len(offsets) - 1] = i
     return out, hit, pts, cut
 
 
@@ -532,6 +533,7 @@ CONTROL_SCALARS = (
     "lookahead", "d_r", "rot_travel", "zeta_n", "step", "tie_tolerance", "turn_on", "keep", "accel_max", "alpha_max",
     "v_max", "v_min",
 )  # fmt: skip
+_SCALARS = CONTROL_ARRAYS.index("scalars")  # the numbers' place in the pack
 
 
 @njit(**_JIT)
@@ -546,7 +548,7 @@ def _translation_arrays(fp, ip, bp):
 @njit(**_JIT)
 def _translation_scalars(fp, ip):
     """The translation's constant numbers out of the pack's scalars (CONTROL_SCALARS' first nine)."""
-    k = _view1(fp, ip, 21)
+    k = _view1(fp, ip, _SCALARS)
     return k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8]
 
 
@@ -826,7 +828,7 @@ def control_step(
     and CONTROL_SCALARS."""
     cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
     within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, travel_tie = _translation_scalars(fp, ip)
-    k_s = _view1(fp, ip, 21)
+    k_s = _view1(fp, ip, _SCALARS)
     footprint, lookahead, d_r, rot_travel = k_s[9] != 0.0, k_s[10], k_s[11], k_s[12] != 0.0
     zeta_n, step, tie_tolerance, turn_on, keep = int(k_s[13]), k_s[14], k_s[15], k_s[16] != 0.0, k_s[17]
     accel_max, alpha_max, v_max, v_min = k_s[18], k_s[19], k_s[20], k_s[21]

@@ -532,36 +532,39 @@ class Controller:
         p, lim = self.p, self.limits
         of = self._derived_of
         if of is None or of[0] is not p or of[1] is not lim or (of[2][2] is None and kernels.enabled()):
-            compiles = int(round(p.zeta_rad / self.step_rad)) <= len(self.phi)
+            zeta_n = int(round(p.zeta_rad / self.step_rad))
+            compiles = zeta_n <= len(self.phi)
             keep = p.d_s if p.turn_clearance_m is None else p.turn_clearance_m
             packed = None
             if kernels.enabled():
+                kn = kernels.get()
                 rows = self._circle_rows
                 ux, uy = self._unit_phi
                 omega_k, turn_cos, turn_sin, turn_off = fpm.turn_table(
                     self.phi, lim.omega_max, lim.omega_min, self.step_rad, p.turn_horizon_s
                 )
-                # the numbers, in the order of _kernels_nb.CONTROL_SCALARS (True and False as 1 and 0)
-                scalars = np.array(
-                    [
-                        p.influence + self._model_reach, p.d_s, p.influence, fpm.NOTCH_TOLERANCE, p.recovery_s,
-                        p.travel_hold, p.travel_hold_rad, p.reverse_penalty, p.travel_tie_tolerance,
-                        p.model == "footprint", p.lookahead, p.d_r, p.rot_goal == "travel",
-                        int(round(p.zeta_rad / self.step_rad)), self.step_rad, p.tie_tolerance, p.turn_horizon_s > 0,
-                        keep, lim.accel_max, lim.alpha_max, lim.v_max, lim.v_min,
-                    ],
-                    dtype=float,
-                )  # fmt: skip
-                # the constant arrays and the numbers in one pack, in the order of _kernels_nb.CONTROL_ARRAYS
-                packed = kernels.pack(
-                    (
-                        rows.xy, rows.r, rows.block_rows, ux, uy, self._outside_fov,
-                        self._fov_taper if self._fov_taper is not None else self._no_taper, self.phi, self._alpha_g,
-                        self._width_facing_arr, self._rot_multi_arr, self._rot_xy, self._rot_r, self._rot_blocks,
-                        self._cs_phi[0], self._cs_phi[1], omega_k, turn_cos, turn_sin, turn_off,
-                        self._turn_matters_arr, scalars,
-                    )
-                )  # fmt: skip
+                # the numbers and the arrays by name, packed in the kernels' own orders (CONTROL_SCALARS, as
+                # float64 with True and False as 1 and 0; CONTROL_ARRAYS): a name left out is a KeyError, not a shift
+                numbers = {
+                    "within": p.influence + self._model_reach, "d_s": p.d_s, "influence": p.influence,
+                    "tolerance": fpm.NOTCH_TOLERANCE, "recovery_s": p.recovery_s, "hold": p.travel_hold,
+                    "hold_rad": p.travel_hold_rad, "penalty": p.reverse_penalty, "travel_tie": p.travel_tie_tolerance,
+                    "footprint": p.model == "footprint", "lookahead": p.lookahead, "d_r": p.d_r,
+                    "rot_travel": p.rot_goal == "travel", "zeta_n": zeta_n, "step": self.step_rad,
+                    "tie_tolerance": p.tie_tolerance, "turn_on": p.turn_horizon_s > 0, "keep": keep,
+                    "accel_max": lim.accel_max, "alpha_max": lim.alpha_max, "v_max": lim.v_max, "v_min": lim.v_min,
+                }  # fmt: skip
+                arrays = {
+                    "cxy": rows.xy, "cr": rows.r, "blocks": rows.block_rows, "ux": ux, "uy": uy,
+                    "outside_fov": self._outside_fov,
+                    "taper": self._fov_taper if self._fov_taper is not None else self._no_taper, "phi": self.phi,
+                    "alpha": self._alpha_g, "width_facing": self._width_facing_arr, "rot_multi": self._rot_multi_arr,
+                    "circ_xy": self._rot_xy, "circ_r": self._rot_r, "circ_blocks": self._rot_blocks,
+                    "cos_phi": self._cs_phi[0], "sin_phi": self._cs_phi[1], "omega_k": omega_k, "turn_cos": turn_cos,
+                    "turn_sin": turn_sin, "turn_off": turn_off, "turn_matters": self._turn_matters_arr,
+                    "scalars": np.array([float(numbers[n]) for n in kn.CONTROL_SCALARS]),
+                }  # fmt: skip
+                packed = kernels.pack([arrays[n] for n in kn.CONTROL_ARRAYS])
             self._derived_of = (p, lim, (compiles, keep, packed))
         return self._derived_of[2]
 
