@@ -123,18 +123,28 @@ def lrf_finish(ranges, fp, ip):
 @njit(**_JIT)
 def _finish(ranges, beam_range, cos, sin, offsets):
     """Hits (range < the sensor's), ranges clipped to the range, the hit points (robot frame) and where each
-    sensor's points start (``cut``, len(offsets))."""
+    sensor's points start (``cut``, len(offsets)): :func:`_finish_into` new arrays."""
     n = len(ranges)
-    hit = np.empty(n, dtype=np.bool_)
     out = np.empty(n)
+    hit = np.empty(n, dtype=np.bool_)
+    pts = np.empty((n, 2))
+    cut = np.empty(len(offsets), dtype=np.int64)
+    n_hit = _finish_into(ranges, beam_range, cos, sin, offsets, out, hit, pts, cut)
+    return out, hit, pts[:n_hit], cut
+
+
+@njit(**_JIT)
+def _finish_into(ranges, beam_range, cos, sin, offsets, out, hit, pts, cut):
+    """:func:`_finish` into ``out`` (the clipped ranges; may be ``ranges`` itself), ``hit``, ``pts`` (room for every
+    beam's point: the first ones are the hits) and ``cut``; returns how many hits."""
+    n = len(ranges)
     n_hit = 0
     for b in range(n):
-        h = ranges[b] < beam_range[b]
+        r = ranges[b]
+        h = r < beam_range[b]
         hit[b] = h
-        out[b] = ranges[b] if h else beam_range[b]
+        out[b] = r if h else beam_range[b]
         n_hit += h
-    pts = np.empty((n_hit, 2))
-    cut = np.empty(len(offsets), dtype=np.int64)
     i = 0
     for o in range(len(offsets) - 1):  # sensor by sensor, over views from its first beam (offsets rise to n)
         cut[o] = i
@@ -148,18 +158,24 @@ def _finish(ranges, beam_range, cos, sin, offsets):
                 i += 1
     if len(offsets) > 0:
         cut[len(offsets) - 1] = i
-    return out, hit, pts, cut
+    return n_hit
 
 
 @njit(**_JIT)
-def lrf_scan(x, y, yaw, cand, fp, ip):
-    """:func:`_cast` into fresh ranges (inf) and :func:`_finish` in one call: the scan of a scene with no movers
-    and no noise (nothing to add between the two). The constant arrays come packed (LRF_ARRAYS)."""
+def lrf_scan(x, y, yaw, cand, fp, ip, ranges, hit, pts, cut):
+    """:func:`_cast` into ``ranges`` (every beam's; filled with inf first) and :func:`_finish_into` in place, in one
+    call: the scan of a scene with no movers and no noise (nothing to add between the two). Writes the clipped
+    ranges, ``hit``, the hit points into the first rows of ``pts`` (room for every beam) and ``cut``; returns how
+    many hits (four arrays written into, none handed back: each array handed back costs a call into Python,
+    docs/method.md §13). The constant arrays come packed (LRF_ARRAYS)."""
     segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, beam_range, offsets = _lrf_arrays(fp, ip)
-    ranges = np.full(len(cos), np.inf)
+    n = len(cos)
+    if ranges.shape[0] != n or hit.shape[0] != n or pts.shape[0] != n or cut.shape[0] != len(offsets):
+        raise ValueError("lrf_scan: ranges, hit and pts need a row per beam, cut one per LRF and one more")
+    ranges[:] = np.inf
     if len(cand) > 0:
         _cast(x, y, yaw, cand, segments, seg_ex, seg_ey, seg_side, reach, seg_params, cos, sin, ranges)
-    return _finish(ranges, beam_range, cos, sin, offsets)
+    return _finish_into(ranges, beam_range, cos, sin, offsets, ranges, hit, pts, cut)
 
 
 @njit(**_JIT)
@@ -303,15 +319,11 @@ def _obstacle_pmf_into(mu, points, within, cxy, cr, blocks, d_s, influence, ux, 
     n_lev = 1
     table[:size] = 0.0
     scale = influence - d_s
-    clear = np.empty(n_p)
     w2 = within * within
-    near_x = np.empty(n_p)
-    near_y = np.empty(n_p)
-    xs = np.empty(n_p)
-    ys = np.empty(n_p)
-    dep = np.empty(n_p)
-    j1s = np.empty(n_p, dtype=np.int64)
-    j2s = np.empty(n_p, dtype=np.int64)
+    work = np.empty((6, n_p))  # the scratch rows, one allocation of each kind (docs/method.md §13)
+    near_x, near_y, clear, xs, ys, dep = work[0], work[1], work[2], work[3], work[4], work[5]
+    iwork = np.empty((2, n_p), dtype=np.int64)
+    j1s, j2s = iwork[0], iwork[1]
     sure = np.empty(n_p, dtype=np.bool_)
     margin = GUESS_MARGIN_RAD * inv_step
     for h in range(n_h):
@@ -718,8 +730,10 @@ def rotation_step(
     h) as rows, k, and the new target_yaw and turn_side."""
     rmu_o_g = np.empty((groups.shape[0], len(phi)))
     pmf = np.empty((3, len(phi)))
-    g_out, need, k, target, side = _rotation_into(
-        rmu_o_g, pmf, groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r,
+    g_out = np.empty((3, groups.shape[0]))
+    need = np.empty(groups.shape[0], dtype=np.bool_)
+    k, target, side = _rotation_into(
+        g_out, need, rmu_o_g, pmf, groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r,
         circ_blocks, cos_phi, sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw,
     )  # fmt: skip
     return g_out, need, rmu_o_g, pmf, k, target, side
@@ -727,20 +741,19 @@ def rotation_step(
 
 @njit(**_JIT)
 def _rotation_into(
-    rmu_o_g, pmf, groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks,
-    cos_phi, sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
+    g_out, need, rmu_o_g, pmf, groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r,
+    circ_blocks, cos_phi, sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
 ):  # fmt: skip
     """The rotational decision of one control step (reference: the rotation part of Controller.step and
     Controller._choose_orientation, docs/method.md §6, §7.2): L_a per group (``c``, ``s``: cos and sin of φ_g),
     eq. (5), rμ_o per group (eq. 6, over the group's circles ``circ_blocks``), rμ_o, rμ_mix with ``rmu_g``, h
     (eq. 7) and ψ_ori's index with its tie rules. ``target_yaw`` nan and ``turn_side`` 0 stand for None.
-    Writes rμ_o per group into ``rmu_o_g`` (G, K) and (rμ_o, rμ_mix, h) into the rows of ``pmf`` (3, K); returns
-    (la, left, right) as rows, need, k, and the new target_yaw and turn_side."""
+    Writes (la, left, right) per group into the rows of ``g_out`` (3, G), whether each group needs rotation into
+    ``need`` (G), rμ_o per group into ``rmu_o_g`` (G, K) and (rμ_o, rμ_mix, h) into the rows of ``pmf`` (3, K);
+    returns k and the new target_yaw and turn_side."""
     n_g = groups.shape[0]
     k_n = len(phi)
     la, left, right = movable_widths(groups, c, s, lookahead, alpha)
-    g_out = np.empty((3, n_g))
-    need = np.empty(n_g, dtype=np.bool_)
     rmu_o_g[:] = 1.0
     any_need = False
     for g in range(n_g):
@@ -759,7 +772,7 @@ def _rotation_into(
         for i in range(1, k_n):
             if abs(phi[i]) < abs(phi[k]):
                 k = i
-        return g_out, need, k, np.nan, turn_side
+        return k, np.nan, turn_side
     best = h[0]
     for i in range(1, k_n):
         if h[i] > best:
@@ -772,7 +785,7 @@ def _rotation_into(
                 d = abs(_wrap1(phi[i] - phi_g))
                 if d < dk:
                     dk, k = d, i
-        return g_out, need, k, np.nan, 0.0
+        return k, np.nan, 0.0
     floor = best * (1.0 - tie_tolerance) - 1e-12
     if turn_side == 0.0:  # fixed when the turn starts: the front turns toward the nearer side of the gap
         i = -1
@@ -802,13 +815,13 @@ def _rotation_into(
             if h[i] >= floor and (not on_side or _on_side(phi[i], phi_g, turn_side)):
                 if k < 0 or h[i] > hk:
                     hk, k = h[i], i
-    return g_out, need, k, _wrap1(yaw + phi[k]), turn_side
+    return k, _wrap1(yaw + phi[k]), turn_side
 
 
 @njit(**_JIT)
 def control_step(
-    rows, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c, s,
-    target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp
+    rows, g_out, need, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c,
+    s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
     on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
@@ -817,8 +830,9 @@ def control_step(
     fpm.turn_limit_factor over the sweep's angles ``turn_cos``/``turn_sin`` [turn_off[k], turn_off[k + 1]),
     clearance ``keep``). Every PMF goes into a row of ``rows`` (H + G + 8, K; G = 1 when ``footprint``, else H):
     tμ_o^{hi} (H rows), tμ_o, tμ_g, tμ_mix, the weight, rμ_g, rμ_o per group (G rows), rμ_o, rμ_mix and h (one
-    array filled in place, where each array handed back to Python would cost a call into it). Returns the
-    translation's k and state, (la, left, right) per group as rows, need, the rotation's k, the new target_yaw
+    array filled in place, where each array handed back to Python would cost a call into it); (la, left, right) per
+    group into the rows of ``g_out`` (3, G) and whether each group needs rotation into ``need`` (G; all False
+    where the rotation is not run). Returns the translation's k and state, the rotation's k, the new target_yaw
     and turn_side, ω and the turning limit's factor, and the command after the acceleration limits
     (:func:`accelerate`, from the time step ``dt`` and the last command (vel_x, vel_y), ``omega_prev``: (v, φ, ω,
     vx, vy), nan where the caller must apply them itself: where the translation's k is not ≥ 0). Where the
@@ -843,6 +857,8 @@ def control_step(
     n_g = groups.shape[0]
     if rows.shape[0] != n_h + n_g + 8 or rows.shape[1] != len(phi):
         raise ValueError("control_step: rows must be (H + G + 8, K)")
+    if g_out.shape[0] != 3 or g_out.shape[1] != n_g or need.shape[0] != n_g:
+        raise ValueError("control_step: g_out must be (3, G) and need (G,)")
     out = rows[n_h : n_h + 4]
     k_t, state = _translation_into(
         rows[:n_h], out, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref,
@@ -853,11 +869,12 @@ def control_step(
     none = (np.nan, np.nan, np.nan, np.nan, np.nan)
     if k_t == -2 or (rot_travel and k_t < 0):
         rmu_g[:] = out[1]
-        return k_t, state, np.empty((3, n_g)), np.zeros(n_g, dtype=np.bool_), -1, target_yaw, turn_side, 0.0, 1.0, none
+        need[:] = False
+        return k_t, state, -1, target_yaw, turn_side, 0.0, 1.0, none
     peak = phi[k_t] if rot_travel else phi_g
     rmu_g[:] = out[1] if peak == phi_g else mu_goal(phi, peak, g_a, g_b)
-    g_out, need, k, target, side = _rotation_into(
-        rows[n_h + 5 : n_h + 5 + n_g], rows[n_h + 5 + n_g :], groups, c, s, lookahead, alpha, width_facing,
+    k, target, side = _rotation_into(
+        g_out, need, rows[n_h + 5 : n_h + 5 + n_g], rows[n_h + 5 + n_g :], groups, c, s, lookahead, alpha, width_facing,
         rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi, sin_phi, phi, phi_g, rmu_g, zeta_n, step,
         tie_tolerance, target_yaw, turn_side, yaw,
     )  # fmt: skip
@@ -878,7 +895,7 @@ def control_step(
         v = out[2, k_t] * (v_max - v_min) + v_min
         cmd = accelerate(v, phi[k_t], omega * factor, factor < 1.0, out[0], yaw, dt, vel_x, vel_y, omega_prev,
                          accel_max, alpha_max, v_max, v_min, phi[0], step, len(phi))  # fmt: skip
-    return k_t, state, g_out, need, k, target, side, omega, factor, cmd
+    return k_t, state, k, target, side, omega, factor, cmd
 
 
 @njit(**_JIT)
@@ -1049,17 +1066,15 @@ def mu_obstacle_rot(la, widths, d_s, d_r):
 
 
 @njit(**_JIT)
-def _seen_free_many(x, y, m, ranges, first, res, full, tol, free):
+def _seen_free_many(x, y, m, ranges, first, res, full, tol, free, fs, sure):
     """memory.seen_free of the first ``m`` points (x, y), already moved into the scan's frame, into ``free``: the
     beams either side of each bearing both reach past the point by more than ``tol``. The bearings come from
     :func:`_atan2_guess` in one pass without branches (vectorised); where a guess lies within GUESS_MARGIN_RAD of
     a beam or of an end of the field of view, which no error of the guess could then cross, libm's arctangent
-    decides (docs/method.md §13 on where it and numpy's may differ)."""
+    decides (docs/method.md §13 on where it and numpy's may differ). ``fs``, ``sure``: scratch of at least ``m``."""
     n = ranges.shape[0]
     inv_res = 1.0 / res
     margin = GUESS_MARGIN_RAD * inv_res
-    fs = np.empty(m)
-    sure = np.empty(m, dtype=np.bool_)
     for i in range(m):
         f = (_atan2_guess(y[i], x[i]) - first) * inv_res
         d = f - math.floor(f)
@@ -1093,24 +1108,52 @@ def moving_points(
     the scan's frame into the reference one, (c2, ...) back; the reference scan's points are its ranges below
     ``range_m`` along the beams (cos, sin). Evidence is looked for only within ``spread`` of a candidate (all of
     it when ``every``): farther evidence counts for no candidate, so the answer is the same."""
+    n_p, n_r, n_c = pts.shape[0], ranges_ref.shape[0], cand.shape[0]
+    moving = np.empty(n_c, dtype=np.bool_)
+    n_f, n_i, n_b = _motion_scratch(n_p, n_r, n_c)
+    _moving_points_into(
+        moving, np.empty(n_f), np.empty(n_i, dtype=np.int64), np.empty(n_b, dtype=np.bool_), pts, cand, ranges_now,
+        ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread,
+        min_evidence, reach, every,
+    )  # fmt: skip
+    return moving
+
+
+@njit(**_JIT)
+def _motion_scratch(n_p, n_r, n_c):
+    """How many floats, ints and bools of scratch :func:`_moving_points_into` takes for n_p points, n_r beams of the
+    reference scan and n_c candidates."""
+    n_m = max(n_p, n_r)
+    return 4 * n_c + 2 * (n_p + n_r) + 3 * n_m, n_c + 1 + n_m, 2 * n_m
+
+
+@njit(**_JIT)
+def _moving_points_into(
+    moving, fw, iw, bw, pts, cand, ranges_now, ranges_ref, cos, sin, range_m, first, res, full, c1, s1, tx1, ty1, c2,
+    s2, tx2, ty2, tol, spread, min_evidence, reach, every
+):  # fmt: skip
+    """:func:`moving_points` into ``moving`` (n_c), its scratch carved out of ``fw``, ``iw`` and ``bw`` (floats, ints
+    and bools, at least :func:`_motion_scratch` of each: one allocation of each kind for every height of a step
+    instead of a dozen arrays each time, docs/method.md §13)."""
     n_p = pts.shape[0]
     n_r = ranges_ref.shape[0]
     n_c = cand.shape[0]
-    moving = np.zeros(n_c, dtype=np.bool_)
+    moving[:] = False
     if ranges_now.shape[0] < 2 or n_c == 0:
-        return moving
+        return
+    n_m = max(n_p, n_r)
     sp2 = spread * spread
     r2 = reach * reach
     # the candidates in runs of consecutive points (a wall's, a person's), each run's box grown by the spread:
     # a cheap first test before the distance to each candidate of the run
-    starts = np.empty(n_c + 1, dtype=np.int64)
+    starts = iw[: n_c + 1]
     n_runs = 0
     for k in range(n_c):
         if k == 0 or cand[k] != cand[k - 1] + 1:
             starts[n_runs] = k
             n_runs += 1
     starts[n_runs] = n_c
-    boxes = np.empty((n_runs, 4))
+    boxes = fw[: 4 * n_runs].reshape((n_runs, 4))
     for r in range(n_runs):
         x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
         for k in range(starts[r], starts[r + 1]):
@@ -1125,12 +1168,13 @@ def moving_points(
     disc_x, disc_y = c1 * mx - s1 * my + tx1, s1 * mx + c1 * my + ty1
     disc_r = 0.5 * math.sqrt((bx1 - bx0) ** 2 + (by1 - by0) ** 2) + 1e-6
     disc_r2 = disc_r * disc_r
-    ev = np.empty((n_p + n_r, 2))
+    o = 4 * n_c
+    ev = fw[o : o + 2 * (n_p + n_r)].reshape((n_p + n_r, 2))
+    o += 2 * (n_p + n_r)
     # the places that can be evidence (near a candidate), then whether the other scan saw each free, in batches
-    sel = np.empty(max(n_p, n_r), dtype=np.int64)
-    bx = np.empty(max(n_p, n_r))
-    by = np.empty(max(n_p, n_r))
-    free = np.empty(max(n_p, n_r), dtype=np.bool_)
+    sel = iw[n_c + 1 : n_c + 1 + n_m]
+    bx, by, fs = fw[o : o + n_m], fw[o + n_m : o + 2 * n_m], fw[o + 2 * n_m : o + 3 * n_m]
+    free, sure = bw[:n_m], bw[n_m : 2 * n_m]
     m = 0
     for i in range(n_p):
         px, py = pts[i, 0], pts[i, 1]
@@ -1142,7 +1186,7 @@ def moving_points(
         bx[m] = c1 * px - s1 * py + tx1  # in the reference scan's frame
         by[m] = s1 * px + c1 * py + ty1
         m += 1
-    _seen_free_many(bx, by, m, ranges_ref, first, res, full, tol, free)
+    _seen_free_many(bx, by, m, ranges_ref, first, res, full, tol, free, fs, sure)
     n_e = 0
     for q in range(m):
         if free[q]:
@@ -1166,14 +1210,14 @@ def moving_points(
         bx[m] = x  # in the present scan's frame
         by[m] = y
         m += 1
-    _seen_free_many(bx, by, m, ranges_now, first, res, full, tol, free)
+    _seen_free_many(bx, by, m, ranges_now, first, res, full, tol, free, fs, sure)
     for q in range(m):
         if free[q]:
             ev[n_e, 0] = bx[q]
             ev[n_e, 1] = by[q]
             n_e += 1
     if n_e < min_evidence:
-        return moving
+        return
     for k in range(n_c):
         i = cand[k]
         count = 0
@@ -1183,7 +1227,6 @@ def moving_points(
             if dx * dx + dy * dy <= sp2:
                 count += 1
         moving[k] = count >= min_evidence
-    return moving
 
 
 @njit(**_JIT)
@@ -1197,14 +1240,18 @@ def _frame_change(x0, y0, yaw0, x, y, yaw):
 
 @njit(**_JIT)
 def remember_all(
-    stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, fp, ip, vet_on, x0, y0, yaw0,
+    stored, counts, cut_prev, pts, cut, ranges_last, ranges_ref, fp, ip, vet_on, x0, y0, yaw0,
     x1, y1, yaw1, keep2, t_s, memory_s, s_now, memory_travel, spacing, lx, ly, lyaw, rfx, rfy, rfyaw, tol, spread,
-    min_evidence, reach
+    min_evidence, reach, out_counts
 ):  # fmt: skip
     """PointMemory.update of every height in one call (references: PointMemory._forget and the numpy update).
 
+    The memory's state is one array, the block (2H + 1, M, 2) this kernel returns and takes back at the next step:
+    row h < H the points height h uses (robot frame), row H + h their (time, odometry path length) pairs, row 2H
+    the points forgotten for moving, height after height.
+
     Per height h: the stored points (``stored[h, :counts[h]]``, robot frame at the previous step, with their times
-    ``tsv[0, h]`` and odometry path lengths ``tsv[1, h]``) moved into the present frame; of the first ones, the
+    and path lengths ``stored[H + h, :counts[h]]``) moved into the present frame; of the first ones, the
     last scan's (``cut_prev[h + 1] − cut_prev[h]`` of them), those that leave the view now within the memory's
     radius are vetted by moving_points against the reference scan (when ``vet_on``), and the moving ones
     forgotten; ``spacing`` > 0 thins what is remembered (_thin). What is used now: the scan's points
@@ -1216,11 +1263,12 @@ def remember_all(
     field of view, cos of half the field, range, first beam angle, resolution, full circle). ``lrf``, ``beam_cut``,
     ``cos`` and ``sin`` come packed in that order (kernels.pack: ``fp``, ``ip``).
 
-    Returns the points used now, stacked (H, M, 2; M the most any height has, at least 1; each row padded at
-    FAR_M as fpm.stack_points pads), their times and path lengths (2, H, M), the counts (how many points each
-    height uses, then where each height's forgotten points start, then how many there are in all: 2H + 1) and
-    the points forgotten for moving (present frame, height after height). Four arrays for every height: each
-    array handed back costs a call into Python (docs/method.md §13).
+    Returns the new block: rows 0 to H − 1 the points used now, stacked as fpm.stack_points stacks them (M the most
+    any height uses, at least 1; each row padded at FAR_M), rows H to 2H − 1 their times and path lengths (0 in
+    the padding), row 2H the points forgotten for moving (present frame; M is at least their number, FAR_M
+    after them). Into ``out_counts`` (2H + 1): how many points each height uses, then where each height's
+    forgotten points start, then how many there are in all. One array handed back and one written into, instead
+    of four handed back: each array handed back costs a call into Python (docs/method.md §13).
 
     The poses (odometry): (x0, y0, yaw0) the previous step's, (x1, y1, yaw1) this step's, (lx, ly, lyaw) the last
     scan's and (rfx, rfy, rfyaw) the reference scan's (memory.frame_change between them, as the reference does)."""
@@ -1230,23 +1278,34 @@ def remember_all(
     c2, s2, tx2, ty2 = _frame_change(rfx, rfy, rfyaw, lx, ly, lyaw)
     n_h = len(cut) - 1
     n_prev = stored.shape[1]
-    rx = np.empty((n_h, n_prev))
-    ry = np.empty((n_h, n_prev))
-    keep = np.zeros((n_h, n_prev), dtype=np.bool_)
-    tw = np.empty((n_h, n_prev))
-    sw = np.empty((n_h, n_prev))
-    n_fresh_all = 0
+    n_fresh_all, n_fresh_max, n_beams_max = 0, 0, 0
     for h in range(n_h):
         n_fresh_all += cut_prev[h + 1] - cut_prev[h]
-    dropped = np.empty((n_fresh_all, 2))
-    out_counts = np.empty(2 * n_h + 1, dtype=np.int64)
+        n_fresh_max = max(n_fresh_max, cut_prev[h + 1] - cut_prev[h])
+        n_beams_max = max(n_beams_max, beam_cut[h + 1] - beam_cut[h])
+    # every scratch array of the step carved out of one allocation of each kind (docs/method.md §13): the moved
+    # points, their times and path lengths (4 of H × n_prev), the forgotten points, the motion test's and the
+    # thinning's; whether each stored point is kept; the candidates of the motion test
+    m_f, m_i, m_b = _motion_scratch(n_fresh_max, n_beams_max, n_fresh_max)
+    size = n_h * n_prev
+    fw = np.empty(4 * size + 2 * n_fresh_all + m_f + n_fresh_max)
+    iw = np.empty(n_fresh_max + m_i + n_prev + n_fresh_max, dtype=np.int64)
+    bw = np.empty(size + n_fresh_max + m_b, dtype=np.bool_)
+    rx, ry = fw[:size].reshape((n_h, n_prev)), fw[size : 2 * size].reshape((n_h, n_prev))
+    tw, sw = fw[2 * size : 3 * size].reshape((n_h, n_prev)), fw[3 * size : 4 * size].reshape((n_h, n_prev))
+    dropped = fw[4 * size : 4 * size + 2 * n_fresh_all].reshape((n_fresh_all, 2))
+    motion_f = fw[4 * size + 2 * n_fresh_all : 4 * size + 2 * n_fresh_all + m_f]
+    thin_f = fw[4 * size + 2 * n_fresh_all + m_f :]
+    cand_all, motion_i, thin_i = iw[:n_fresh_max], iw[n_fresh_max : n_fresh_max + m_i], iw[n_fresh_max + m_i :]
+    keep = bw[:size].reshape((n_h, n_prev))
+    moving_all, motion_b = bw[size : size + n_fresh_max], bw[size + n_fresh_max :]
     n_d = 0
     n_max = 1
     for h in range(n_h):
         n_s = counts[h]
         n_fresh = cut_prev[h + 1] - cut_prev[h]
         range2, limited_fov, cos_half_fov = lrf[h, 0], lrf[h, 1] != 0.0, lrf[h, 2]
-        cand = np.empty(n_fresh, dtype=np.int64)
+        cand = cand_all
         n_c = 0
         for i in range(n_s):
             px, py = stored[h, i, 0], stored[h, i, 1]
@@ -1260,18 +1319,19 @@ def remember_all(
             if near and i < n_fresh and vet_on:  # no reference scan: nothing to vet (still thinned)
                 cand[n_c] = i
                 n_c += 1
-            t_i, s_i = tsv[0, h, i], tsv[1, h, i]
+            t_i, s_i = stored[n_h + h, i, 0], stored[n_h + h, i, 1]
             young = (t_s - t_i) <= memory_s or (s_now - s_i) <= memory_travel
             rx[h, i], ry[h, i], keep[h, i] = x, y, near and young
             tw[h, i], sw[h, i] = t_i, s_i
         out_counts[n_h + h] = n_d
         if n_c > 0:
-            cand = cand[:n_c].copy()
+            cand = cand_all[:n_c]
+            moving = moving_all[:n_c]
             b0, b1 = beam_cut[h], beam_cut[h + 1]
-            moving = moving_points(
-                stored[h, :n_fresh], cand, ranges_last[b0:b1], ranges_ref[b0:b1], cos[b0:b1], sin[b0:b1], lrf[h, 3],
-                lrf[h, 4], lrf[h, 5], lrf[h, 6] != 0.0, c1, s1, tx1, ty1, c2, s2, tx2, ty2, tol, spread,
-                min_evidence, reach, False,
+            _moving_points_into(
+                moving, motion_f, motion_i, motion_b, stored[h, :n_fresh], cand, ranges_last[b0:b1],
+                ranges_ref[b0:b1], cos[b0:b1], sin[b0:b1], lrf[h, 3], lrf[h, 4], lrf[h, 5], lrf[h, 6] != 0.0, c1, s1,
+                tx1, ty1, c2, s2, tx2, ty2, tol, spread, min_evidence, reach, False,
             )  # fmt: skip
             for k in range(n_c):
                 if moving[k]:
@@ -1281,42 +1341,52 @@ def remember_all(
                     dropped[n_d, 1] = ry[h, i]
                     n_d += 1
         if spacing > 0.0:
-            _thin(rx[h, :n_s], ry[h, :n_s], keep[h, :n_s], tw[h, :n_s], sw[h, :n_s], n_fresh, spacing)
+            _thin(rx[h, :n_s], ry[h, :n_s], keep[h, :n_s], tw[h, :n_s], sw[h, :n_s], n_fresh, spacing, thin_i, thin_f)
         n_u = cut[h + 1] - cut[h]
         for i in range(n_s):
             n_u += keep[h, i]
         out_counts[h] = n_u
         n_max = n_u if n_u > n_max else n_max
     out_counts[2 * n_h] = n_d
-    dest = np.empty((n_h, n_max, 2))
-    t_out = np.zeros((2, n_h, n_max))
+    n_max = n_d if n_d > n_max else n_max  # (the row of the forgotten points holds them all)
+    dest = np.empty((2 * n_h + 1, n_max, 2))
     for h in range(n_h):
         j = 0
         for i in range(cut[h], cut[h + 1]):
             dest[h, j, 0] = pts[i, 0]
             dest[h, j, 1] = pts[i, 1]
-            t_out[0, h, j] = t_s
-            t_out[1, h, j] = s_now
+            dest[n_h + h, j, 0] = t_s
+            dest[n_h + h, j, 1] = s_now
             j += 1
         for i in range(counts[h]):
             if keep[h, i]:
                 dest[h, j, 0] = rx[h, i]
                 dest[h, j, 1] = ry[h, i]
-                t_out[0, h, j] = tw[h, i]
-                t_out[1, h, j] = sw[h, i]
+                dest[n_h + h, j, 0] = tw[h, i]
+                dest[n_h + h, j, 1] = sw[h, i]
                 j += 1
-        for i in range(j, n_max):  # the rest of the row: padding far away (fpm.stack_points)
+        for i in range(j, n_max):  # the rest of the row: padding far away (fpm.stack_points), times 0
             dest[h, i, 0] = FAR_M
             dest[h, i, 1] = FAR_M
-    return dest, t_out, out_counts, dropped[:n_d]
+            dest[n_h + h, i, 0] = 0.0
+            dest[n_h + h, i, 1] = 0.0
+    gone = dest[2 * n_h]
+    for i in range(n_d):
+        gone[i, 0] = dropped[i, 0]
+        gone[i, 1] = dropped[i, 1]
+    for i in range(n_d, n_max):
+        gone[i, 0] = FAR_M
+        gone[i, 1] = FAR_M
+    return dest
 
 
 @njit(**_JIT)
-def _thin(rx, ry, keep, t, sv, n_fresh, spacing):
+def _thin(rx, ry, keep, t, sv, n_fresh, spacing, iw, fw):
     """Thin the remembered points to one per ``spacing`` (reference: memory.thin). A newly remembered point (kept
     among the first ``n_fresh``) closer than ``spacing`` to an older remembered one is dropped, and that older
     one's times ``t``, ``sv`` become the newer sighting's; of the rest, nearest to the robot first, each closer
-    than ``spacing`` to one taken before it is dropped."""
+    than ``spacing`` to one taken before it is dropped. Scratch: ``iw`` at least len(rx) + n_fresh ints, ``fw`` at
+    least n_fresh floats."""
     sp2 = spacing * spacing
     n_new = 0
     x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
@@ -1330,14 +1400,14 @@ def _thin(rx, ry, keep, t, sv, n_fresh, spacing):
     # the older points that can be that close to a new one: inside the new ones' box grown by twice the spacing
     grow = 2.0 * spacing
     x0, y0, x1, y1 = x0 - grow, y0 - grow, x1 + grow, y1 + grow
-    olds = np.empty(len(rx) - n_fresh, dtype=np.int64)
+    olds = iw[: len(rx) - n_fresh]
     n_old = 0
     for j in range(n_fresh, len(rx)):
         if keep[j] and x0 <= rx[j] <= x1 and y0 <= ry[j] <= y1:
             olds[n_old] = j
             n_old += 1
-    new = np.empty(n_new, dtype=np.int64)
-    r2 = np.empty(n_new)
+    new = iw[len(rx) - n_fresh : len(rx) - n_fresh + n_new]
+    r2 = fw[:n_new]
     n_new = 0
     for i in range(n_fresh):
         if not keep[i]:
@@ -1358,7 +1428,7 @@ def _thin(rx, ry, keep, t, sv, n_fresh, spacing):
             r2[n_new] = x * x + y * y
             n_new += 1
     order = np.argsort(r2[:n_new], kind="mergesort")  # stable: equal ranges keep the scan's order
-    acc = np.empty(n_new, dtype=np.int64)
+    acc = iw[len(rx) - n_fresh + n_new : len(rx) - n_fresh + 2 * n_new]
     n_acc = 0
     for o in range(n_new):
         i = new[order[o]]
@@ -1662,7 +1732,7 @@ SIGNATURES = {
     # x, y, yaw, cand, the pack (LRF_ARRAYS) | ranges
     lrf_cast: (f8, f8, f8, I1, A1, I1, A1),
     lrf_finish: (A1, A1, I1),
-    lrf_scan: (f8, f8, f8, I1, A1, I1),
+    lrf_scan: (f8, f8, f8, I1, A1, I1, A1, B1, A2, I1),  # | ranges, hit, pts, cut (written into)
     # points, within, cxy, cr, blocks, d_s, influence, ux, uy, tolerance, outside_fov, table
     obstacle_pmf: (A3, f8, A2, A1, I2, f8, f8, A1, A1, f8, B2, A1),
     movable_widths: (A3, f8, f8, f8, A1),
@@ -1679,13 +1749,14 @@ SIGNATURES = {
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
-    # rows, translation_step's first 12, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | the pack
-    control_step: (A2, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4, *(f8,) * 4) + (A1, I1, B1),
+    # rows, g_out, need, translation_step's first 12, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | the
+    # pack
+    control_step: (A2, A2, B1, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4, *(f8,) * 4) + (A1, I1, B1),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
-    # stored, tsv, counts, cut_prev, pts, cut, ranges_last, ranges_ref, the pack (lrf, beam_cut, cos, sin), vet_on | the
-    # previous and this step's poses, keep2, t_s, memory_s, s_now, travel, spacing | the last scan's and the
-    # reference's poses, tol, spread, min_ev, reach
-    remember_all: (A3, A3, I1, I1, A2, I1, A1, A1, A1, I1, b1) + (f8,) * 12 + (*(f8,) * 8, i8, f8),
+    # stored (the block), counts, cut_prev, pts, cut, ranges_last, ranges_ref, the pack (lrf, beam_cut, cos, sin),
+    # vet_on | the previous and this step's poses, keep2, t_s, memory_s, s_now, travel, spacing | the last scan's and
+    # the reference's poses, tol, spread, min_ev, reach | out_counts
+    remember_all: (A3, I1, I1, A2, I1, A1, A1, A1, I1, b1) + (f8,) * 12 + (*(f8,) * 8, i8, f8) + (I1,),
     clearance_all: (f8, f8, f8, A1, I1, B1),
     py_hypot: (f8, f8),
     # v, phi_out, omega, turn_limited, mu_o, yaw, dt, vel_x, vel_y, omega_prev, accel_max, alpha_max, v_max, v_min,
@@ -1696,7 +1767,7 @@ SIGNATURES = {
 
 #: the arguments (by position) a kernel writes its results into, rather than handing them back (what a recording of
 #: its calls must keep besides what it returns: benchmarks/bench_kernels.py); scratch space is not listed
-OUTPUTS = {control_step: (0,)}
+OUTPUTS = {lrf_scan: (6, 7, 8, 9), control_step: (0, 1, 2), remember_all: (32,)}
 
 
 def _cached(disp, sig) -> bool:

@@ -581,10 +581,12 @@ class Controller:
         # every PMF of the step in one array's rows (_kernels_nb.control_step): one array made here instead of
         # seven handed back by the kernel (each costs a call into Python)
         rows = np.empty((n_h + n_g + 8, len(self.phi)))
+        g_out = np.empty((3, n_g))  # (la, left, right) per group, and whether each needs rotation: written into
+        need_g = np.empty(n_g, dtype=np.bool_)
         dt = self._dt(t_s)
-        k, state, g_out, need_g, k_rot, target, side, omega0, factor, cmd = kernels.get().control_step(
-            rows, *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), math.cos(phi_g),
-            math.sin(phi_g), np.nan if self._target_yaw is None else float(self._target_yaw),
+        k, state, k_rot, target, side, omega0, factor, cmd = kernels.get().control_step(
+            rows, g_out, need_g, *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev),
+            math.cos(phi_g), math.sin(phi_g), np.nan if self._target_yaw is None else float(self._target_yaw),
             0.0 if self._turn_side is None else float(self._turn_side), float(dt), *self._vel, float(self._omega),
             *packed,
         )  # fmt: skip

@@ -167,12 +167,13 @@ class PointMemory:
         self._t: list[np.ndarray] = []
         self._s: list[np.ndarray] = []  # per point, the odometry path length when it was last seen
         self._fresh: list[int] = []  # per height, how many of the stored points (the first) are the last scan's
-        #: the same state on the compiled path, every height in arrays (_kernels_nb.remember_all's): the points
-        #: stacked (H, M, 2), their times and path lengths (2, H, M), the counts (2H + 1: the first H how many
-        #: points each height holds) and the last scan's cut (H + 1: the first of each height's points are its);
+        #: the same state on the compiled path, every height in arrays (_kernels_nb.remember_all's): the block
+        #: (2H + 1, M, 2: the points stacked, their times and path lengths, the points forgotten for moving), the
+        #: counts (2H + 1: the first H how many points each height holds) and the last scan's cut (H + 1: the
+        #: first of each height's points are its);
         #: None where the lists above hold the state (the numpy path; :meth:`_state_as_lists` turns one into the
         #: other if the path changes between two updates)
-        self._block: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._block: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._pose: tuple[float, float, float] | None = None
         #: (t_s, pose, ranges per height, every beam's range end to end) of recent scans, for the motion test
         self._past: deque = deque()
@@ -271,27 +272,30 @@ class PointMemory:
             beams = self._beams
             if beams is None or beams[0] != len(scans):
                 beams = self._beam_block(scans)
-            block = self._block if self._block is not None and len(self._block[3]) == len(scans) + 1 else None
-            stored, tsv, counts, cut_prev = block if block is not None else self._state_as_block(len(scans))
+            block = self._block if self._block is not None and len(self._block[2]) == len(scans) + 1 else None
+            stored, counts_prev, cut_prev = block if block is not None else self._state_as_block(len(scans))
             if ref is not None:  # the frame changes are the kernel's to work out, from the poses
                 r_last, r_ref, test_args = last[3], ref[3], (*last[1], *ref[1], tol, spread, 2, reach)
             else:  # nothing to vet: the beams and the test's numbers go unused
                 r_last = r_ref = _EMPTY
                 test_args = _NO_TEST
-            stacked, tsv, counts, gone = kernels.get().remember_all(
-                stored, tsv, counts, cut_prev, points_all, cut, r_last, r_ref, beams[1], beams[2],
-                ref is not None, *self._pose, *pose, keep2, t_s, memory_s, s_now, travel, spacing, *test_args,
-            )  # fmt: skip
             n_h = len(scans)
+            counts = np.empty(2 * n_h + 1, dtype=np.int64)
+            block = kernels.get().remember_all(
+                stored, counts_prev, cut_prev, points_all, cut, r_last, r_ref,
+                beams[1], beams[2], ref is not None, *self._pose, *pose, keep2, t_s, memory_s, s_now, travel, spacing,
+                *test_args, counts,
+            )  # fmt: skip
             cl = counts.tolist()
-            used = tuple([stacked[i, : cl[i]] for i in range(n_h)])
+            used = tuple([block[i, : cl[i]] for i in range(n_h)])
             if cl[2 * n_h]:
+                gone = block[2 * n_h]
                 self.dropped_h = tuple([gone[cl[n_h + i] : cl[n_h + i + 1]] for i in range(n_h)])
             else:  # (nothing forgotten, the usual case)
                 self.dropped_h = tuple([_NO_POINTS] * n_h)
-            self._block = (stacked, tsv, counts, cut)
+            self._block = (block, counts, cut)
             self._pts = None  # the state is the block's (_state_as_lists makes the lists again)
-            self.stacked = stacked  # padded far away by the kernel, as fpm.stack_points pads
+            self.stacked = block[:n_h]  # padded far away by the kernel, as fpm.stack_points pads
         else:
             if self._pts is None:
                 self._state_as_lists()
@@ -384,30 +388,31 @@ class PointMemory:
         return self._beams
 
     def _state_as_block(self, n_h: int):
-        """The lists' state (or none) as the compiled update's arrays (:attr:`_block`)."""
+        """The lists' state (or none) as the compiled update's state (:attr:`_block`: the block, as
+        _kernels_nb.remember_all lays it out, the counts and the last scan's cut)."""
         lists = self._pts if self._pts is not None and len(self._pts) == n_h else None
         n = [len(p) for p in lists] if lists is not None else [0] * n_h
         m = max([1, *n])
-        stored = np.full((n_h, m, 2), FAR_M)
-        tsv = np.zeros((2, n_h, m))
+        stored = np.full((2 * n_h + 1, m, 2), FAR_M)
+        stored[n_h : 2 * n_h] = 0.0
         for i in range(n_h):
             if n[i]:
                 stored[i, : n[i]] = self._pts[i]
-                tsv[0, i, : n[i]] = self._t[i]
-                tsv[1, i, : n[i]] = self._s[i]
+                stored[n_h + i, : n[i], 0] = self._t[i]
+                stored[n_h + i, : n[i], 1] = self._s[i]
         counts = np.zeros(2 * n_h + 1, dtype=np.int64)
         counts[:n_h] = n
         fresh = self._fresh if lists is not None else [0] * n_h
-        return stored, tsv, counts, np.cumsum([0, *fresh], dtype=np.int64)
+        return stored, counts, np.cumsum([0, *fresh], dtype=np.int64)
 
     def _state_as_lists(self) -> None:
-        """The compiled update's arrays as the lists' state (the numpy path after the compiled one)."""
-        stored, tsv, counts, cut = self._block
+        """The compiled update's state as the lists' state (the numpy path after the compiled one)."""
+        stored, counts, cut = self._block
         n_h = len(cut) - 1
         n = counts[:n_h].tolist()
         self._pts = [stored[i, : n[i]] for i in range(n_h)]
-        self._t = [tsv[0, i, : n[i]] for i in range(n_h)]
-        self._s = [tsv[1, i, : n[i]] for i in range(n_h)]
+        self._t = [stored[n_h + i, : n[i], 0].copy() for i in range(n_h)]
+        self._s = [stored[n_h + i, : n[i], 1].copy() for i in range(n_h)]
         self._fresh = [int(cut[i + 1] - cut[i]) for i in range(n_h)]
         self._block = None
 

@@ -95,6 +95,7 @@ class LrfArray:
         self.offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
         self._offsets_list = self.offsets.tolist()  # for slicing each step (list items, not numpy scalars)
         self.n_total = int(self.offsets[-1])
+        self._n_cut = len(self.offsets)
         self.cos = np.concatenate([lrf.cos for lrf in lrfs])
         self.sin = np.concatenate([lrf.sin for lrf in lrfs])
         segs, sensor, sides = [], [], []
@@ -257,8 +258,11 @@ class LrfArray:
             cand = _NO_SEGMENTS
         fp, ip = self._packed
         if not self.noisy and (movers is None or not len(movers[1])):  # nothing to add between cast and hits
-            ranges, hit, pts, cut = kn.lrf_scan(x, y, yaw, cand, fp, ip)
-            return self._scans(ranges, hit, pts, cut)
+            n = self.n_total  # the kernel writes into these four: none handed back
+            ranges, hit, pts = np.empty(n), np.empty(n, dtype=np.bool_), np.empty((n, 2))
+            cut = np.empty(self._n_cut, dtype=np.int64)
+            n_hit = kn.lrf_scan(x, y, yaw, cand, fp, ip, ranges, hit, pts, cut)
+            return self._scans(ranges, hit, pts[:n_hit], cut)
         ranges = np.full(self.n_total, np.inf)
         if len(cand):
             kn.lrf_cast(x, y, yaw, cand, fp, ip, ranges)
