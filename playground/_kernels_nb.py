@@ -530,11 +530,13 @@ def _angular_distance1(a, b):
 
 
 #: the constant arrays of control_step and translation_step, in the order kernels.pack packs them (translation_step
-#: reads the first eight, and the scalars)
+#: reads the first eight, the scalars and the table); the last, "table", is not constant but the obstacle PMF's
+#: workspace (fpm.paint_workspace_size of the controller's heights and grid): each controller's own, where an argument
+#: of its own would cost a call 0.1–0.2 µs (docs/method.md §13)
 CONTROL_ARRAYS = (
     "cxy", "cr", "blocks", "ux", "uy", "outside_fov", "taper", "phi", "alpha", "width_facing", "rot_multi", "circ_xy",
     "circ_r", "circ_blocks", "cos_phi", "sin_phi", "omega_k", "turn_cos", "turn_sin", "turn_off", "turn_matters",
-    "scalars",
+    "scalars", "table",
 )  # fmt: skip
 
 #: the numbers of control_step and translation_step that change only with the parameters, the limits and the model,
@@ -546,6 +548,7 @@ CONTROL_SCALARS = (
     "v_max", "v_min",
 )  # fmt: skip
 _SCALARS = CONTROL_ARRAYS.index("scalars")  # the numbers' place in the pack
+_TABLE = CONTROL_ARRAYS.index("table")  # the workspace's
 
 
 @njit(**_JIT)
@@ -566,12 +569,13 @@ def _translation_scalars(fp, ip):
 
 @njit(**_JIT)
 def translation_step(
-    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, fp, ip, bp
+    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, fp, ip, bp
 ):  # fmt: skip
     """:func:`_translation_into` new arrays: returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows, k and the
     state after the step. The constant arrays and numbers packed (kernels.pack) in the order of CONTROL_ARRAYS
-    and CONTROL_SCALARS."""
+    and CONTROL_SCALARS, the obstacle PMF's workspace with them."""
     cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
+    table = _view1(fp, ip, _TABLE)
     within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, tie_tolerance = _translation_scalars(fp, ip)
     mu_h = np.empty((points.shape[0], len(phi)))
     out = np.empty((4, len(phi)))
@@ -820,8 +824,8 @@ def _rotation_into(
 
 @njit(**_JIT)
 def control_step(
-    rows, g_out, need, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table, c,
-    s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp
+    rows, g_out, need, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, c, s,
+    target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
     on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
@@ -841,6 +845,7 @@ def control_step(
     reference's way). The constant arrays and numbers come packed (kernels.pack), in the order of CONTROL_ARRAYS
     and CONTROL_SCALARS."""
     cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
+    table = _view1(fp, ip, _TABLE)
     within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, travel_tie = _translation_scalars(fp, ip)
     k_s = _view1(fp, ip, _SCALARS)
     footprint, lookahead, d_r, rot_travel = k_s[9] != 0.0, k_s[10], k_s[11], k_s[12] != 0.0
@@ -1240,9 +1245,8 @@ def _frame_change(x0, y0, yaw0, x, y, yaw):
 
 @njit(**_JIT)
 def remember_all(
-    stored, counts, cut_prev, pts, cut, ranges_last, ranges_ref, fp, ip, vet_on, x0, y0, yaw0,
-    x1, y1, yaw1, keep2, t_s, memory_s, s_now, memory_travel, spacing, lx, ly, lyaw, rfx, rfy, rfyaw, tol, spread,
-    min_evidence, reach, out_counts
+    stored, counts, cut_prev, pts, cut, ranges_last, ranges_ref, fp, ip, vet_on, x0, y0, yaw0, x1, y1, yaw1, t_s,
+    s_now, lx, ly, lyaw, rfx, rfy, rfyaw, out_counts
 ):  # fmt: skip
     """PointMemory.update of every height in one call (references: PointMemory._forget and the numpy update).
 
@@ -1260,8 +1264,11 @@ def remember_all(
 
     The beams of every LRF end to end: ``ranges_last``, ``ranges_ref`` (the last and the reference scan; empty
     when not ``vet_on``), ``cos``, ``sin``, LRF h's from ``beam_cut[h]``; ``lrf[h]`` its constants (range², limited
-    field of view, cos of half the field, range, first beam angle, resolution, full circle). ``lrf``, ``beam_cut``,
-    ``cos`` and ``sin`` come packed in that order (kernels.pack: ``fp``, ``ip``).
+    field of view, cos of half the field, range, first beam angle, resolution, full circle); the memory's numbers
+    (the radius it keeps points within, squared, memory_s, memory_travel, the thinning's spacing, the motion
+    test's tolerance, spread, least evidence and reach). ``lrf``, ``beam_cut``, ``cos``, ``sin`` and the numbers
+    come packed in that order (kernels.pack: ``fp``, ``ip``; memory.PointMemory._beam_block). ``t_s``, ``s_now``:
+    the time and the odometry path length now.
 
     Returns the new block: rows 0 to H − 1 the points used now, stacked as fpm.stack_points stacks them (M the most
     any height uses, at least 1; each row padded at FAR_M), rows H to 2H − 1 their times and path lengths (0 in
@@ -1273,6 +1280,9 @@ def remember_all(
     The poses (odometry): (x0, y0, yaw0) the previous step's, (x1, y1, yaw1) this step's, (lx, ly, lyaw) the last
     scan's and (rfx, rfy, rfyaw) the reference scan's (memory.frame_change between them, as the reference does)."""
     lrf, beam_cut, cos, sin = _view2(fp, ip, 0), _view1(ip, ip, 1), _view1(fp, ip, 2), _view1(fp, ip, 3)
+    nums = _view1(fp, ip, 4)
+    keep2, memory_s, memory_travel, spacing = nums[0], nums[1], nums[2], nums[3]
+    tol, spread, min_evidence, reach = nums[4], nums[5], int(nums[6]), nums[7]
     c, s, tx, ty = _frame_change(x0, y0, yaw0, x1, y1, yaw1)
     c1, s1, tx1, ty1 = _frame_change(lx, ly, lyaw, rfx, rfy, rfyaw)
     c2, s2, tx2, ty2 = _frame_change(rfx, rfy, rfyaw, lx, ly, lyaw)
@@ -1743,20 +1753,20 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
-    # points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, table | the pack
-    # (CONTROL_ARRAYS, CONTROL_SCALARS)
-    translation_step: (A3, *(f8,) * 8, b1, f8, A1) + (A1, I1, B1),
+    # points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref | the pack
+    # (CONTROL_ARRAYS, CONTROL_SCALARS, the workspace)
+    translation_step: (A3, *(f8,) * 8, b1, f8) + (A1, I1, B1),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
-    # rows, g_out, need, translation_step's first 12, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | the
+    # rows, g_out, need, translation_step's first 11, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | the
     # pack
-    control_step: (A2, A2, B1, A3, *(f8,) * 8, b1, f8, A1, *(f8,) * 4, *(f8,) * 4) + (A1, I1, B1),
+    control_step: (A2, A2, B1, A3, *(f8,) * 8, b1, f8, *(f8,) * 4, *(f8,) * 4) + (A1, I1, B1),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
-    # stored (the block), counts, cut_prev, pts, cut, ranges_last, ranges_ref, the pack (lrf, beam_cut, cos, sin),
-    # vet_on | the previous and this step's poses, keep2, t_s, memory_s, s_now, travel, spacing | the last scan's and
-    # the reference's poses, tol, spread, min_ev, reach | out_counts
-    remember_all: (A3, I1, I1, A2, I1, A1, A1, A1, I1, b1) + (f8,) * 12 + (*(f8,) * 8, i8, f8) + (I1,),
+    # stored (the block), counts, cut_prev, pts, cut, ranges_last, ranges_ref, the pack (lrf, beam_cut, cos, sin, the
+    # numbers), vet_on | the previous and this step's poses, t_s, s_now | the last scan's and the reference's poses |
+    # out_counts
+    remember_all: (A3, I1, I1, A2, I1, A1, A1, A1, I1, b1) + (f8,) * 8 + (f8,) * 6 + (I1,),
     clearance_all: (f8, f8, f8, A1, I1, B1),
     py_hypot: (f8, f8),
     # v, phi_out, omega, turn_limited, mu_o, yaw, dt, vel_x, vel_y, omega_prev, accel_max, alpha_max, v_max, v_min,
@@ -1767,7 +1777,7 @@ SIGNATURES = {
 
 #: the arguments (by position) a kernel writes its results into, rather than handing them back (what a recording of
 #: its calls must keep besides what it returns: benchmarks/bench_kernels.py); scratch space is not listed
-OUTPUTS = {lrf_scan: (6, 7, 8, 9), control_step: (0, 1, 2), remember_all: (32,)}
+OUTPUTS = {lrf_scan: (6, 7, 8, 9), control_step: (0, 1, 2), remember_all: (24,)}
 
 
 def _cached(disp, sig) -> bool:

@@ -151,8 +151,8 @@ class Controller:
         self._rot_multi_arr = np.array(self._rot_multi, dtype=bool)
         self._cs_phi = (np.cos(self.phi), np.sin(self.phi))
         self._unit_phi = fpm.direction_vectors(len(self.phi))  # the obstacle PMF's exact unit vectors (§5.3)
-        # how long the compiled obstacle PMF's workspace must be (the workspace itself is per thread, not part of the
-        # controller's state: a snapshot of the controller does not carry it)
+        # how long the compiled obstacle PMF's workspace must be (the workspace itself is the last array of _derived's
+        # pack, which a snapshot of the controller does not carry)
         self._paint_size = fpm.paint_workspace_size(self._circle_rows.n_heights, len(self.phi))
 
     def reset(self) -> None:
@@ -217,16 +217,16 @@ class Controller:
             else wrap_angle(self._travel_yaw - yaw_rad)
         )
         rotated = None  # the compiled control step's (rμ_g, rotation, ω, turning-limit factor, command or None)
-        rotation_compiles, keep = self._derived()[:2]
+        rotation_compiles, keep, packed = self._derived()
         may_start = stuck and t_s >= self._recovery_until and self._hold_yaw is not None  # a stuck recovery
         compiled = None
         if kernels.enabled():
             # one compiled call from the notches to φ_out, and on from there to ω and the turning limit where the
             # rotation can be compiled too (_kernels_nb.control_step); None: the reference's step
             if rotation_compiles:
-                compiled = self._control_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev)
+                compiled = self._control_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev, packed)
             else:
-                compiled = self._translation_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev)
+                compiled = self._translation_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev, packed)
         if compiled is not None:
             mu_o_h, mu_o, mu_g, mu_mix, weight, phi_out, v, recovery, started, rotated = compiled
         else:
@@ -482,7 +482,7 @@ class Controller:
         return (
             stacked, float(phi_g), float(g_a), float(g_b), np.nan if hold is None else float(hold),
             np.nan if stuck is None else float(stuck), float(yaw), float(t_s), float(self._recovery_until),
-            bool(may_start), float(phi_g if prev is None else prev), fpm.paint_workspace_sized(self._paint_size),
+            bool(may_start), float(phi_g if prev is None else prev),
         )  # fmt: skip
 
     def _translation_result(self, mu_o_h, out, j, k, state, phi_g: float, t_s: float, prev):
@@ -511,14 +511,16 @@ class Controller:
             bool(started),
         )
 
-    def _translation_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev):
+    def _translation_compiled(
+        self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev, packed
+    ):  # fmt: skip
         """The translation part of :meth:`step` from the points to φ_out and v, the stuck recovery's start
         included, in one compiled call (_kernels_nb.translation_step, which leaves out the points beyond reach
         as fpm.near_points does), with None for the rotation (made in Python); None where the recovery's choice
         needs the reference (nothing changed)."""
         mu_o_h, out, k, state = kernels.get().translation_step(
-            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), *self._derived()[2]
-        )  # (the pack: its arrays and numbers)
+            *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev), *packed
+        )  # (the pack of _derived: its arrays and numbers)
         if k == -2:
             return None
         return (*self._translation_result(mu_o_h, out, 0, k, state, phi_g, t_s, prev), None)
@@ -563,19 +565,19 @@ class Controller:
                     "cos_phi": self._cs_phi[0], "sin_phi": self._cs_phi[1], "omega_k": omega_k, "turn_cos": turn_cos,
                     "turn_sin": turn_sin, "turn_off": turn_off, "turn_matters": self._turn_matters_arr,
                     "scalars": np.array([float(numbers[n]) for n in kn.CONTROL_SCALARS]),
+                    "table": np.zeros(self._paint_size),  # the obstacle PMF's workspace, this controller's own
                 }  # fmt: skip
                 packed = kernels.pack([arrays[n] for n in kn.CONTROL_ARRAYS])
             self._derived_of = (p, lim, (compiles, keep, packed))
         return self._derived_of[2]
 
-    def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev):
+    def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev, packed):
         """:meth:`_translation_compiled`, the rotation (:meth:`_rotation_compiled`), ω and the turning limit in one
         compiled call (_kernels_nb.control_step), the acceleration limits too (:meth:`_accelerate`, compiled).
         Returns the translation's results and (rμ_g, the rotation's results, ω, the turning limit's factor, the
         command (v, φ, ω and the velocity vector) or None where the translation left a tie to the reference), or
         None for the second where the translation left a tie to the reference and the rotation needs its φ_out
         (``rot_goal: travel``); None where the recovery's choice needs the reference (nothing changed)."""
-        packed = self._derived()[2]
         n_h = stacked.shape[0]
         n_g = 1 if self.p.model == "footprint" else n_h  # footprint: one group
         # every PMF of the step in one array's rows (_kernels_nb.control_step): one array made here instead of

@@ -21,8 +21,23 @@ from .fpm import FAR_M
 from .sensors import Scan
 
 _EMPTY = np.empty(0)
-_NO_TEST = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2, 0.0)  # the two scans' poses and the test's, unused
+_NO_POSES = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the two scans' poses, unused where there is nothing to vet
 _NO_POINTS = np.empty((0, 2))
+
+
+class _Setting:
+    """A number of the memory's, set at construction: setting it again also drops the compiled update's copy of
+    the numbers (:meth:`PointMemory._beam_block` packs them once, not each step)."""
+
+    def __set_name__(self, owner, name):
+        self.key = "_" + name
+
+    def __get__(self, obj, objtype=None):
+        return self if obj is None else obj.__dict__[self.key]
+
+    def __set__(self, obj, value):
+        obj.__dict__[self.key] = value
+        obj.__dict__["_beams"] = None
 
 
 def frame_change(pose_from, pose_to) -> tuple[float, float, float, float]:
@@ -143,6 +158,13 @@ class PointMemory:
     (:func:`thin`), so a robot that dithers does not pile up copies of the same wall. Odometry is exact in the
     simulator."""
 
+    memory_s = _Setting()
+    keep_radius_m = _Setting()
+    motion_tolerance_m = _Setting()
+    motion_spread_m = _Setting()
+    memory_travel_m = _Setting()
+    spacing_m = _Setting()
+
     def __init__(
         self,
         memory_s: float,
@@ -253,13 +275,9 @@ class PointMemory:
         # the last scan and the one motion_window_s before it, to vet the last scan's points that leave the view
         last = self._past[-1] if self._past else None
         ref = self._reference(last[0]) if last is not None and self.motion_window_s > 0 else None
-        if ref is not None:
-            tol, spread, reach = self._test_args(scans)
         self.moving_h = self._moving_whole(scans, pose, t_s) if self.explain else ()
         self.travel_m += math.hypot(pose[0] - self._pose[0], pose[1] - self._pose[1])
-        s_now, travel, spacing = float(self.travel_m), float(self.memory_travel_m), float(self.spacing_m)
-        t_s, memory_s = float(t_s), float(self.memory_s)
-        keep2 = self.keep_radius_m**2
+        s_now, t_s = float(self.travel_m), float(t_s)
         self.stacked = None
         ranges_all = getattr(scans, "ranges_all", None)  # sensors.ScanSet: the scans' arrays end to end
         if kernels.enabled():  # every height in one compiled call (_kernels_nb.remember_all)
@@ -275,16 +293,15 @@ class PointMemory:
             block = self._block if self._block is not None and len(self._block[2]) == len(scans) + 1 else None
             stored, counts_prev, cut_prev = block if block is not None else self._state_as_block(len(scans))
             if ref is not None:  # the frame changes are the kernel's to work out, from the poses
-                r_last, r_ref, test_args = last[3], ref[3], (*last[1], *ref[1], tol, spread, 2, reach)
-            else:  # nothing to vet: the beams and the test's numbers go unused
+                r_last, r_ref, poses = last[3], ref[3], (*last[1], *ref[1])
+            else:  # nothing to vet: the beams and the poses go unused
                 r_last = r_ref = _EMPTY
-                test_args = _NO_TEST
+                poses = _NO_POSES
             n_h = len(scans)
             counts = np.empty(2 * n_h + 1, dtype=np.int64)
             block = kernels.get().remember_all(
-                stored, counts_prev, cut_prev, points_all, cut, r_last, r_ref,
-                beams[1], beams[2], ref is not None, *self._pose, *pose, keep2, t_s, memory_s, s_now, travel, spacing,
-                *test_args, counts,
+                stored, counts_prev, cut_prev, points_all, cut, r_last, r_ref, beams[1], beams[2], ref is not None,
+                *self._pose, *pose, t_s, s_now, *poses, counts,
             )  # fmt: skip
             cl = counts.tolist()
             used = tuple([block[i, : cl[i]] for i in range(n_h)])
@@ -301,8 +318,9 @@ class PointMemory:
                 self._state_as_lists()
             vet = None  # the motion test's frame changes and numbers (tol, spread, reach)
             if ref is not None:
-                vet = (frame_change(last[1], ref[1]), frame_change(ref[1], last[1]), (tol, spread, reach))
+                vet = (frame_change(last[1], ref[1]), frame_change(ref[1], last[1]), self._test_args(scans))
             c, s, tx, ty = frame_change(self._pose, pose)  # the previous robot frame in the present one
+            keep2, travel, spacing = self.keep_radius_m**2, float(self.memory_travel_m), float(self.spacing_m)
             used = self._update_reference(scans, ref, last, vet, c, s, tx, ty, keep2, t_s, s_now, travel, spacing)
         if self.motion_window_s > 0:
             if ranges_all is None:
@@ -384,7 +402,14 @@ class PointMemory:
         ).reshape(len(scans), 7)
         beam_cut = np.cumsum([0] + [len(sc.angles_rad) for sc in scans], dtype=np.int64)
         angles = np.concatenate([sc.angles_rad for sc in scans]) if scans else _EMPTY
-        self._beams = (len(scans), *kernels.pack((lrf, beam_cut, np.cos(angles), np.sin(angles)))[:2])
+        tol, spread, reach = self._test_args(scans)
+        numbers = np.array(  # _kernels_nb.remember_all's, in its order
+            [
+                self.keep_radius_m**2, float(self.memory_s), float(self.memory_travel_m), float(self.spacing_m), tol,
+                spread, 2.0, reach,
+            ]
+        )  # fmt: skip
+        self._beams = (len(scans), *kernels.pack((lrf, beam_cut, np.cos(angles), np.sin(angles), numbers))[:2])
         return self._beams
 
     def _state_as_block(self, n_h: int):
