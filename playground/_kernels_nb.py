@@ -540,12 +540,13 @@ CONTROL_ARRAYS = (
 )  # fmt: skip
 
 #: the numbers of control_step and translation_step that change only with the parameters, the limits and the model,
-#: in the order of the pack's "scalars" array (float64; True/False as 1/0): translation_step reads the first nine.
+#: in the order of the pack's "scalars" array (float64; True/False as 1/0): translation_step reads the first nine
+#: and the goal PMF's two (ε, η).
 #: As one array in the pack they cost nothing to pass; as 22 arguments they cost about 1 µs a call to unbox.
 CONTROL_SCALARS = (
     "within", "d_s", "influence", "tolerance", "recovery_s", "hold", "hold_rad", "penalty", "travel_tie", "footprint",
     "lookahead", "d_r", "rot_travel", "zeta_n", "step", "tie_tolerance", "turn_on", "keep", "accel_max", "alpha_max",
-    "v_max", "v_min",
+    "v_max", "v_min", "epsilon", "eta",
 )  # fmt: skip
 _SCALARS = CONTROL_ARRAYS.index("scalars")  # the numbers' place in the pack
 _TABLE = CONTROL_ARRAYS.index("table")  # the workspace's
@@ -568,14 +569,25 @@ def _translation_scalars(fp, ip):
 
 
 @njit(**_JIT)
+def _goal_heights(fp, ip, distance):
+    """fpm.goal_heights (eqs. 1–2) with ε and η from the pack's scalars: the triangle's top g_a = min(1, D/ε) and
+    foot g_b = η·g_a, the same operations."""
+    k = _view1(fp, ip, _SCALARS)
+    g_a = min(1.0, distance / k[22])
+    return g_a, k[23] * g_a
+
+
+@njit(**_JIT)
 def translation_step(
-    points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, fp, ip, bp
+    points, phi_g, dist, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, fp, ip, bp
 ):  # fmt: skip
     """:func:`_translation_into` new arrays: returns tμ_o^{hi}, (tμ_o, tμ_g, tμ_mix, weight) as rows, k and the
     state after the step. The constant arrays and numbers packed (kernels.pack) in the order of CONTROL_ARRAYS
-    and CONTROL_SCALARS, the obstacle PMF's workspace with them."""
+    and CONTROL_SCALARS, the obstacle PMF's workspace with them; ``dist``: the goal's distance
+    (:func:`_goal_heights`)."""
     cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
     table = _view1(fp, ip, _TABLE)
+    g_a, g_b = _goal_heights(fp, ip, dist)
     within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, tie_tolerance = _translation_scalars(fp, ip)
     mu_h = np.empty((points.shape[0], len(phi)))
     out = np.empty((4, len(phi)))
@@ -824,8 +836,8 @@ def _rotation_into(
 
 @njit(**_JIT)
 def control_step(
-    rows, g_out, need, points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, c, s,
-    target_yaw, turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp
+    rows, g_out, need, points, phi_g, dist, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref, target_yaw,
+    turn_side, dt, vel_x, vel_y, omega_prev, fp, ip, bp
 ):  # fmt: skip
     """The whole decision of one control step from the stacked points (reference: Controller.step from the points
     on): :func:`translation_step`, then :func:`rotation_step` on the same points (one group of all of them when
@@ -843,9 +855,12 @@ def control_step(
     translation's k is −2 (the recovery's choice is the reference's to make), or −1 (a tie for the reference to
     break) with ``rot_travel``, the rotation is not run (its k is −1: the caller runs it, or the whole step, in the
     reference's way). The constant arrays and numbers come packed (kernels.pack), in the order of CONTROL_ARRAYS
-    and CONTROL_SCALARS."""
+    and CONTROL_SCALARS. ``dist``: the goal's distance (:func:`_goal_heights`); cos and sin of φ_g are libm's, as
+    Python's math takes them."""
     cxy, cr, blocks, ux, uy, outside_fov, taper, phi = _translation_arrays(fp, ip, bp)
     table = _view1(fp, ip, _TABLE)
+    g_a, g_b = _goal_heights(fp, ip, dist)
+    c, s = math.cos(phi_g), math.sin(phi_g)
     within, d_s, influence, tolerance, recovery_s, hold, hold_rad, penalty, travel_tie = _translation_scalars(fp, ip)
     k_s = _view1(fp, ip, _SCALARS)
     footprint, lookahead, d_r, rot_travel = k_s[9] != 0.0, k_s[10], k_s[11], k_s[12] != 0.0
@@ -1753,15 +1768,14 @@ SIGNATURES = {
     orientation_score: (A1, i8, f8),
     robot_width: (A2, A1, A1, A1, f8, f8),
     mu_obstacle_rot: (f8, A1, f8, f8),
-    # points, phi_g, g_a, g_b, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref | the pack
+    # points, phi_g, dist, hold_yaw, stuck_yaw, yaw, t_s, recovery_until, may_start, ref | the pack
     # (CONTROL_ARRAYS, CONTROL_SCALARS, the workspace)
-    translation_step: (A3, *(f8,) * 8, b1, f8) + (A1, I1, B1),
+    translation_step: (A3, *(f8,) * 7, b1, f8) + (A1, I1, B1),
     # groups, c, s, lookahead, alpha, width_facing, rot_multi, d_s, d_r, circ_xy, circ_r, circ_blocks, cos_phi,
     # sin_phi, phi, phi_g, rmu_g, zeta_n, step, tie_tolerance, target_yaw, turn_side, yaw
     rotation_step: (A3, f8, f8, f8, A1, A1, B1, f8, f8, A2, A1, I2, A1, A1, A1, f8, A1, i8, f8, f8, f8, f8, f8),
-    # rows, g_out, need, translation_step's first 11, c, s, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | the
-    # pack
-    control_step: (A2, A2, B1, A3, *(f8,) * 8, b1, f8, *(f8,) * 4, *(f8,) * 4) + (A1, I1, B1),
+    # rows, g_out, need, translation_step's first 10, target_yaw, turn_side, dt, vel_x, vel_y, omega_prev | the pack
+    control_step: (A2, A2, B1, A3, *(f8,) * 7, b1, f8, *(f8,) * 2, *(f8,) * 4) + (A1, I1, B1),
     moving_points: (A2, I1, A1, A1, A1, A1, f8, f8, f8, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, i8, f8, b1),
     # stored (the block), counts, cut_prev, pts, cut, ranges_last, ranges_ref, the pack (lrf, beam_cut, cos, sin, the
     # numbers), vet_on | the previous and this step's poses, t_s, s_now | the last scan's and the reference's poses |

@@ -224,7 +224,11 @@ class Controller:
             # one compiled call from the notches to φ_out, and on from there to ω and the turning limit where the
             # rotation can be compiled too (_kernels_nb.control_step); None: the reference's step
             if rotation_compiles:
-                compiled = self._control_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev, packed)
+                compiled = self._control_compiled(
+                    stacked, phi_g, dist, yaw_rad, t_s, may_start, prev, packed, points_h, stuck
+                )  # fmt: skip
+                if type(compiled) is ControlRecord:  # the whole step, the record made from the kernel's rows
+                    return compiled
             else:
                 compiled = self._translation_compiled(stacked, phi_g, dist, yaw_rad, t_s, may_start, prev, packed)
         if compiled is not None:
@@ -476,11 +480,9 @@ class Controller:
 
     def _translation_args(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start: bool, prev):
         """The per-step arguments of _kernels_nb.translation_step (the first ones of control_step too)."""
-        p = self.p
-        g_a, g_b = fpm.goal_heights(dist, p.epsilon, p.eta)
         hold, stuck = self._hold_yaw, self._stuck_yaw
-        return (
-            stacked, float(phi_g), float(g_a), float(g_b), np.nan if hold is None else float(hold),
+        return (  # (the goal PMF's heights from the distance: _kernels_nb._goal_heights, fpm.goal_heights' operations)
+            stacked, float(phi_g), float(dist), np.nan if hold is None else float(hold),
             np.nan if stuck is None else float(stuck), float(yaw), float(t_s), float(self._recovery_until),
             bool(may_start), float(phi_g if prev is None else prev),
         )  # fmt: skip
@@ -555,6 +557,7 @@ class Controller:
                     "rot_travel": p.rot_goal == "travel", "zeta_n": zeta_n, "step": self.step_rad,
                     "tie_tolerance": p.tie_tolerance, "turn_on": p.turn_horizon_s > 0, "keep": keep,
                     "accel_max": lim.accel_max, "alpha_max": lim.alpha_max, "v_max": lim.v_max, "v_min": lim.v_min,
+                    "epsilon": p.epsilon, "eta": p.eta,
                 }  # fmt: skip
                 arrays = {
                     "cxy": rows.xy, "cr": rows.r, "blocks": rows.block_rows, "ux": ux, "uy": uy,
@@ -571,13 +574,16 @@ class Controller:
             self._derived_of = (p, lim, (compiles, keep, packed))
         return self._derived_of[2]
 
-    def _control_compiled(self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev, packed):
+    def _control_compiled(
+        self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev, packed, points_h, stuck
+    ):  # fmt: skip
         """:meth:`_translation_compiled`, the rotation (:meth:`_rotation_compiled`), ω and the turning limit in one
         compiled call (_kernels_nb.control_step), the acceleration limits too (:meth:`_accelerate`, compiled).
-        Returns the translation's results and (rμ_g, the rotation's results, ω, the turning limit's factor, the
-        command (v, φ, ω and the velocity vector) or None where the translation left a tie to the reference), or
-        None for the second where the translation left a tie to the reference and the rotation needs its φ_out
-        (``rot_goal: travel``); None where the recovery's choice needs the reference (nothing changed)."""
+        Nearly always the whole step: returns its record, made as :meth:`step` makes it (:meth:`_record_compiled`).
+        Else returns the translation's results and (rμ_g, the rotation's results, ω, the turning limit's factor,
+        None: the translation left a tie to the reference, whose φ_out the command needs), or None for the second
+        where the rotation needs that φ_out too (``rot_goal: travel``); None where the recovery's choice needs the
+        reference (nothing changed)."""
         n_h = stacked.shape[0]
         n_g = 1 if self.p.model == "footprint" else n_h  # footprint: one group
         # every PMF of the step in one array's rows (_kernels_nb.control_step): one array made here instead of
@@ -588,12 +594,17 @@ class Controller:
         dt = self._dt(t_s)
         k, state, k_rot, target, side, omega0, factor, cmd = kernels.get().control_step(
             rows, g_out, need_g, *self._translation_args(stacked, phi_g, dist, yaw, t_s, may_start, prev),
-            math.cos(phi_g), math.sin(phi_g), np.nan if self._target_yaw is None else float(self._target_yaw),
+            np.nan if self._target_yaw is None else float(self._target_yaw),
             0.0 if self._turn_side is None else float(self._turn_side), float(dt), *self._vel, float(self._omega),
             *packed,
         )  # fmt: skip
         if k == -2:
             return None
+        if k >= 0 and k_rot >= 0:
+            return self._record_compiled(
+                rows, g_out, need_g, n_h, n_g, k, state, k_rot, target, side, omega0, factor, cmd, points_h, phi_g,
+                dist, yaw, t_s, stuck,
+            )  # fmt: skip
         translation = self._translation_result(rows[:n_h], rows, n_h, k, state, phi_g, t_s, prev)
         if k_rot < 0:
             return (*translation, None)
@@ -604,6 +615,45 @@ class Controller:
                     int(k_rot))  # fmt: skip
         # the command after the acceleration limits, unless the translation left a tie to the reference (k < 0)
         return (*translation, (rows[n_h + 4], rotation, float(omega0), float(factor), cmd if k >= 0 else None))
+
+    def _record_compiled(
+        self, rows, g_out, need_g, n_h, n_g, k, state, k_rot, target, side, omega0, factor, cmd, points_h, phi_g,
+        dist, yaw, t_s, stuck,
+    ) -> ControlRecord:  # fmt: skip
+        """The rest of :meth:`step` after a compiled control step that left nothing to the reference (k ≥ 0 and the
+        rotation run): the state after it (as :meth:`_translation_result`, :meth:`_control_compiled` and
+        :meth:`step` apply it, in the same order) and the record, its PMFs views of ``rows`` (the layout of
+        _kernels_nb.control_step). Made in one place without the tuples the general path passes between them."""
+        p, lim = self.p, self.limits
+        hold_yaw, stuck_yaw, until, started = state
+        if started:  # a way out on the other side: take it
+            self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
+            self._trail.clear()
+        mu_mix = rows[n_h + 2]
+        weight = rows[n_h + 3] if self._weighted() else None
+        phi_out = self._phi_list[k]
+        v = float(mu_mix[k]) * (lim.v_max - lim.v_min) + lim.v_min  # (a float's arithmetic: the same as numpy's)
+        recovery = "switch" if t_s < self._recovery_until else ""
+        self._target_yaw = None if target != target else float(target)
+        self._turn_side = None if side == 0.0 else float(side)
+        self._travel_yaw = yaw + phi_out if v > 0 else None
+        if v > 0:
+            self._hold_yaw = yaw + phi_out
+        v_cmd, phi_cmd, omega, vx, vy = cmd
+        self._t_prev, self._vel, self._omega = t_s, (vx, vy), omega
+        j = n_h + 5 + n_g  # rμ_o, rμ_mix, h
+        if n_g == n_h:
+            la_h, lr_h, need_h, rmu_o_h = g_out[0], self._width_facing_arr, need_g, rows[n_h + 5 : j]
+        else:  # footprint: every height reports the one evaluation of all scans together
+            la_h, lr_h = np.repeat(g_out[0], n_h), np.repeat(self._width_facing_arr, n_h)
+            need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rows[n_h + 5 : j], n_h, axis=0)
+        memory = p.memory_s > 0
+        return ControlRecord(  # positional, in the fields' order
+            self.phi, self.heights_m, points_h, phi_g, dist, rows[:n_h], rows[n_h], rows[n_h + 1], mu_mix, phi_out, v,
+            la_h, lr_h, need_h, rmu_o_h, rows[j], rows[n_h + 4], rows[j + 1], rows[j + 2], self._phi_list[k_rot],
+            float(omega0), float(factor), omega, p.model, weight, stuck, recovery, bool(started), v_cmd, phi_cmd,
+            self._memory.moving_h if memory else (), self._memory.dropped_h if memory else (),
+        )  # fmt: skip
 
     def _choose_orientation(
         self,
