@@ -444,10 +444,16 @@ def _obstacle_pmf_into(mu, points, within, cxy, cr, blocks, d_s, influence, ux, 
 
 @njit(**_JIT)
 def movable_widths(points, c, s, lookahead, range_m):
+    n_g = points.shape[0]
+    la, left, right = np.empty(n_g), np.empty(n_g), np.empty(n_g)
+    _movable_widths_into(la, left, right, points, c, s, lookahead, range_m)
+    return la, left, right
+
+
+@njit(**_JIT)
+def _movable_widths_into(la, left, right, points, c, s, lookahead, range_m):
+    """:func:`movable_widths` into ``la``, ``left`` and ``right`` (G each)."""
     n_g, n_p = points.shape[0], points.shape[1]
-    la = np.empty(n_g)
-    left = np.empty(n_g)
-    right = np.empty(n_g)
     for g in range(n_g):
         lf = np.inf
         rt = np.inf
@@ -469,7 +475,6 @@ def movable_widths(points, c, s, lookahead, range_m):
         left[g] = lf
         right[g] = rt
         la[g] = lf + rt
-    return la, left, right
 
 
 @njit(**_JIT)
@@ -769,19 +774,19 @@ def _rotation_into(
     returns k and the new target_yaw and turn_side."""
     n_g = groups.shape[0]
     k_n = len(phi)
-    la, left, right = movable_widths(groups, c, s, lookahead, alpha)
+    la, left, right = g_out[0], g_out[1], g_out[2]
+    _movable_widths_into(la, left, right, groups, c, s, lookahead, alpha)
     rmu_o_g[:] = 1.0
     any_need = False
     for g in range(n_g):
-        g_out[0, g], g_out[1, g], g_out[2, g] = la[g], left[g], right[g]
         need[g] = rot_multi[g] and la[g] < width_facing[g] + 2.0 * d_s + d_r
         if need[g]:
             any_need = True
             b0, b1 = circ_blocks[g, 0], circ_blocks[g, 1]
             rw = robot_width(circ_xy[b0:b1], circ_r[b0:b1], cos_phi, sin_phi, -s, c)
-            rmu_o_g[g] = mu_obstacle_rot(la[g], rw, d_s, d_r)
+            _mu_obstacle_rot_into(rmu_o_g[g], la[g], rw, d_s, d_r)
     open_any = _integrate_mix(rmu_o_g, rmu_g, pmf[0], pmf[1])
-    pmf[2] = orientation_score(pmf[1], zeta_n, step)
+    _orientation_score_into(pmf[2], pmf[1], zeta_n, step)
     h = pmf[2]
     if any_need and not open_any:  # no orientation keeps d_s: hold the orientation (Controller.step)
         k = 0
@@ -1024,12 +1029,19 @@ def mu_goal(phi, phi_goal, g_a, g_b):
 
 @njit(**_JIT)
 def orientation_score(mu, n, step):
+    out = np.empty(len(mu))
+    _orientation_score_into(out, mu, n, step)
+    return out
+
+
+@njit(**_JIT)
+def _orientation_score_into(out, mu, n, step):
+    """:func:`orientation_score` into ``out`` (K)."""
     k = len(mu)
-    out = np.empty(k)
     if n == 0:
         for i in range(k):
             out[i] = mu[i] * step
-        return out
+        return
     c = np.empty(k + 2 * n + 1)
     c[0] = 0.0
     acc = 0.0
@@ -1048,7 +1060,6 @@ def orientation_score(mu, n, step):
         rest[j] = acc
     for i in range(k):
         out[i] = (c[2 * n + 1 + i] - c[i]) * step
-    return out
 
 
 @njit(**_JIT)
@@ -1075,6 +1086,13 @@ def robot_width(centres, radii, cos_psi, sin_psi, nx, ny):
 @njit(**_JIT)
 def mu_obstacle_rot(la, widths, d_s, d_r):
     out = np.empty(len(widths))
+    _mu_obstacle_rot_into(out, la, widths, d_s, d_r)
+    return out
+
+
+@njit(**_JIT)
+def _mu_obstacle_rot_into(out, la, widths, d_s, d_r):
+    """:func:`mu_obstacle_rot` into ``out``."""
     for i in range(len(widths)):
         room = la - widths[i] - 2.0 * d_s
         if d_r <= 0:
@@ -1082,7 +1100,6 @@ def mu_obstacle_rot(la, widths, d_s, d_r):
         else:
             v = room / d_r
             out[i] = 0.0 if v < 0.0 else (1.0 if v > 1.0 else v)
-    return out
 
 
 @njit(**_JIT)
