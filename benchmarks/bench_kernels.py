@@ -68,8 +68,11 @@ def record_calls(mod, sim: Simulator, results: dict | None = None) -> tuple[int,
 
     def recorder(name, f):
         def call(*args):
-            calls[name].append(copy.deepcopy(args, memo))
+            recorded = copy.deepcopy(args, memo)
+            calls[name].append(recorded)
             out = f(*args)
+            for i in outputs.get(name, ()):  # what it wrote: a later call may take that very array as an input
+                recorded[i][...] = args[i]
             if results is not None:
                 written = tuple(args[i].copy() for i in outputs.get(name, ()))
                 results.setdefault(name, []).append((out, written))
