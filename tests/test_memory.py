@@ -346,3 +346,36 @@ def test_every_height_in_one_compiled_call_is_the_reference_whatever_the_path_di
                     assert (stacked[i, len(x) :] == FAR_M).all()
             else:
                 assert stacked is None
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_number_of_the_memory_set_between_updates_is_the_one_the_compiled_update_uses(seed):
+    """The compiled update takes the memory's numbers from a pack it makes once (PointMemory._beam_block); setting
+    one again between two updates drops that pack, so the compiled path follows the new value as the reference
+    does (and the new values do change what is used, so a pack left stale would show)."""
+    rng = np.random.default_rng(7000 + seed)
+    kernels.get()
+    lrfs = [(math.radians(240.0), math.radians(0.5), 4.0, 0.3), (2 * math.pi, math.radians(1.0), 3.0, 0.9)]
+    circles = [(*rng.uniform(-3, 3, 2), rng.uniform(0.05, 0.5)) for _ in range(int(rng.integers(3, 8)))]
+    walls = [tuple(rng.uniform(-4, 4, 4)) for _ in range(int(rng.integers(1, 4)))]
+    steps, pose = [], np.zeros(3)
+    for k in range(16):
+        pose = pose + rng.normal(0, [0.06, 0.06, 0.25])
+        scans = [_scan_of(tuple(pose), circles, walls, *lrf) for lrf in lrfs]
+        steps.append((scans, tuple(float(v) for v in pose), 0.05 * k))
+
+    def run(path, change):
+        mem = PointMemory(0.6, 3.5, motion_window_s=0.1, spacing_m=0.03, memory_travel_m=0.2)
+        out = []
+        for k, (scans, p, t) in enumerate(steps):
+            if change and k == 6:
+                mem.memory_s, mem.memory_travel_m, mem.keep_radius_m, mem.spacing_m = 0.1, 0.0, 1.5, 0.0
+            with kernels.using(path):
+                out.append([u.copy() for u in mem.update(_as_scan_set(scans), p, t)])
+        return out
+
+    ref, got, unchanged = run("numpy", True), run("compiled", True), run("numpy", False)
+    for a, b in zip(ref, got):
+        for x, y in zip(a, b):
+            np.testing.assert_array_equal(y, x)
+    assert any(len(x) != len(y) for a, b in zip(ref, unchanged) for x, y in zip(a, b))
