@@ -83,6 +83,12 @@ class ControlRecord:
         return Command(self.v_cmd, self.phi_cmd_rad, self.omega)
 
 
+def _per_height(n_h: int, la_g, lr_g, need_g, rmu_o_g) -> tuple:
+    """The footprint mode's one rotation group reported at every height: L_a, L_r, the need and rμ_o repeated
+    n_h times."""
+    return np.repeat(la_g, n_h), np.repeat(lr_g, n_h), np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
+
+
 class Controller:
     """FPM with translational and rotational motion by heights. Holds only the orientation memory."""
 
@@ -280,8 +286,7 @@ class Controller:
         if len(la_g) == n_h:
             la_h, lr_h, need_h, rmu_o_h = la_g, lr_g, need_g, rmu_o_g
         else:  # footprint: every height reports the one evaluation of all scans together
-            la_h, lr_h = np.repeat(la_g, n_h), np.repeat(lr_g, n_h)
-            need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rmu_o_g, n_h, axis=0)
+            la_h, lr_h, need_h, rmu_o_h = _per_height(n_h, la_g, lr_g, need_g, rmu_o_g)
         psi_ori = self._phi_list[k]
         omega = omega0 * factor
         if rotated is not None and rotated[4] is not None:  # applied by the compiled step (_kernels_nb.accelerate)
@@ -492,10 +497,9 @@ class Controller:
         :meth:`_travel_hysteresis` does): (tμ_o^{hi}, tμ_o, tμ_g, tμ_mix, weight, φ_out, v, recovery, started);
         ``out[j:j + 4]`` holds (tμ_o, tμ_g, tμ_mix, weight)."""
         p, lim, phi = self.p, self.limits, self.phi
-        hold_yaw, stuck_yaw, until, started = state
-        if started:  # a way out on the other side: take it
-            self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
-            self._trail.clear()
+        started = state[3]
+        if started:
+            self._start_recovery(state)
         mu_mix = out[j + 2]  # (rows by index: unpacking a 2-D array iterates it, twice as slow)
         weight = out[j + 3] if self._weighted() else None
         if k < 0:  # a tie on both sides with the goal straight at the reference: the reference's rule
@@ -512,6 +516,13 @@ class Controller:
             "switch" if t_s < self._recovery_until else "",
             bool(started),
         )
+
+    def _start_recovery(self, state) -> None:
+        """A stuck recovery the compiled translation started (its state: hold_yaw, stuck_yaw, recovery_until,
+        started): a way out on the other side, taken as :meth:`_travel_hysteresis` takes it."""
+        hold_yaw, stuck_yaw, until, _ = state
+        self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
+        self._trail.clear()
 
     def _translation_compiled(
         self, stacked, phi_g: float, dist: float, yaw: float, t_s: float, may_start, prev, packed
@@ -625,10 +636,9 @@ class Controller:
         :meth:`step` apply it, in the same order) and the record, its PMFs views of ``rows`` (the layout of
         _kernels_nb.control_step). Made in one place without the tuples the general path passes between them."""
         p, lim = self.p, self.limits
-        hold_yaw, stuck_yaw, until, started = state
-        if started:  # a way out on the other side: take it
-            self._stuck_yaw, self._hold_yaw, self._recovery_until = float(stuck_yaw), float(hold_yaw), float(until)
-            self._trail.clear()
+        started = state[3]
+        if started:
+            self._start_recovery(state)
         mu_mix = rows[n_h + 2]
         weight = rows[n_h + 3] if self._weighted() else None
         phi_out = self._phi_list[k]
@@ -645,8 +655,7 @@ class Controller:
         if n_g == n_h:
             la_h, lr_h, need_h, rmu_o_h = g_out[0], self._width_facing_arr, need_g, rows[n_h + 5 : j]
         else:  # footprint: every height reports the one evaluation of all scans together
-            la_h, lr_h = np.repeat(g_out[0], n_h), np.repeat(self._width_facing_arr, n_h)
-            need_h, rmu_o_h = np.repeat(need_g, n_h), np.repeat(rows[n_h + 5 : j], n_h, axis=0)
+            la_h, lr_h, need_h, rmu_o_h = _per_height(n_h, g_out[0], self._width_facing_arr, need_g, rows[n_h + 5 : j])
         memory = p.memory_s > 0
         return ControlRecord(  # positional, in the fields' order
             self.phi, self.heights_m, points_h, phi_g, dist, rows[:n_h], rows[n_h], rows[n_h + 1], mu_mix, phi_out, v,

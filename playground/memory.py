@@ -23,6 +23,7 @@ from .sensors import Scan
 _EMPTY = np.empty(0)
 _NO_POSES = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the two scans' poses, unused where there is nothing to vet
 _NO_POINTS = np.empty((0, 2))
+MIN_EVIDENCE = 2  # the motion test's least number of places that saw through a point (moving_points)
 
 
 class _Setting:
@@ -78,7 +79,14 @@ def seen_free(points, c, s, tx, ty, ranges_m, first_rad, res_rad, full, tol_m) -
 
 
 def moving_points(
-    now: Scan, ref_ranges_m: np.ndarray, now_to_ref, ref_to_now, tol_m, spread_m, min_evidence=2, reach_m=math.inf
+    now: Scan,
+    ref_ranges_m: np.ndarray,
+    now_to_ref,
+    ref_to_now,
+    tol_m,
+    spread_m,
+    min_evidence=MIN_EVIDENCE,
+    reach_m=math.inf,
 ) -> np.ndarray:
     """Which points of the scan ``now`` belong to something that moved since the same LRF's earlier scan of
     ranges ``ref_ranges_m`` (docs/method.md §7.5), as a bool mask over ``now.points_m``.
@@ -250,11 +258,11 @@ class PointMemory:
             return kernels.get().moving_points(  # the same, compiled (playground/_kernels_nb.py)
                 pts, np.arange(len(pts), dtype=np.int64), ranges, ref_ranges, cos_sin[0], cos_sin[1],
                 float(scan.range_m), float(scan.angles_rad[0]), float(scan.angles_rad[1] - scan.angles_rad[0]),
-                scan.fov_rad >= TWO_PI - 1e-9, *to_ref, *to_now, tol, spread, 2, reach, True,
+                scan.fov_rad >= TWO_PI - 1e-9, *to_ref, *to_now, tol, spread, MIN_EVIDENCE, reach, True,
             )  # fmt: skip
         # the reference: the whole scan judged, the candidates read off it
         like = Scan(scan.name, scan.height_m, scan.range_m, scan.fov_rad, scan.angles_rad, ranges, None, pts)
-        whole = moving_points(like, ref_ranges, to_ref, to_now, tol, spread, 2, reach)
+        whole = moving_points(like, ref_ranges, to_ref, to_now, tol, spread, MIN_EVIDENCE, reach)
         return whole if cand is None else whole[cand]
 
     def take_stacked(self) -> np.ndarray | None:
@@ -406,7 +414,7 @@ class PointMemory:
         numbers = np.array(  # _kernels_nb.remember_all's, in its order
             [
                 self.keep_radius_m**2, float(self.memory_s), float(self.memory_travel_m), float(self.spacing_m), tol,
-                spread, 2.0, reach,
+                spread, float(MIN_EVIDENCE), reach,
             ]
         )  # fmt: skip
         self._beams = (len(scans), *kernels.pack((lrf, beam_cut, np.cos(angles), np.sin(angles), numbers))[:2])
